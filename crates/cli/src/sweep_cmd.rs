@@ -81,9 +81,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     }
     let started = Instant::now();
     let results = sulky_study::run(&grid, shard, &evaluator, args.jobs, &|d| {
-        if d % 64 == 0 {
-            bar.set_position(d as u64);
-        }
+        bar.set_position(d as u64);
     })
     .map_err(fail)?;
     bar.finish_and_clear();

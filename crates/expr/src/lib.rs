@@ -46,4 +46,4 @@ pub use eval::EvalError;
 pub use lower::Scope;
 pub use poly::{Linear, NotPolynomial, Quadratic};
 pub use pool::{Expr, Leaf, Name, Node, Pool};
-pub use tape::{MissingInput, Tape, TapeError, TapeWorkspace};
+pub use tape::{BatchWorkspace, MissingInput, Tape, TapeError, TapeWorkspace};

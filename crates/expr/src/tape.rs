@@ -22,6 +22,9 @@ use crate::eval::{leaf_name, power, power_domain_error};
 use crate::func::Func;
 use crate::pool::{Expr, Leaf, Node, Pool};
 
+mod batch;
+pub use batch::BatchWorkspace;
+
 /// One tape instruction; operands are register indices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Op {

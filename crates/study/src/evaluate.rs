@@ -18,7 +18,11 @@ use sulky_mech::Equations;
 use sulky_model::{Model, UnitSystem};
 use sulky_ode::{Mechanical, Settings, simulate};
 
+use crate::family::{self, Family, LANES, NOT_HARMONIC};
 use crate::metric::{Metric, Part, placeholder};
+
+/// The metric values of one case, inline up to four metrics (no allocation per case).
+pub type Values = smallvec::SmallVec<[f64; 4]>;
 
 /// How the metrics of a sweep are computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,6 +66,12 @@ pub struct Evaluator {
     /// input frequencies alone.
     interpolation: Option<Interpolation>,
     frequencies_fixed: bool,
+    /// The batched fast path for amplitude-only sweeps of linear models (None: case by case).
+    family: Option<Family>,
+    /// The coordinates whose amplitudes the family computes, in its order.
+    needed: Vec<usize>,
+    /// Per part: whether it begins a metric that is that part alone (its value is the part's).
+    lone: Vec<bool>,
 }
 
 /// The forcing of the current case on [1, t, sin ω_j t, cos ω_j t].
@@ -200,6 +210,22 @@ impl Evaluator {
         if amplitude_of.iter().any(Option::is_some) && !mech.is_linear() {
             return Err("amplitude(...) is a frequency-response metric for linear models; this model is nonlinear: use peak(abs(x)) over a window after --settle instead".into());
         }
+        // Amplitude-only sweeps of linear models go through the batched family when the
+        // forcing splits exactly into sinusoids of fixed frequencies.
+        let amplitude_only = !amplitude_of.is_empty() && amplitude_of.iter().all(Option::is_some);
+        let mut needed: Vec<usize> = amplitude_of.iter().flatten().copied().collect();
+        needed.sort_unstable();
+        needed.dedup();
+        let family = if amplitude_only {
+            let varying: Vec<usize> = swept
+                .iter()
+                .chain(derived.iter().map(|(k, _)| k))
+                .copied()
+                .collect();
+            Family::new(eqs, &varying, &needed)
+        } else {
+            None
+        };
         Ok(Evaluator {
             mech,
             settings,
@@ -221,6 +247,20 @@ impl Evaluator {
             fit: None,
             interpolation: None,
             frequencies_fixed,
+            family,
+            needed,
+            lone: {
+                // Indexed by each metric's first part.
+                let mut lone = vec![false; metrics.iter().map(|m| m.parts.len()).sum()];
+                let mut next = 0;
+                for m in metrics {
+                    if !m.parts.is_empty() {
+                        lone[next] = is_lone_part(m);
+                    }
+                    next += m.parts.len();
+                }
+                lone
+            },
         })
     }
 
@@ -232,6 +272,9 @@ impl Evaluator {
     /// A sentence describing the path, for the output.
     pub fn path_description(&mut self) -> String {
         match self.path {
+            Path::FrequencyResponse if self.family.is_some() => {
+                "frequency response (steady state; no simulation), M, C, K and the forcing specialised to the swept parameters and evaluated in batches".to_string()
+            }
             Path::FrequencyResponse => {
                 "frequency response (steady state; no simulation)".to_string()
             }
@@ -247,6 +290,74 @@ impl Evaluator {
 
     /// The metric values of one case (`values` in the order of the swept names).
     pub fn evaluate(&mut self, values: &[f64]) -> Result<Vec<f64>, String> {
+        let mut out = [Ok(Values::new())];
+        self.evaluate_into(&[values], &mut out);
+        let [result] = out;
+        result.map(Values::into_vec)
+    }
+
+    /// The metric values of several cases, in order; the same numbers as [`Evaluator::evaluate`]
+    /// case by case, computed in batches where the path allows.
+    pub fn evaluate_many(&mut self, cases: &[&[f64]]) -> Vec<Result<Vec<f64>, String>> {
+        let mut out = vec![Ok(Values::new()); cases.len()];
+        self.evaluate_into(cases, &mut out);
+        out.into_iter().map(|r| r.map(Values::into_vec)).collect()
+    }
+
+    /// Like [`Evaluator::evaluate_many`], into `out` (one slot per case) without allocating
+    /// per case: the form the sweep runner uses.
+    ///
+    /// # Panics
+    /// When `out` and `cases` differ in length.
+    pub fn evaluate_into(&mut self, cases: &[&[f64]], out: &mut [Result<Values, String>]) {
+        assert_eq!(cases.len(), out.len(), "one result slot per case");
+        if self.family.is_none() {
+            for (o, v) in out.iter_mut().zip(cases) {
+                *o = self.evaluate_one(v);
+            }
+            return;
+        }
+        for (batch, slots) in cases.chunks(LANES).zip(out.chunks_mut(LANES)) {
+            self.evaluate_batch(batch, slots);
+        }
+    }
+
+    /// One batch (at most [`LANES`] cases) through the specialised frequency response.
+    fn evaluate_batch(&mut self, batch: &[&[f64]], out: &mut [Result<Values, String>]) {
+        let mut family = self.family.take().expect("called with a family");
+        let mut setup = [const { Ok(()) }; LANES];
+        for lane in 0..LANES {
+            // Lanes past the batch repeat its last case (their results are dropped).
+            let values = batch[lane.min(batch.len() - 1)];
+            let set = self.set_case(values);
+            for i in 0..family.varying.len() {
+                let k = family.varying[i];
+                family.set(i, lane, self.parameters[k].1);
+            }
+            if lane < batch.len() {
+                setup[lane] = set;
+            }
+        }
+        family.evaluate();
+        let mut amplitudes: Values = smallvec::smallvec![0.0; self.needed.len()];
+        let mut part_values: Values = smallvec::smallvec![0.0; self.amplitude_of.len()];
+        for (lane, (set, slot)) in setup.iter_mut().zip(out.iter_mut()).enumerate() {
+            *slot = std::mem::replace(set, Ok(()))
+                .and_then(|()| family.amplitudes(lane, &mut amplitudes))
+                .and_then(|()| {
+                    for (p, a) in part_values.iter_mut().zip(&self.amplitude_of) {
+                        let i = a.expect("amplitude-only path");
+                        let k = self.needed.iter().position(|&c| c == i).expect("needed");
+                        *p = amplitudes[k];
+                    }
+                    self.combine(&part_values)
+                });
+        }
+        self.family = Some(family);
+    }
+
+    /// Sets the swept values and recomputes the parameters derived from them.
+    fn set_case(&mut self, values: &[f64]) -> Result<(), String> {
         for (&k, &v) in self.swept.iter().zip(values) {
             self.parameters[k].1 = v;
         }
@@ -266,6 +377,11 @@ impl Evaluator {
             })?;
             self.parameters[*k].1 = v;
         }
+        Ok(())
+    }
+
+    fn evaluate_one(&mut self, values: &[f64]) -> Result<Values, String> {
+        self.set_case(values)?;
         let changed: Vec<(&str, f64)> = self
             .swept
             .iter()
@@ -347,11 +463,20 @@ impl Evaluator {
                 }
             }
         }
-        let mut out = Vec::with_capacity(self.metrics.len());
+        self.combine(&part_values)
+    }
+
+    /// Each metric's value from the values of its parts (placeholders) and the parameters.
+    fn combine(&self, part_values: &[f64]) -> Result<Values, String> {
+        let mut out = Values::new();
         let mut next = 0;
         for m in &self.metrics {
             let base = next;
             next += m.parts.len();
+            if self.lone[base] {
+                out.push(part_values[base]);
+                continue;
+            }
             let params = &self.parameters;
             let lookup = |name: &str| {
                 (0..m.parts.len())
@@ -373,7 +498,6 @@ impl Evaluator {
     /// case and whenever the frequencies may have changed; otherwise (and for the first case
     /// too) interpolation at the cached sample times, checked at one more time.
     fn forcing_coefficients(&mut self, t_end: f64) -> Result<(), String> {
-        const NOT_HARMONIC: &str = "amplitude(...) needs inputs that are sums of A*sin(w*t + phi) and constants; this model's forcing is not (use peak(...) over a simulated window instead)";
         let n = self.mech.coordinates().len();
         if let (Some(c), Some(fit)) = (self.interpolation.as_mut(), self.fit.as_mut()) {
             let nb = c.times.len();
@@ -420,12 +544,8 @@ impl Evaluator {
         if !self.frequencies_fixed {
             return Ok(());
         }
-        // Sample times spread over the window (a golden-ratio sequence) and a check time.
         let nb = 2 + 2 * w.len();
-        let golden = 0.618_033_988_749_894_9;
-        let times: Vec<f64> = (0..nb)
-            .map(|k| t_end * ((k as f64 + 0.37) * golden).fract())
-            .collect();
+        let (times, check_time) = family::sample_times(nb, t_end);
         let mut phi = sulky_ode::linalg::Dense::zeros(nb);
         let mut row = vec![0.0; nb];
         for (s, &t) in times.iter().enumerate() {
@@ -436,7 +556,6 @@ impl Evaluator {
         if lu.factor(&phi).is_err() {
             return Ok(());
         }
-        let check_time = t_end * 0.713_2;
         let mut check_basis = vec![0.0; nb];
         sulky_ode::harmonic::basis(&w, check_time, &mut check_basis);
         self.interpolation = Some(Interpolation {
@@ -487,13 +606,20 @@ impl Evaluator {
                 let (sa, cb) = (coefficient(r, 2 + 2 * j), coefficient(r, 3 + 2 * j));
                 b[r] = (cb, -sa);
             }
-            if !complex_solve(n, &mut a, &mut b) {
+            // The size of the dynamic stiffness before its parts cancel.
+            let scale = (0..n * n)
+                .map(|e| {
+                    let (r, s) = (e / n, e % n);
+                    k[(r, s)].abs() + w * w * m[(r, s)].abs() + w * c[(r, s)].abs()
+                })
+                .fold(0.0, f64::max);
+            if !complex_solve(n, &mut a, &mut b, scale) {
                 return Err(format!(
                     "amplitude(...): K − ω²M + iωC is singular at ω = {w} rad/s (undamped resonance, or a coordinate with no restoring force): the steady state is unbounded"
                 ));
             }
             for (t, x) in total.iter_mut().zip(&b) {
-                *t += x.0.hypot(x.1);
+                *t += family::magnitude(*x);
             }
         }
         Ok(total)
@@ -534,23 +660,39 @@ impl Evaluator {
     }
 }
 
-/// Solves A x = b in place (complex, partial pivoting); false when A is singular.
-fn complex_solve(n: usize, a: &mut [(f64, f64)], b: &mut [(f64, f64)]) -> bool {
+/// Whether the metric is one part alone (`amplitude(theta)`), so its value is the part's.
+fn is_lone_part(m: &Metric) -> bool {
+    m.parts.len() == 1
+        && matches!(&m.expr.kind, sulky_expr::AstKind::Ident { name, index: None } if *name == placeholder(0))
+}
+
+/// Solves A x = b in place (complex, partial pivoting); false when A is singular: a pivot at
+/// or below 1e-14·n·`scale`, where `scale` is the size of A's entries before cancellation.
+pub(crate) fn complex_solve(
+    n: usize,
+    a: &mut [(f64, f64)],
+    b: &mut [(f64, f64)],
+    scale: f64,
+) -> bool {
     let mul = |x: (f64, f64), y: (f64, f64)| (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0);
     let div = |x: (f64, f64), y: (f64, f64)| {
         let d = y.0 * y.0 + y.1 * y.1;
         ((x.0 * y.0 + x.1 * y.1) / d, (x.1 * y.0 - x.0 * y.1) / d)
     };
-    let norm = a.iter().fold(0.0f64, |m, v| m.max(v.0.hypot(v.1)));
+    // Pivots are compared by squared magnitude (the same order as the magnitude, no square
+    // roots).
+    let square = |x: (f64, f64)| x.0 * x.0 + x.1 * x.1;
+    let norm = a.iter().fold(0.0f64, |m, &v| m.max(square(v))).sqrt();
+    let tiny = 1e-14 * norm.max(scale) * n as f64;
     for col in 0..n {
-        let p = (col..n)
-            .max_by(|&i, &j| {
-                let (x, y) = (a[i * n + col], a[j * n + col]);
-                x.0.hypot(x.1).total_cmp(&y.0.hypot(y.1))
-            })
-            .unwrap_or(col);
+        let mut p = col;
+        for i in col + 1..n {
+            if square(a[i * n + col]) > square(a[p * n + col]) {
+                p = i;
+            }
+        }
         let piv = a[p * n + col];
-        if piv.0.hypot(piv.1) <= 1e-14 * norm * n as f64 || norm == 0.0 {
+        if norm == 0.0 || square(piv) <= tiny * tiny {
             return false;
         }
         if p != col {

@@ -4,8 +4,11 @@
 
 use rayon::prelude::*;
 
-use crate::evaluate::Evaluator;
+use crate::evaluate::{Evaluator, Values};
 use crate::grid::{Grid, Shard};
+
+/// Cases handed to one evaluator at a time.
+const CHUNK: usize = 512;
 
 /// The result of one case.
 #[derive(Clone, Debug, PartialEq)]
@@ -13,7 +16,7 @@ pub struct CaseResult {
     /// Its index in the whole grid.
     pub index: usize,
     /// The metric values, or why the case failed.
-    pub metrics: Result<Vec<f64>, String>,
+    pub metrics: Result<Values, String>,
 }
 
 /// Evaluates every case of `shard` on `jobs` threads (0: one per core); `progress` is told how
@@ -31,20 +34,30 @@ pub fn run(
         .build()
         .map_err(|e| format!("cannot start {jobs} threads: {e}"))?;
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let results = pool.install(|| {
-        cases
-            .par_iter()
-            .map_init(
-                || evaluator.clone(),
-                |ev, &k| {
-                    let metrics = ev.evaluate(grid.case(k));
-                    let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                    progress(d);
-                    CaseResult { index: k, metrics }
+    // Chunks of cases: an evaluator batches what its path allows within a chunk and writes
+    // into the chunk's slots of the result (allocated once, in case order); the progress
+    // counter is touched once per chunk.
+    let mut metrics: Vec<Result<Values, String>> = vec![Ok(Values::new()); cases.len()];
+    pool.install(|| {
+        metrics
+            .par_chunks_mut(CHUNK)
+            .zip(cases.par_chunks(CHUNK))
+            .for_each_init(
+                || (evaluator.clone(), Vec::new()),
+                |(ev, values), (out, chunk)| {
+                    values.clear();
+                    values.extend(chunk.iter().map(|&k| grid.case(k)));
+                    ev.evaluate_into(values, out);
+                    let d = done.fetch_add(chunk.len(), std::sync::atomic::Ordering::Relaxed);
+                    progress(d + chunk.len());
                 },
-            )
-            .collect()
+            );
     });
+    let results = cases
+        .into_iter()
+        .zip(metrics)
+        .map(|(index, metrics)| CaseResult { index, metrics })
+        .collect();
     Ok(results)
 }
 
@@ -105,17 +118,18 @@ pub fn csv(grid: &Grid, metrics: &[String], results: &[CaseResult]) -> String {
         .collect();
     s.push_str(&header.join(","));
     s.push('\n');
+    // Formatting straight into the string: no temporary per field.
+    use std::fmt::Write as _;
+    s.reserve(results.len() * 16 * (1 + grid.names.len() + metrics.len()));
     for r in results {
-        s.push_str(&r.index.to_string());
+        let _ = write!(s, "{}", r.index);
         for v in grid.case(r.index) {
-            s.push(',');
-            s.push_str(&v.to_string());
+            let _ = write!(s, ",{v}");
         }
         match &r.metrics {
             Ok(vals) => {
                 for v in vals {
-                    s.push(',');
-                    s.push_str(&v.to_string());
+                    let _ = write!(s, ",{v}");
                 }
                 s.push(',');
             }

@@ -149,3 +149,167 @@ fn eigenvalue_metrics_are_the_sdof_damping() {
     let v = ev.evaluate(&[]).unwrap()[0];
     assert!((v - lambda).abs() < 1e-9 * lambda, "{v} vs {lambda}");
 }
+
+fn evaluator_for(model: &sulky_model::Model, swept: &[&str], metrics: &[&str]) -> Evaluator {
+    let mut eqs = sulky_mech::derive(model).unwrap();
+    let names: Vec<String> = swept.iter().map(|s| s.to_string()).collect();
+    let metrics: Vec<Metric> = metrics.iter().map(|m| Metric::parse(m).unwrap()).collect();
+    Evaluator::new(model, &mut eqs, &names, &metrics, Settings::default(), 0.0).unwrap()
+}
+
+/// The batched path (M, C, K and the forcing specialised to the swept parameters) against Den
+/// Hartog's closed form for the primary mass of a damped absorber; sweeping the mass ratio μ
+/// changes the absorber's mass, stiffness and damping, all defined from μ in the model.
+#[test]
+fn tuned_absorber_amplitude_is_den_hartogs_closed_form() {
+    let model = model("examples/tuned-mass-damper.yaml");
+    let eqs = sulky_mech::derive(&model).unwrap();
+    let p = |n: &str| eqs.parameter(n).unwrap();
+    let (big_m, big_k, f0, w) = (p("M"), p("K"), p("F0"), p("w"));
+    let mut ev = evaluator_for(&model, &["mu"], &["amplitude(x)", "amplitude(xa)"]);
+    assert!(
+        ev.path_description().contains("batches"),
+        "{}",
+        ev.path_description()
+    );
+    let mus = [0.01, 0.05, 0.1, 0.25, 0.6];
+    let cases: Vec<Vec<f64>> = mus.iter().map(|&m| vec![m]).collect();
+    let refs: Vec<&[f64]> = cases.iter().map(Vec::as_slice).collect();
+    let got = ev.evaluate_many(&refs);
+    for (&mu, got) in mus.iter().zip(got) {
+        let got = got.unwrap();
+        // Den Hartog, Mechanical Vibrations (1956), §3.3: g = ω/ωn, f = ωa/ωn, ζ = ca/(2 ma ωn).
+        let wn = (big_k / big_m).sqrt();
+        let ma = mu * big_m;
+        let ka = ma * big_k / big_m / (1.0 + mu).powi(2);
+        let ca = 2.0 * ma * (ka / ma).sqrt() * (3.0 * mu / (8.0 * (1.0 + mu).powi(3))).sqrt();
+        let (g, f, zeta) = (w / wn, (ka / ma).sqrt() / wn, ca / (2.0 * ma * wn));
+        let num = (2.0 * zeta * g).powi(2) + (g * g - f * f).powi(2);
+        let den = (2.0 * zeta * g).powi(2) * (g * g - 1.0 + mu * g * g).powi(2)
+            + (mu * f * f * g * g - (g * g - 1.0) * (g * g - f * f)).powi(2);
+        let want = f0 / big_k * (num / den).sqrt();
+        assert!(
+            ((got[0] - want) / want).abs() < 1e-12,
+            "μ {mu}: {} vs {want}",
+            got[0]
+        );
+        // The absorber: xa = x (ka + iω ca)/(ka − ω² ma + iω ca).
+        let ratio =
+            ((ka * ka + (w * ca).powi(2)) / ((ka - w * w * ma).powi(2) + (w * ca).powi(2))).sqrt();
+        assert!(((got[1] - want * ratio) / (want * ratio)).abs() < 1e-12);
+    }
+}
+
+/// Three coordinates: the amplitudes come from a pivoted complex solve per case (beyond the
+/// closed form's two). Checked against Cramer's rule on the 3×3 system written out here, and
+/// batches against single evaluations bit for bit.
+#[test]
+fn three_coordinate_amplitudes_solve_the_dynamic_stiffness() {
+    let text = r#"
+sulky: 1
+name: three-masses
+units: none
+parameters:
+  m1: 2
+  m2: 1.5
+  m3: 1
+  k1: 400
+  k2: 300
+  k3: 200
+  c: 3
+  Y: 0.02
+  w: 11
+coordinates:
+  x1: {}
+  x2: {}
+  x3: {}
+inputs:
+  y: Y*sin(w*t) + Y/2*cos(w*t + 0.3)
+components:
+  - {type: mass, name: a, coordinate: x1, value: m1}
+  - {type: mass, name: b, coordinate: x2, value: m2}
+  - {type: mass, name: top, coordinate: x3, value: m3}
+  - {type: spring, name: s1, between: [x1, y], stiffness: k1}
+  - {type: spring, name: s2, between: [x2, x1], stiffness: k2}
+  - {type: spring, name: s3, between: [x3, x2], stiffness: k3}
+  - {type: damper, name: d1, between: [x1, y], coefficient: c}
+  - {type: damper, name: d3, between: [x3, x2], coefficient: c}
+"#;
+    let model = sulky_model::load_str(text, "three-masses.yaml", &[]).unwrap();
+    let mut ev = evaluator_for(&model, &["k2", "c"], &["amplitude(x3)", "amplitude(x1)"]);
+    assert!(ev.path_description().contains("batches"));
+    type C = (f64, f64);
+    let mul = |a: C, b: C| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let sub = |a: C, b: C| (a.0 - b.0, a.1 - b.1);
+    let det3 = |a: [[C; 3]; 3]| {
+        let minor = |r: usize, s: usize| {
+            let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+            let (s1, s2) = ((s + 1) % 3, (s + 2) % 3);
+            sub(mul(a[r1][s1], a[r2][s2]), mul(a[r1][s2], a[r2][s1]))
+        };
+        (0..3).fold((0.0, 0.0), |d, s| {
+            let t = mul(a[0][s], minor(0, s));
+            (d.0 + t.0, d.1 + t.1)
+        })
+    };
+    let (m1, m2, m3, k1, k3, y, w) = (2.0, 1.5, 1.0, 400.0, 200.0, 0.02, 11.0);
+    let mut cases = Vec::new();
+    for k2 in [50.0, 300.0, 900.0] {
+        for c in [0.5, 3.0, 40.0] {
+            cases.push(vec![k2, c]);
+        }
+    }
+    let refs: Vec<&[f64]> = cases.iter().map(Vec::as_slice).collect();
+    let batched = ev.evaluate_many(&refs);
+    for (case, got) in cases.iter().zip(&batched) {
+        let (k2, c) = (case[0], case[1]);
+        let z = |k: f64, m: f64, c: f64| (k - w * w * m, w * c);
+        let a = [
+            [z(k1 + k2, m1, c), (-k2, 0.0), (0.0, 0.0)],
+            [(-k2, 0.0), z(k2 + k3, m2, c), z(-k3, 0.0, -c)],
+            [(0.0, 0.0), z(-k3, 0.0, -c), z(k3, m3, c)],
+        ];
+        // y = Y sin ωt + Y/2 cos(ωt + 0.3) = Re[Ŷ e^{iωt}], Ŷ = −iY + (Y/2) e^{0.3i}; the base
+        // pushes x1 with (k1 + iωc)·Ŷ.
+        let yhat = (y / 2.0 * 0.3f64.cos(), -y + y / 2.0 * 0.3f64.sin());
+        let f = [mul((k1, w * c), yhat), (0.0, 0.0), (0.0, 0.0)];
+        let d = det3(a);
+        let magnitude = |x: C| x.0.hypot(x.1);
+        let mut want = [0.0; 3];
+        for (i, wi) in want.iter_mut().enumerate() {
+            let mut ai = a;
+            for r in 0..3 {
+                ai[r][i] = f[r];
+            }
+            *wi = magnitude(det3(ai)) / magnitude(d);
+        }
+        let got = got.as_ref().unwrap();
+        for (g, wv) in got.iter().zip([want[2], want[0]]) {
+            assert!(((g - wv) / wv).abs() < 1e-11, "{case:?}: {g} vs {wv}");
+        }
+    }
+    for (case, b) in cases.iter().zip(&batched) {
+        let single = ev.evaluate(case).unwrap();
+        let b = b.as_ref().unwrap();
+        assert!(
+            single
+                .iter()
+                .zip(b)
+                .all(|(s, b)| s.to_bits() == b.to_bits())
+        );
+    }
+}
+
+/// A resonance without damping is reported per case, not as an infinite amplitude.
+#[test]
+fn undamped_resonance_is_an_error_for_that_case() {
+    let model = model("examples/sdof.yaml");
+    let eqs = sulky_mech::derive(&model).unwrap();
+    let (m, w) = (eqs.parameter("m").unwrap(), eqs.parameter("w").unwrap());
+    let mut ev = evaluator_for(&model, &["k", "c"], &["amplitude(x)"]);
+    let resonant = [m * w * w, 0.0];
+    let fine = [2.0 * m * w * w, 0.0];
+    let r = ev.evaluate_many(&[&resonant, &fine]);
+    assert!(r[0].as_ref().unwrap_err().contains("singular"), "{r:?}");
+    assert!(r[1].is_ok());
+}

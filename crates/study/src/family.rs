@@ -1,0 +1,548 @@
+//! A linear time-invariant model as a function of the parameters a sweep varies.
+//!
+//! M, C and K of a linear model depend on the parameters alone, and its forcing F(t) on the
+//! parameters and t. Substituting every parameter the sweep leaves alone as a number lets the
+//! expression pool fold everything that does not vary from case to case. The forcing is then
+//! split exactly into a constant, a ramp and sinusoids: each term of F is a factor free of t
+//! times one of 1, t, sin(a·t + b), cos(a·t + b), and sin(a·t + b) = cos b·sin(a·t) +
+//! sin b·cos(a·t). What is left compiles into one small tape from the varying parameters to the
+//! entries of M, C, K and the forcing's coefficients, and, for one or two coordinates, to the
+//! amplitudes themselves (Cramer's rule); the tape is evaluated for a batch of cases at once
+//! ([`sulky_expr::Tape::eval_batch`]), so a case costs a few arithmetic operations per
+//! varying quantity. A forcing that does not split this way (a product of sinusoids, a power of
+//! t) has no family: the sweep then fits the forcing case by case.
+
+use std::collections::HashMap;
+
+use sulky_expr::{BatchWorkspace, Expr, Func, Leaf, Node, Pool, Tape};
+use sulky_mech::Equations;
+
+use crate::evaluate::complex_solve;
+
+/// Cases evaluated together by one batched tape evaluation.
+pub(crate) const LANES: usize = 64;
+
+/// The most coordinates for which the amplitudes are written in closed form (Cramer's rule),
+/// so that the batched tape computes them too. Cramer's rule is forward stable for 2×2
+/// systems (Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., §1.10.1) but not
+/// beyond; larger models solve K − ω²M + iωC with partial pivoting case by case.
+const CLOSED_FORM_LIMIT: usize = 2;
+
+/// The golden-ratio sample times (fractions of the window) the forcing is read at, and the
+/// check time: spread over the window, never two alike, none a simple fraction of a period.
+pub(crate) fn sample_times(count: usize, t_end: f64) -> (Vec<f64>, f64) {
+    let golden = 0.618_033_988_749_894_9;
+    let times = (0..count)
+        .map(|k| t_end * ((k as f64 + 0.37) * golden).fract())
+        .collect();
+    (times, t_end * 0.713_2)
+}
+
+/// Why the forcing is not a sum of sinusoids and constants.
+pub(crate) const NOT_HARMONIC: &str = "amplitude(...) needs inputs that are sums of A*sin(w*t + phi) and constants; this model's forcing is not (use peak(...) over a simulated window instead)";
+
+/// See the module documentation.
+#[derive(Clone, Debug)]
+pub(crate) struct Family {
+    n: usize,
+    /// Indices (into the equations' parameters) of the tape's inputs, in order.
+    pub(crate) varying: Vec<usize>,
+    tape: Tape,
+    ws: BatchWorkspace,
+    /// Tape inputs and outputs, lane-major per register.
+    inputs: Vec<f64>,
+    out: Vec<f64>,
+    /// (row, column) of the M, C and K outputs, which come first, in this order.
+    m_entries: Vec<(usize, usize)>,
+    c_entries: Vec<(usize, usize)>,
+    k_entries: Vec<(usize, usize)>,
+    frequencies: Vec<f64>,
+    /// The coordinates whose amplitudes are wanted.
+    needed: Vec<usize>,
+    /// Whether the forcing may have a ramp (its coefficient is not identically zero).
+    ramp: bool,
+    /// Whether the amplitudes come from the tape in closed form (Cramer's rule, n ≤ 2) rather
+    /// than from a complex solve per case.
+    closed: bool,
+    /// Per-case scratch: the complex matrix and right-hand side.
+    a: Vec<(f64, f64)>,
+    b: Vec<(f64, f64)>,
+}
+
+impl Family {
+    /// Specialises the linear model `eqs` to the parameters `varying` (indices into
+    /// `eqs.parameters`, whose other values are substituted as numbers), for the amplitudes of
+    /// the coordinates `needed`. None when the forcing does not split into a constant, a ramp
+    /// and sinusoids of fixed frequencies.
+    pub(crate) fn new(eqs: &mut Equations, varying: &[usize], needed: &[usize]) -> Option<Family> {
+        let n = eqs.coordinates.len();
+        let pool = &mut eqs.pool;
+        let mut coordinate_leaves = Vec::new();
+        for order in 0..3u8 {
+            for c in &eqs.coordinates {
+                coordinate_leaves.push(pool.sym_leaf(c, order));
+            }
+        }
+        // Every parameter that does not vary becomes its number.
+        let mut fixed: HashMap<Expr, Expr> = HashMap::new();
+        let mut varying_leaves = Vec::new();
+        for (k, (name, value)) in eqs.parameters.iter().enumerate() {
+            let leaf = pool.sym_leaf(name, 0);
+            if varying.contains(&k) {
+                varying_leaves.push((k, leaf));
+            } else {
+                let e = pool.leaf(leaf);
+                let v = pool.num(*value);
+                fixed.insert(e, v);
+            }
+        }
+        // Tape inputs in the order of `varying`.
+        let inputs: Vec<Leaf> = varying
+            .iter()
+            .filter_map(|k| varying_leaves.iter().find(|(j, _)| j == k).map(|&(_, l)| l))
+            .collect();
+
+        // M, C, K: the gradients of the residuals by q'', q' and q.
+        let (mut m_entries, mut c_entries, mut k_entries) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut m_exprs, mut c_exprs, mut k_exprs) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, &r) in eqs.residuals.iter().enumerate() {
+            let grads = pool.gradient(r, &coordinate_leaves);
+            for (slot, d) in grads.into_iter().enumerate() {
+                if pool.is_num(d, 0.0) {
+                    continue;
+                }
+                let d = pool.substitute(d, &fixed);
+                let (order, j) = (slot / n, slot % n);
+                match order {
+                    0 => {
+                        k_entries.push((i, j));
+                        k_exprs.push(d);
+                    }
+                    1 => {
+                        c_entries.push((i, j));
+                        c_exprs.push(d);
+                    }
+                    _ => {
+                        m_entries.push((i, j));
+                        m_exprs.push(d);
+                    }
+                }
+            }
+        }
+
+        // F(t) = −r at rest, with the inputs replaced by their definitions.
+        let mut at_rest = fixed.clone();
+        let zero = pool.num(0.0);
+        for &l in &coordinate_leaves {
+            let e = pool.leaf(l);
+            at_rest.insert(e, zero);
+        }
+        for (u, &def) in eqs.inputs.iter().zip(&eqs.input_definitions) {
+            let mut d = def;
+            for order in 0..3u8 {
+                let leaf = pool.sym_leaf(u, order);
+                let e = pool.leaf(leaf);
+                let value = pool.substitute(d, &fixed);
+                at_rest.insert(e, value);
+                d = pool.dt(d, &|_| false);
+            }
+        }
+        let mut split = Harmonics::default();
+        for (i, &r) in eqs.residuals.iter().enumerate() {
+            let e = pool.substitute(r, &at_rest);
+            let f = pool.neg(e);
+            split.add(pool, i, f)?;
+        }
+        let frequencies: Vec<f64> = split.sinusoids.iter().map(|s| s.0).collect();
+        let coefficient = |pool: &mut Pool, terms: &[(usize, Expr)], i: usize| {
+            let mine: Vec<Expr> = terms.iter().filter(|t| t.0 == i).map(|t| t.1).collect();
+            pool.add(mine)
+        };
+        // Per coordinate: the ramp, then (sin, cos) coefficients per frequency.
+        let mut coefficients = vec![Vec::new(); n];
+        for (i, c) in coefficients.iter_mut().enumerate() {
+            c.push(coefficient(pool, &split.ramp, i));
+            for (_, sin, cos) in &split.sinusoids {
+                c.push(coefficient(pool, sin, i));
+                c.push(coefficient(pool, cos, i));
+            }
+        }
+        let mut outputs: Vec<Expr> = m_exprs.clone();
+        outputs.extend(c_exprs.iter().copied());
+        outputs.extend(k_exprs.iter().copied());
+        outputs.extend(coefficients.iter().flatten().copied());
+        let ramp = coefficients.iter().any(|c| !pool.is_num(c[0], 0.0));
+        let closed = n <= CLOSED_FORM_LIMIT;
+        if closed {
+            let entries = Entries {
+                m: (&m_entries, &m_exprs),
+                c: (&c_entries, &c_exprs),
+                k: (&k_entries, &k_exprs),
+            };
+            outputs.extend(closed_form(
+                pool,
+                &frequencies,
+                &entries,
+                &coefficients,
+                needed,
+            ));
+        }
+        let tape = Tape::compile(pool, &outputs, &inputs).ok()?;
+
+        Some(Family {
+            n,
+            varying: varying.to_vec(),
+            ws: tape.batch_workspace(LANES),
+            inputs: vec![0.0; inputs.len() * LANES],
+            out: vec![0.0; tape.outputs() * LANES],
+            tape,
+            m_entries,
+            c_entries,
+            k_entries,
+            frequencies,
+            needed: needed.to_vec(),
+            ramp,
+            closed,
+            a: vec![(0.0, 0.0); n * n],
+            b: vec![(0.0, 0.0); n],
+        })
+    }
+
+    /// Sets varying parameter `i` (in the order of `varying`) of lane `lane`.
+    pub(crate) fn set(&mut self, i: usize, lane: usize, value: f64) {
+        self.inputs[i * LANES + lane] = value;
+    }
+
+    /// Evaluates the tape for every lane (call after setting the lanes' parameters).
+    pub(crate) fn evaluate(&mut self) {
+        self.tape
+            .eval_batch(&self.inputs, &mut self.ws, &mut self.out);
+    }
+
+    /// The largest |K_rs| + ω²|M_rs| + ω|C_rs| of lane `lane`: the size of the dynamic
+    /// stiffness before its parts cancel.
+    fn scale(&self, lane: usize, w: f64) -> f64 {
+        let n = self.n;
+        let mut size = vec![0.0f64; n * n];
+        let mut k = 0;
+        for (entries, factor) in [
+            (&self.m_entries, w * w),
+            (&self.c_entries, w),
+            (&self.k_entries, 1.0),
+        ] {
+            for &(r, s) in entries {
+                size[r * n + s] += factor * self.out[k * LANES + lane].abs();
+                k += 1;
+            }
+        }
+        size.into_iter().fold(0.0, f64::max)
+    }
+
+    /// Σ_ω |X(ω)| for each needed coordinate of lane `lane` (in the order given to
+    /// [`Family::new`]), X = (K − ω²M + iωC)⁻¹ F̂, into `amplitudes`.
+    pub(crate) fn amplitudes(&mut self, lane: usize, amplitudes: &mut [f64]) -> Result<(), String> {
+        let n = self.n;
+        let per = 1 + 2 * self.frequencies.len();
+        let output = |k: usize| self.out[k * LANES + lane];
+        let entries = self.m_entries.len() + self.c_entries.len() + self.k_entries.len();
+        // After the matrices: per coordinate the ramp and the (sin, cos) coefficients; then
+        // (closed form) the nonsingularity margin per frequency and each needed amplitude.
+        let coefficient = |i: usize, b: usize| output(entries + i * per + b);
+        if self.ramp && (0..n).any(|i| coefficient(i, 0) != 0.0) {
+            return Err(
+                "amplitude(...): the forcing grows linearly in t, so there is no steady state"
+                    .into(),
+            );
+        }
+        if self.closed {
+            let at = entries + n * per;
+            for (j, &w) in self.frequencies.iter().enumerate() {
+                // (NaN fails too.)
+                if output(at + j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+                    return Err(singular(w));
+                }
+            }
+            let at = at + self.frequencies.len();
+            for (k, a) in amplitudes.iter_mut().enumerate() {
+                *a = output(at + k);
+            }
+            return Ok(());
+        }
+        amplitudes.fill(0.0);
+        for (j, &w) in self.frequencies.iter().enumerate() {
+            self.a.fill((0.0, 0.0));
+            let mut k = 0;
+            for &(r, s) in &self.m_entries {
+                self.a[r * n + s].0 -= w * w * output(k);
+                k += 1;
+            }
+            for &(r, s) in &self.c_entries {
+                self.a[r * n + s].1 += w * output(k);
+                k += 1;
+            }
+            for &(r, s) in &self.k_entries {
+                self.a[r * n + s].0 += output(k);
+                k += 1;
+            }
+            for r in 0..n {
+                // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
+                let (sa, cb) = (coefficient(r, 1 + 2 * j), coefficient(r, 2 + 2 * j));
+                self.b[r] = (cb, -sa);
+            }
+            let scale = self.scale(lane, w);
+            if !complex_solve(n, &mut self.a, &mut self.b, scale) {
+                return Err(singular(w));
+            }
+            for (a, &i) in amplitudes.iter_mut().zip(&self.needed) {
+                *a += magnitude(self.b[i]);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// |re + i·im|: the square root of the sum of squares, or `hypot` where that would overflow or
+/// lose precision to underflow.
+pub(crate) fn magnitude((re, im): (f64, f64)) -> f64 {
+    let s = re * re + im * im;
+    if s.is_finite() && s >= 1e-290 {
+        s.sqrt()
+    } else {
+        re.hypot(im)
+    }
+}
+
+/// The error for a singular dynamic stiffness.
+fn singular(w: f64) -> String {
+    format!(
+        "amplitude(...): K − ω²M + iωC is singular at ω = {w} rad/s (undamped resonance, or a coordinate with no restoring force): the steady state is unbounded"
+    )
+}
+
+/// The nonzero entries of M, C and K: positions and expressions.
+struct Entries<'a> {
+    m: (&'a [(usize, usize)], &'a [Expr]),
+    c: (&'a [(usize, usize)], &'a [Expr]),
+    k: (&'a [(usize, usize)], &'a [Expr]),
+}
+
+/// A complex expression as its real and imaginary parts.
+#[derive(Clone, Copy)]
+struct Complex {
+    re: Expr,
+    im: Expr,
+}
+
+impl Complex {
+    fn mul(pool: &mut Pool, x: Complex, y: Complex) -> Complex {
+        let (a, b) = (pool.mul(vec![x.re, y.re]), pool.mul(vec![x.im, y.im]));
+        let (c, d) = (pool.mul(vec![x.re, y.im]), pool.mul(vec![x.im, y.re]));
+        Complex {
+            re: pool.sub(a, b),
+            im: pool.add(vec![c, d]),
+        }
+    }
+
+    fn sub(pool: &mut Pool, x: Complex, y: Complex) -> Complex {
+        Complex {
+            re: pool.sub(x.re, y.re),
+            im: pool.sub(x.im, y.im),
+        }
+    }
+
+    fn square_magnitude(self, pool: &mut Pool) -> Expr {
+        let (a, b) = (pool.powf(self.re, 2.0), pool.powf(self.im, 2.0));
+        pool.add(vec![a, b])
+    }
+}
+
+/// For each frequency ω a nonsingularity margin of A = K − ω²M + iωC (positive when A is
+/// safely nonsingular), then for each needed coordinate Σ_ω |X(ω)| with X = A⁻¹ F̂ by
+/// Cramer's rule (n ≤ 2).
+fn closed_form(
+    pool: &mut Pool,
+    frequencies: &[f64],
+    entries: &Entries,
+    coefficients: &[Vec<Expr>],
+    needed: &[usize],
+) -> Vec<Expr> {
+    let n = coefficients.len();
+    let mut checks = Vec::new();
+    let mut amplitudes: Vec<Vec<Expr>> = vec![Vec::new(); needed.len()];
+    for (j, &w) in frequencies.iter().enumerate() {
+        let mut re = vec![vec![Vec::new(); n]; n];
+        let mut im = vec![vec![Vec::new(); n]; n];
+        for (&(r, s), &e) in entries.k.0.iter().zip(entries.k.1) {
+            re[r][s].push(e);
+        }
+        for (&(r, s), &e) in entries.m.0.iter().zip(entries.m.1) {
+            let f = pool.num(-w * w);
+            re[r][s].push(pool.mul(vec![f, e]));
+        }
+        for (&(r, s), &e) in entries.c.0.iter().zip(entries.c.1) {
+            let f = pool.num(w);
+            im[r][s].push(pool.mul(vec![f, e]));
+        }
+        let a: Vec<Vec<Complex>> = (0..n)
+            .map(|r| {
+                (0..n)
+                    .map(|s| Complex {
+                        re: pool.add(re[r][s].clone()),
+                        im: pool.add(im[r][s].clone()),
+                    })
+                    .collect()
+            })
+            .collect();
+        // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
+        let b: Vec<Complex> = coefficients
+            .iter()
+            .map(|c| Complex {
+                re: c[2 + 2 * j],
+                im: pool.neg(c[1 + 2 * j]),
+            })
+            .collect();
+        let (det, numerators) = if n == 1 {
+            (a[0][0], vec![b[0]])
+        } else {
+            let (p, q) = (
+                Complex::mul(pool, a[0][0], a[1][1]),
+                Complex::mul(pool, a[0][1], a[1][0]),
+            );
+            let x0 = {
+                let (p, q) = (
+                    Complex::mul(pool, b[0], a[1][1]),
+                    Complex::mul(pool, a[0][1], b[1]),
+                );
+                Complex::sub(pool, p, q)
+            };
+            let x1 = {
+                let (p, q) = (
+                    Complex::mul(pool, a[0][0], b[1]),
+                    Complex::mul(pool, b[0], a[1][0]),
+                );
+                Complex::sub(pool, p, q)
+            };
+            (Complex::sub(pool, p, q), vec![x0, x1])
+        };
+        // Nonsingular when |det A|² > (1e-14·n)²·(‖A‖²)ⁿ: |det A| against ‖A‖ⁿ, the relative
+        // size of the smallest singular value.
+        let det2 = det.square_magnitude(pool);
+        // The size of A before any cancellation between its parts: Σ k² + ω⁴m² + ω²c² over
+        // the entries (an undamped resonance cancels K against ω²M exactly or to rounding).
+        let sizes: Vec<Expr> = re
+            .iter()
+            .chain(&im)
+            .flatten()
+            .flatten()
+            .map(|&e| pool.powf(e, 2.0))
+            .collect();
+        let norm2 = pool.add(sizes);
+        let tiny = pool.num((1e-14 * n as f64).powi(2));
+        let scale = pool.powf(norm2, n as f64);
+        let floor = pool.mul(vec![tiny, scale]);
+        checks.push(pool.sub(det2, floor));
+        for (k, &i) in needed.iter().enumerate() {
+            let x2 = numerators[i].square_magnitude(pool);
+            let ratio = pool.div(x2, det2);
+            amplitudes[k].push(pool.powf(ratio, 0.5));
+        }
+    }
+    checks.extend(amplitudes.into_iter().map(|a| pool.add(a)));
+    checks
+}
+
+/// The forcing split into ramps and sinusoids: (coordinate, t-free coefficient) terms.
+#[derive(Default)]
+struct Harmonics {
+    ramp: Vec<(usize, Expr)>,
+    /// (ω > 0, sin ωt terms, cos ωt terms), in order of first appearance.
+    sinusoids: Vec<(f64, Terms, Terms)>,
+}
+
+/// (coordinate, t-free coefficient) terms of one basis function.
+type Terms = Vec<(usize, Expr)>;
+
+impl Harmonics {
+    /// Splits the forcing `f` of coordinate `i`; None when a term is not a t-free factor times
+    /// 1, t, sin(a·t + b), cos(a·t + b) (a a number) or a sum of these.
+    fn add(&mut self, pool: &mut Pool, i: usize, f: Expr) -> Option<()> {
+        let one = pool.num(1.0);
+        self.add_scaled(pool, i, f, one)
+    }
+
+    /// `scale`·`f`, `scale` free of t.
+    fn add_scaled(&mut self, pool: &mut Pool, i: usize, f: Expr, scale: Expr) -> Option<()> {
+        let time = pool.time();
+        let terms = match pool.node(f) {
+            Node::Add(terms) => terms.to_vec(),
+            _ => vec![f],
+        };
+        for term in terms {
+            let factors = match pool.node(term) {
+                Node::Mul(factors) => factors.to_vec(),
+                _ => vec![term],
+            };
+            let (timed, free): (Vec<Expr>, Vec<Expr>) = factors
+                .into_iter()
+                .partition(|&e| pool.depends_on(e, Leaf::Time));
+            let mut free = free;
+            free.push(scale);
+            let coefficient = pool.mul(free);
+            match timed.as_slice() {
+                // A constant force: no amplitude (it shifts the equilibrium only).
+                [] => {}
+                [e] if *e == time => self.ramp.push((i, coefficient)),
+                [e] if matches!(pool.node(*e), Node::Add(_)) => {
+                    self.add_scaled(pool, i, *e, coefficient)?;
+                }
+                [e] => {
+                    let Node::Call(func @ (Func::Sin | Func::Cos), args) = pool.node(*e).clone()
+                    else {
+                        return None;
+                    };
+                    let rate = pool.dt(args[0], &|_| false);
+                    let a = pool.as_num(rate)?;
+                    let mut at_zero = HashMap::new();
+                    at_zero.insert(time, pool.num(0.0));
+                    let b = pool.substitute(args[0], &at_zero);
+                    if a == 0.0 || !a.is_finite() || pool.depends_on(b, Leaf::Time) {
+                        return None;
+                    }
+                    // sin(a t + b) = cos b sin(a t) + sin b cos(a t), and sin(a t) changes sign
+                    // with a while cos(a t) does not.
+                    let (sb, cb) = (pool.call(Func::Sin, &[b]), pool.call(Func::Cos, &[b]));
+                    let sign = pool.num(a.signum());
+                    let (on_sin, on_cos) = match func {
+                        Func::Sin => (
+                            pool.mul(vec![sign, cb, coefficient]),
+                            pool.mul(vec![sb, coefficient]),
+                        ),
+                        _ => {
+                            let minus = pool.num(-a.signum());
+                            (
+                                pool.mul(vec![minus, sb, coefficient]),
+                                pool.mul(vec![cb, coefficient]),
+                            )
+                        }
+                    };
+                    let w = a.abs();
+                    let k = match self
+                        .sinusoids
+                        .iter()
+                        .position(|s| (s.0 - w).abs() <= 1e-12 * w)
+                    {
+                        Some(k) => k,
+                        None => {
+                            self.sinusoids.push((w, Vec::new(), Vec::new()));
+                            self.sinusoids.len() - 1
+                        }
+                    };
+                    self.sinusoids[k].1.push((i, on_sin));
+                    self.sinusoids[k].2.push((i, on_cos));
+                }
+                _ => return None,
+            }
+        }
+        Some(())
+    }
+}
