@@ -20,6 +20,7 @@ use sulky_ode::{Mechanical, Settings, simulate};
 
 use crate::family::{self, Family, LANES, NOT_HARMONIC};
 use crate::metric::{Metric, Part, placeholder};
+use crate::transient::{LinearPart, Outcome, Transient, linear_part};
 
 /// The metric values of one case, inline up to four metrics (no allocation per case).
 pub type Values = smallvec::SmallVec<[f64; 4]>;
@@ -68,10 +69,16 @@ pub struct Evaluator {
     frequencies_fixed: bool,
     /// The batched fast path for amplitude-only sweeps of linear models (None: case by case).
     family: Option<Family>,
+    /// The batched fast path for time-domain sweeps of linear models (None: case by case).
+    transient: Option<(Family, Transient)>,
     /// The coordinates whose amplitudes the family computes, in its order.
     needed: Vec<usize>,
+    /// Per part, the index into `needed` of its coordinate (amplitude-only sweeps).
+    amplitude_part: Vec<usize>,
     /// Per part: whether it begins a metric that is that part alone (its value is the part's).
     lone: Vec<bool>,
+    /// Whether every metric is one part alone (no metric reads the parameters).
+    all_lone: bool,
 }
 
 /// The forcing of the current case on [1, t, sin ω_j t, cos ω_j t].
@@ -153,6 +160,7 @@ impl Evaluator {
             leaves.push(eqs.pool.sym_leaf(p, 0));
         }
         let mut reductions = Vec::new();
+        let mut reduction_exprs = Vec::new();
         let mut amplitude_of = Vec::new();
         let mut any_time = false;
         for m in metrics {
@@ -183,6 +191,7 @@ impl Evaluator {
                             tape,
                             rms: matches!(part, Part::Rms(_)),
                         });
+                        reduction_exprs.push((e, matches!(part, Part::Rms(_))));
                     }
                     Part::Amplitude(c) => {
                         let i =
@@ -226,6 +235,56 @@ impl Evaluator {
         } else {
             None
         };
+        // Time-domain-only sweeps of linear models with metrics linear in the state go through
+        // the family and the written-out exact discretisation (crate::transient).
+        let time_only = !reductions.is_empty() && reductions.iter().all(Option::is_some);
+        let exact = matches!(
+            settings.method,
+            sulky_ode::Method::Auto | sulky_ode::Method::Exact
+        );
+        let transient = if time_only && exact && mech.is_linear() {
+            let varying: Vec<usize> = swept
+                .iter()
+                .chain(derived.iter().map(|(k, _)| k))
+                .copied()
+                .collect();
+            let fixed = family::fixed_parameters(&mut eqs.pool, &parameters, &varying);
+            let mut states = eqs.coordinate_leaves(0);
+            states.extend(eqs.coordinate_leaves(1));
+            let parts: Option<Vec<LinearPart>> = reduction_exprs
+                .iter()
+                .map(|&(e, rms)| {
+                    let e = eqs.pool.substitute(e, &fixed);
+                    linear_part(&mut eqs.pool, e, &states, rms)
+                })
+                .collect();
+            let t_end = settings.t_end;
+            let h = settings
+                .output_step
+                .or(settings.dt)
+                .unwrap_or(t_end / 1000.0);
+            parts.and_then(|parts| {
+                let family = Family::new(eqs, &varying, &[])?;
+                let transient = Transient::new(
+                    family.frequencies(),
+                    t_end,
+                    h,
+                    settle,
+                    mech.full_initial_state(),
+                    parts,
+                )?;
+                Some((family, transient))
+            })
+        } else {
+            None
+        };
+        let amplitude_part = amplitude_of
+            .iter()
+            .map(|a| {
+                a.and_then(|i| needed.iter().position(|&c| c == i))
+                    .unwrap_or(0)
+            })
+            .collect();
         Ok(Evaluator {
             mech,
             settings,
@@ -248,7 +307,10 @@ impl Evaluator {
             interpolation: None,
             frequencies_fixed,
             family,
+            transient,
+            amplitude_part,
             needed,
+            all_lone: metrics.iter().all(is_lone_part),
             lone: {
                 // Indexed by each metric's first part.
                 let mut lone = vec![false; metrics.iter().map(|m| m.parts.len()).sum()];
@@ -277,6 +339,9 @@ impl Evaluator {
             }
             Path::FrequencyResponse => {
                 "frequency response (steady state; no simulation)".to_string()
+            }
+            Path::Simulation if self.transient.is_some() => {
+                "exact discretisation written out per case (steady state plus e^(A·h) on the states the metrics read), cases stepped in batches".to_string()
             }
             Path::Simulation => match self.settings.method {
                 sulky_ode::Method::Auto if self.mech.is_linear() => {
@@ -311,6 +376,12 @@ impl Evaluator {
     /// When `out` and `cases` differ in length.
     pub fn evaluate_into(&mut self, cases: &[&[f64]], out: &mut [Result<Values, String>]) {
         assert_eq!(cases.len(), out.len(), "one result slot per case");
+        if self.transient.is_some() {
+            for (batch, slots) in cases.chunks(LANES).zip(out.chunks_mut(LANES)) {
+                self.evaluate_transient_batch(batch, slots);
+            }
+            return;
+        }
         if self.family.is_none() {
             for (o, v) in out.iter_mut().zip(cases) {
                 *o = self.evaluate_one(v);
@@ -322,13 +393,23 @@ impl Evaluator {
         }
     }
 
-    /// One batch (at most [`LANES`] cases) through the specialised frequency response.
-    fn evaluate_batch(&mut self, batch: &[&[f64]], out: &mut [Result<Values, String>]) {
-        let mut family = self.family.take().expect("called with a family");
-        let mut setup = [const { Ok(()) }; LANES];
+    /// Sets the family's lanes to the cases of `batch` (lanes past it repeat its last case;
+    /// their results are dropped), into `setup` whether each case's parameters could be set.
+    fn fill_lanes(
+        &mut self,
+        family: &mut Family,
+        batch: &[&[f64]],
+        setup: &mut [Result<(), String>; LANES],
+    ) {
         for lane in 0..LANES {
-            // Lanes past the batch repeat its last case (their results are dropped).
             let values = batch[lane.min(batch.len() - 1)];
+            if self.derived.is_empty() {
+                // The family's inputs are the swept values themselves, in order.
+                for (i, &v) in values.iter().enumerate() {
+                    family.set(i, lane, v);
+                }
+                continue;
+            }
             let set = self.set_case(values);
             for i in 0..family.varying.len() {
                 let k = family.varying[i];
@@ -339,21 +420,55 @@ impl Evaluator {
             }
         }
         family.evaluate();
+    }
+
+    /// One batch (at most [`LANES`] cases) through the specialised frequency response.
+    fn evaluate_batch(&mut self, batch: &[&[f64]], out: &mut [Result<Values, String>]) {
+        let mut family = self.family.take().expect("called with a family");
+        let mut setup = [const { Ok(()) }; LANES];
+        self.fill_lanes(&mut family, batch, &mut setup);
         let mut amplitudes: Values = smallvec::smallvec![0.0; self.needed.len()];
         let mut part_values: Values = smallvec::smallvec![0.0; self.amplitude_of.len()];
         for (lane, (set, slot)) in setup.iter_mut().zip(out.iter_mut()).enumerate() {
-            *slot = std::mem::replace(set, Ok(()))
-                .and_then(|()| family.amplitudes(lane, &mut amplitudes))
-                .and_then(|()| {
-                    for (p, a) in part_values.iter_mut().zip(&self.amplitude_of) {
-                        let i = a.expect("amplitude-only path");
-                        let k = self.needed.iter().position(|&c| c == i).expect("needed");
+            let result = std::mem::replace(set, Ok(()))
+                .and_then(|()| family.amplitudes(lane, &mut amplitudes));
+            *slot = match result {
+                Err(e) => Err(e),
+                Ok(()) if self.all_lone => {
+                    Ok(self.amplitude_part.iter().map(|&k| amplitudes[k]).collect())
+                }
+                Ok(()) => {
+                    for (p, &k) in part_values.iter_mut().zip(&self.amplitude_part) {
                         *p = amplitudes[k];
                     }
-                    self.combine(&part_values)
-                });
+                    self.combine_case(batch[lane], &part_values)
+                }
+            };
         }
         self.family = Some(family);
+    }
+
+    /// One batch (at most [`LANES`] cases) through the written-out exact discretisation;
+    /// cases it does not cover go through the general simulation.
+    fn evaluate_transient_batch(&mut self, batch: &[&[f64]], out: &mut [Result<Values, String>]) {
+        let (mut family, transient) = self.transient.take().expect("called with a transient path");
+        let mut setup = [const { Ok(()) }; LANES];
+        self.fill_lanes(&mut family, batch, &mut setup);
+        let mut outcomes = Vec::with_capacity(batch.len());
+        transient.evaluate(&family, batch.len(), &mut outcomes);
+        self.transient = Some((family, transient));
+        for (((set, slot), outcome), values) in setup
+            .iter_mut()
+            .zip(out.iter_mut())
+            .zip(outcomes)
+            .zip(batch)
+        {
+            *slot = match (std::mem::replace(set, Ok(())), outcome) {
+                (Err(e), _) => Err(e),
+                (Ok(()), Outcome::Values(parts)) => self.combine_case(values, &parts),
+                (Ok(()), Outcome::General) => self.evaluate_one(values),
+            };
+        }
     }
 
     /// Sets the swept values and recomputes the parameters derived from them.
@@ -464,6 +579,16 @@ impl Evaluator {
             }
         }
         self.combine(&part_values)
+    }
+
+    /// [`Evaluator::combine`] for case `values` of a batch: the parameters hold the batch's
+    /// last case after its lanes were set, so a metric that reads parameters gets this case's
+    /// back first.
+    fn combine_case(&mut self, values: &[f64], parts: &[f64]) -> Result<Values, String> {
+        if !self.all_lone {
+            self.set_case(values)?;
+        }
+        self.combine(parts)
     }
 
     /// Each metric's value from the values of its parts (placeholders) and the parameters.

@@ -72,8 +72,8 @@ pub(crate) struct Family {
 impl Family {
     /// Specialises the linear model `eqs` to the parameters `varying` (indices into
     /// `eqs.parameters`, whose other values are substituted as numbers), for the amplitudes of
-    /// the coordinates `needed`. None when the forcing does not split into a constant, a ramp
-    /// and sinusoids of fixed frequencies.
+    /// the coordinates `needed` (none: the matrices and the forcing only). None when the
+    /// forcing does not split into a constant, a ramp and sinusoids of fixed frequencies.
     pub(crate) fn new(eqs: &mut Equations, varying: &[usize], needed: &[usize]) -> Option<Family> {
         let n = eqs.coordinates.len();
         let pool = &mut eqs.pool;
@@ -84,18 +84,11 @@ impl Family {
             }
         }
         // Every parameter that does not vary becomes its number.
-        let mut fixed: HashMap<Expr, Expr> = HashMap::new();
-        let mut varying_leaves = Vec::new();
-        for (k, (name, value)) in eqs.parameters.iter().enumerate() {
-            let leaf = pool.sym_leaf(name, 0);
-            if varying.contains(&k) {
-                varying_leaves.push((k, leaf));
-            } else {
-                let e = pool.leaf(leaf);
-                let v = pool.num(*value);
-                fixed.insert(e, v);
-            }
-        }
+        let fixed = fixed_parameters(pool, &eqs.parameters, varying);
+        let varying_leaves: Vec<(usize, Leaf)> = varying
+            .iter()
+            .map(|&k| (k, pool.sym_leaf(&eqs.parameters[k].0, 0)))
+            .collect();
         // Tape inputs in the order of `varying`.
         let inputs: Vec<Leaf> = varying
             .iter()
@@ -158,9 +151,10 @@ impl Family {
             let mine: Vec<Expr> = terms.iter().filter(|t| t.0 == i).map(|t| t.1).collect();
             pool.add(mine)
         };
-        // Per coordinate: the ramp, then (sin, cos) coefficients per frequency.
+        // Per coordinate: the constant, the ramp, then (sin, cos) coefficients per frequency.
         let mut coefficients = vec![Vec::new(); n];
         for (i, c) in coefficients.iter_mut().enumerate() {
+            c.push(coefficient(pool, &split.constant, i));
             c.push(coefficient(pool, &split.ramp, i));
             for (_, sin, cos) in &split.sinusoids {
                 c.push(coefficient(pool, sin, i));
@@ -171,8 +165,8 @@ impl Family {
         outputs.extend(c_exprs.iter().copied());
         outputs.extend(k_exprs.iter().copied());
         outputs.extend(coefficients.iter().flatten().copied());
-        let ramp = coefficients.iter().any(|c| !pool.is_num(c[0], 0.0));
-        let closed = n <= CLOSED_FORM_LIMIT;
+        let ramp = coefficients.iter().any(|c| !pool.is_num(c[1], 0.0));
+        let closed = n <= CLOSED_FORM_LIMIT && !needed.is_empty();
         if closed {
             let entries = Entries {
                 m: (&m_entries, &m_exprs),
@@ -219,9 +213,48 @@ impl Family {
             .eval_batch(&self.inputs, &mut self.ws, &mut self.out);
     }
 
+    /// Coefficients per coordinate: constant, ramp, then (sin, cos) per frequency.
+    fn per(&self) -> usize {
+        2 + 2 * self.frequencies.len()
+    }
+
+    /// The forcing's angular frequencies.
+    pub(crate) fn frequencies(&self) -> &[f64] {
+        &self.frequencies
+    }
+
+    /// Whether the forcing may have a ramp (its coefficient is not identically zero).
+    pub(crate) fn may_ramp(&self) -> bool {
+        self.ramp
+    }
+
+    /// M, C and K of lane `lane` into dense row-major n×n slices.
+    pub(crate) fn matrices(&self, lane: usize, m: &mut [f64], c: &mut [f64], k: &mut [f64]) {
+        let n = self.n;
+        let mut at = 0;
+        for (entries, dst) in [
+            (&self.m_entries, &mut *m),
+            (&self.c_entries, &mut *c),
+            (&self.k_entries, &mut *k),
+        ] {
+            dst.fill(0.0);
+            for &(r, s) in entries {
+                dst[r * n + s] = self.out[at * LANES + lane];
+                at += 1;
+            }
+        }
+    }
+
+    /// Forcing coefficient `b` (0 constant, 1 ramp, 2 + 2j sin ω_j t, 3 + 2j cos ω_j t) of
+    /// coordinate `i` in lane `lane`.
+    pub(crate) fn coefficient(&self, lane: usize, i: usize, b: usize) -> f64 {
+        let entries = self.m_entries.len() + self.c_entries.len() + self.k_entries.len();
+        self.out[(entries + i * self.per() + b) * LANES + lane]
+    }
+
     /// The largest |K_rs| + ω²|M_rs| + ω|C_rs| of lane `lane`: the size of the dynamic
     /// stiffness before its parts cancel.
-    fn scale(&self, lane: usize, w: f64) -> f64 {
+    pub(crate) fn scale(&self, lane: usize, w: f64) -> f64 {
         let n = self.n;
         let mut size = vec![0.0f64; n * n];
         let mut k = 0;
@@ -242,13 +275,14 @@ impl Family {
     /// [`Family::new`]), X = (K − ω²M + iωC)⁻¹ F̂, into `amplitudes`.
     pub(crate) fn amplitudes(&mut self, lane: usize, amplitudes: &mut [f64]) -> Result<(), String> {
         let n = self.n;
-        let per = 1 + 2 * self.frequencies.len();
+        let per = self.per();
         let output = |k: usize| self.out[k * LANES + lane];
         let entries = self.m_entries.len() + self.c_entries.len() + self.k_entries.len();
-        // After the matrices: per coordinate the ramp and the (sin, cos) coefficients; then
+        // After the matrices: per coordinate the constant, the ramp and the (sin, cos)
+        // coefficients; then
         // (closed form) the nonsingularity margin per frequency and each needed amplitude.
         let coefficient = |i: usize, b: usize| output(entries + i * per + b);
-        if self.ramp && (0..n).any(|i| coefficient(i, 0) != 0.0) {
+        if self.ramp && (0..n).any(|i| coefficient(i, 1) != 0.0) {
             return Err(
                 "amplitude(...): the forcing grows linearly in t, so there is no steady state"
                     .into(),
@@ -286,7 +320,7 @@ impl Family {
             }
             for r in 0..n {
                 // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
-                let (sa, cb) = (coefficient(r, 1 + 2 * j), coefficient(r, 2 + 2 * j));
+                let (sa, cb) = (coefficient(r, 2 + 2 * j), coefficient(r, 3 + 2 * j));
                 self.b[r] = (cb, -sa);
             }
             let scale = self.scale(lane, w);
@@ -310,6 +344,25 @@ pub(crate) fn magnitude((re, im): (f64, f64)) -> f64 {
     } else {
         re.hypot(im)
     }
+}
+
+/// Every parameter not in `varying` (indices into `parameters`) as a substitution by its
+/// number.
+pub(crate) fn fixed_parameters(
+    pool: &mut Pool,
+    parameters: &[(String, f64)],
+    varying: &[usize],
+) -> HashMap<Expr, Expr> {
+    let mut fixed = HashMap::new();
+    for (k, (name, value)) in parameters.iter().enumerate() {
+        if !varying.contains(&k) {
+            let leaf = pool.sym_leaf(name, 0);
+            let e = pool.leaf(leaf);
+            let v = pool.num(*value);
+            fixed.insert(e, v);
+        }
+    }
+    fixed
 }
 
 /// The error for a singular dynamic stiffness.
@@ -397,8 +450,8 @@ fn closed_form(
         let b: Vec<Complex> = coefficients
             .iter()
             .map(|c| Complex {
-                re: c[2 + 2 * j],
-                im: pool.neg(c[1 + 2 * j]),
+                re: c[3 + 2 * j],
+                im: pool.neg(c[2 + 2 * j]),
             })
             .collect();
         let (det, numerators) = if n == 1 {
@@ -454,7 +507,8 @@ fn closed_form(
 /// The forcing split into ramps and sinusoids: (coordinate, t-free coefficient) terms.
 #[derive(Default)]
 struct Harmonics {
-    ramp: Vec<(usize, Expr)>,
+    constant: Terms,
+    ramp: Terms,
     /// (ω > 0, sin ωt terms, cos ωt terms), in order of first appearance.
     sinusoids: Vec<(f64, Terms, Terms)>,
 }
@@ -489,8 +543,8 @@ impl Harmonics {
             free.push(scale);
             let coefficient = pool.mul(free);
             match timed.as_slice() {
-                // A constant force: no amplitude (it shifts the equilibrium only).
-                [] => {}
+                // A constant force shifts the equilibrium (no amplitude).
+                [] => self.constant.push((i, coefficient)),
                 [e] if *e == time => self.ramp.push((i, coefficient)),
                 [e] if matches!(pool.node(*e), Node::Add(_)) => {
                     self.add_scaled(pool, i, *e, coefficient)?;

@@ -6,6 +6,7 @@ pub mod grid;
 pub mod metric;
 pub mod range;
 pub mod sweep;
+mod transient;
 
 pub use evaluate::{Evaluator, Path, Values};
 pub use grid::{Grid, MAX_CASES, Shard};

@@ -166,7 +166,11 @@ fn tuned_absorber_amplitude_is_den_hartogs_closed_form() {
     let eqs = sulky_mech::derive(&model).unwrap();
     let p = |n: &str| eqs.parameter(n).unwrap();
     let (big_m, big_k, f0, w) = (p("M"), p("K"), p("F0"), p("w"));
-    let mut ev = evaluator_for(&model, &["mu"], &["amplitude(x)", "amplitude(xa)"]);
+    let mut ev = evaluator_for(
+        &model,
+        &["mu"],
+        &["amplitude(x)", "amplitude(xa)", "amplitude(x)/mu"],
+    );
     assert!(
         ev.path_description().contains("batches"),
         "{}",
@@ -197,6 +201,8 @@ fn tuned_absorber_amplitude_is_den_hartogs_closed_form() {
         let ratio =
             ((ka * ka + (w * ca).powi(2)) / ((ka - w * w * ma).powi(2) + (w * ca).powi(2))).sqrt();
         assert!(((got[1] - want * ratio) / (want * ratio)).abs() < 1e-12);
+        // A metric reading a swept parameter sees this case's value.
+        assert!(((got[2] - want / mu) / (want / mu)).abs() < 1e-12);
     }
 }
 
@@ -312,4 +318,80 @@ fn undamped_resonance_is_an_error_for_that_case() {
     let r = ev.evaluate_many(&[&resonant, &fine]);
     assert!(r[0].as_ref().unwrap_err().contains("singular"), "{r:?}");
     assert!(r[1].is_ok());
+}
+
+/// peak(abs(x)), peak(x) and rms(x) over an output grid after a settling time, through the
+/// written-out exact discretisation, against the closed-form response of the base-excited
+/// SDOF (steady state plus the free vibration fixed by the initial state).
+#[test]
+fn time_domain_metrics_are_the_closed_form_response() {
+    let model = model("examples/sdof.yaml");
+    let eqs = sulky_mech::derive(&model).unwrap();
+    let p = |n: &str| eqs.parameter(n).unwrap();
+    let (m, big_x, w) = (p("m"), p("X"), p("w"));
+    let (x0, v0) = (eqs.initial[0].0, eqs.initial[0].1);
+    let (t_end, h, settle) = (3.0, 1e-3, 0.5);
+    let s = Settings {
+        method: Method::Auto,
+        t_end,
+        output_step: Some(h),
+        ..Settings::default()
+    };
+    let mut eqs_mut = sulky_mech::derive(&model).unwrap();
+    let metrics: Vec<Metric> = ["peak(abs(x))", "peak(x)", "rms(x)", "2*peak(x) + k"]
+        .iter()
+        .map(|m| Metric::parse(m).unwrap())
+        .collect();
+    let names = vec!["k".to_string(), "zeta".to_string()];
+    let mut ev = Evaluator::new(&model, &mut eqs_mut, &names, &metrics, s, settle).unwrap();
+    assert!(
+        ev.path_description().contains("written out"),
+        "{}",
+        ev.path_description()
+    );
+    let cases: Vec<Vec<f64>> = [(2e4, 0.02), (6e4, 0.3), (3e3, 0.9), (1e5, 0.05)]
+        .iter()
+        .map(|&(k, z)| vec![k, z])
+        .collect();
+    let refs: Vec<&[f64]> = cases.iter().map(Vec::as_slice).collect();
+    for (case, got) in cases.iter().zip(ev.evaluate_many(&refs)) {
+        let (k, zeta) = (case[0], case[1]);
+        let c = 2.0 * zeta * (k * m).sqrt();
+        let wn = (k / m).sqrt();
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        // x_p = Re[H Ŷ e^{iωt}], H = (k + icω)/(k − mω² + icω), Ŷ = −iX.
+        let (hr, hi) = {
+            let (nr, ni) = (k, c * w);
+            let (dr, di) = (k - m * w * w, c * w);
+            let d = dr * dr + di * di;
+            ((nr * dr + ni * di) / d, (ni * dr - nr * di) / d)
+        };
+        let (ar, ai) = (hi * big_x, -hr * big_x);
+        let xp = |t: f64| ar * (w * t).cos() - ai * (w * t).sin();
+        let vp = |t: f64| -w * ar * (w * t).sin() - w * ai * (w * t).cos();
+        let a = x0 - xp(0.0);
+        let b = (v0 - vp(0.0) + zeta * wn * a) / wd;
+        let x = |t: f64| xp(t) + (-zeta * wn * t).exp() * (a * (wd * t).cos() + b * (wd * t).sin());
+        let steps = (t_end / h).round() as usize;
+        let times: Vec<f64> = (0..=steps)
+            .map(|k| if k == steps { t_end } else { k as f64 * h })
+            .filter(|&t| t >= settle)
+            .collect();
+        let peak_abs = times
+            .iter()
+            .map(|&t| x(t).abs())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let peak = times
+            .iter()
+            .map(|&t| x(t))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let rms = (times.iter().map(|&t| x(t).powi(2)).sum::<f64>() / times.len() as f64).sqrt();
+        let got = got.unwrap();
+        for (g, want) in got.iter().zip([peak_abs, peak, rms, 2.0 * peak + k]) {
+            assert!(
+                ((g - want) / want).abs() < 1e-10,
+                "k {k}, ζ {zeta}: {g} vs {want}"
+            );
+        }
+    }
 }

@@ -1,0 +1,605 @@
+//! `peak(...)` and `rms(...)` of linear models without a general simulation per case.
+//!
+//! For a linear model M q'' + C q' + K q = F(t) whose forcing F is a constant plus sinusoids
+//! (see [`crate::family`]), the response is exactly x(t) = x_p(t) + e(t): the steady state
+//! x_p (the constant's static deflection K⁻¹F₀ plus Re[X_j e^{iω_j t}] with
+//! X_j = (K − ω_j²M + iω_j C)⁻¹ F̂_j) and the transient e' = A e, e(0) = x(0) − x_p(0), with A the
+//! state matrix. On the output grid t_k = k·h the transient is e_k = Φ^k e_0 with Φ = e^{A h},
+//! one matrix exponential per case, so each output point costs one matrix–vector product:
+//! the same exact discretisation as `--method exact`, written out.
+//!
+//! A metric of the form `L`, or `abs(L)` for `peak`, with L = g·[q, q'] + g₀ (numbers) reads
+//! only the states that L and the equations of those states reach: the closure S of the
+//! states L uses under "x_i' depends on x_j" (A_ij ≠ 0 in this case). The transient is
+//! stepped in S alone (e_S' = A_SS e_S, exact because no state of S depends on one outside
+//! it); the disk model's rotation never reads the body coordinate, so two states instead of
+//! four, and with two states Φ is the closed form of the 2×2 exponential.
+//!
+//! The grid is walked a block of [`BLOCK`] points at a time: with the rows G_j = g_S Φ^j
+//! (j < BLOCK) computed once per case, the points of a block are y_{b+j} = G_j·e_b +
+//! steady(t_{b+j}), independent of one another, so the loop over a block vectorises and only
+//! the block's start state is stepped (e_{b+BLOCK} = Φ^BLOCK e_b). The sines and cosines of
+//! the grid are tabulated once per sweep.
+//!
+//! A case this does not cover (a singular mass matrix, an undamped resonance, a constant
+//! force on a coordinate with no restoring force, a forcing ramp) is handed back to the
+//! general simulation.
+
+#![allow(
+    clippy::needless_range_loop,
+    reason = "matrix and lane arithmetic reads clearest with explicit indices"
+)]
+
+use sulky_expr::{Expr, Func, Leaf, Node, Pool};
+use sulky_ode::linalg::{Dense, Lu};
+
+use crate::evaluate::complex_solve;
+use crate::family::Family;
+
+/// A metric part that is linear in the state: g·[q, q'] + g₀, its absolute value (`peak`
+/// only), reduced by maximum or root mean square.
+#[derive(Clone, Debug)]
+pub(crate) struct LinearPart {
+    g: Vec<f64>,
+    g0: f64,
+    abs: bool,
+    rms: bool,
+}
+
+/// `e` (a pool expression over [q, q', parameters], every parameter but the swept ones already
+/// substituted) as a linear part; None when it is not g·[q, q'] + g₀ with numeric g and g₀
+/// (or that inside one `abs`).
+pub(crate) fn linear_part(
+    pool: &mut Pool,
+    e: Expr,
+    states: &[Leaf],
+    rms: bool,
+) -> Option<LinearPart> {
+    let (inner, abs) = match pool.node(e) {
+        Node::Call(Func::Abs, args) if !rms => (args[0], true),
+        _ => (e, false),
+    };
+    let grads = pool.gradient(inner, states);
+    let g = grads
+        .iter()
+        .map(|&d| pool.as_num(d))
+        .collect::<Option<Vec<f64>>>()?;
+    let zero = pool.num(0.0);
+    let mut at_rest = std::collections::HashMap::new();
+    for &l in states {
+        let s = pool.leaf(l);
+        at_rest.insert(s, zero);
+    }
+    let g0 = pool.substitute(inner, &at_rest);
+    let g0 = pool.as_num(g0)?;
+    // Linear exactly: L − g·x − g₀ must vanish identically.
+    let mut terms = vec![inner];
+    for (&gi, &l) in g.iter().zip(states) {
+        let x = pool.leaf(l);
+        let c = pool.num(-gi);
+        terms.push(pool.mul(vec![c, x]));
+    }
+    terms.push(pool.num(-g0));
+    let rest = pool.add(terms);
+    pool.is_num(rest, 0.0)
+        .then_some(LinearPart { g, g0, abs, rms })
+}
+
+/// What became of one case.
+pub(crate) enum Outcome {
+    /// The parts' values, in order.
+    Values(smallvec::SmallVec<[f64; 4]>),
+    /// The case needs the general simulation.
+    General,
+}
+
+/// See the module documentation.
+#[derive(Clone, Debug)]
+pub(crate) struct Transient {
+    n: usize,
+    h: f64,
+    /// Output points t_0 … t_steps.
+    steps: usize,
+    /// The first output point with t ≥ settle.
+    first: usize,
+    x0: Vec<f64>,
+    parts: Vec<LinearPart>,
+    /// cos ω_j t_k and sin ω_j t_k, `[j][k]` (shared by the evaluator's clones).
+    cos: std::sync::Arc<[Vec<f64>]>,
+    sin: std::sync::Arc<[Vec<f64>]>,
+}
+
+/// The most output points tabulated (beyond: the general simulation).
+const MAX_POINTS: usize = 4_000_000;
+
+/// One case's data for the stepping loop: Φ on S, e_S(0), and per part g_S, the steady
+/// state's constant and its cosine and sine coefficients per frequency.
+struct Prepared {
+    s: Vec<usize>,
+    phi: Dense,
+    e0: Vec<f64>,
+    g: Vec<Vec<f64>>,
+    constant: Vec<f64>,
+    cos: Vec<Vec<f64>>,
+    sin: Vec<Vec<f64>>,
+}
+
+impl Transient {
+    /// The tabulated grid for `frequencies` over [0, t_end] with output step `h`, reducing
+    /// over t ≥ `settle`; None when t_end is not a whole number of steps (the last output
+    /// point would be off the grid) or the grid is too long to tabulate.
+    pub(crate) fn new(
+        frequencies: &[f64],
+        t_end: f64,
+        h: f64,
+        settle: f64,
+        x0: Vec<f64>,
+        parts: Vec<LinearPart>,
+    ) -> Option<Transient> {
+        if !(h > 0.0 && t_end > 0.0) {
+            return None;
+        }
+        let steps = (t_end / h).round();
+        if steps < 1.0 || steps > MAX_POINTS as f64 || (steps * h - t_end).abs() > 1e-12 * t_end {
+            return None;
+        }
+        let steps = steps as usize;
+        // The output times of the general path: k·h, and t_end itself last.
+        let time = |k: usize| if k == steps { t_end } else { k as f64 * h };
+        let first = (0..=steps).find(|&k| time(k) >= settle)?;
+        let table = |f: fn(f64) -> f64| -> std::sync::Arc<[Vec<f64>]> {
+            frequencies
+                .iter()
+                .map(|&w| (0..=steps).map(|k| f(w * time(k))).collect())
+                .collect()
+        };
+        Some(Transient {
+            n: x0.len() / 2,
+            h,
+            steps,
+            first,
+            x0,
+            parts,
+            cos: table(f64::cos),
+            sin: table(f64::sin),
+        })
+    }
+
+    /// The parts' values for lanes `0..count` of `family`'s current evaluation.
+    pub(crate) fn evaluate(&self, family: &Family, count: usize, out: &mut Vec<Outcome>) {
+        let mut work = Work::default();
+        for lane in 0..count {
+            out.push(
+                match self
+                    .prepare(family, lane)
+                    .and_then(|p| self.step(&p, &mut work))
+                {
+                    Some(values) => Outcome::Values(values),
+                    None => Outcome::General,
+                },
+            );
+        }
+    }
+
+    /// Φ, e_S(0) and the steady state of one case; None for the general simulation.
+    fn prepare(&self, family: &Family, lane: usize) -> Option<Prepared> {
+        let n = self.n;
+        if family.may_ramp() && (0..n).any(|i| family.coefficient(lane, i, 1) != 0.0) {
+            return None;
+        }
+        let (mut m, mut c, mut k) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+        family.matrices(lane, &mut m, &mut c, &mut k);
+        if m.iter().chain(&c).chain(&k).any(|v| !v.is_finite()) {
+            return None;
+        }
+        // A = [[0, I], [−M⁻¹K, −M⁻¹C]].
+        let dense =
+            |v: &[f64]| Dense::from_rows(&v.chunks(n).map(<[f64]>::to_vec).collect::<Vec<_>>());
+        let mut lu = Lu::new(n);
+        lu.factor(&dense(&m)).ok()?;
+        let mut a = Dense::zeros(2 * n);
+        let mut column = vec![0.0; n];
+        let mut scratch = vec![0.0; n];
+        for (block, source) in [(0, &k), (n, &c)] {
+            for j in 0..n {
+                for i in 0..n {
+                    column[i] = source[i * n + j];
+                }
+                lu.solve(&mut column, &mut scratch);
+                for i in 0..n {
+                    a[(n + i, block + j)] = -column[i];
+                }
+            }
+        }
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+        }
+        // S: the states the parts read, closed under the dependencies of A.
+        let mut in_s = vec![false; 2 * n];
+        let mut stack: Vec<usize> = Vec::new();
+        for p in &self.parts {
+            for (i, &g) in p.g.iter().enumerate() {
+                if g != 0.0 && !in_s[i] {
+                    in_s[i] = true;
+                    stack.push(i);
+                }
+            }
+        }
+        while let Some(i) = stack.pop() {
+            for j in 0..2 * n {
+                if a[(i, j)] != 0.0 && !in_s[j] {
+                    in_s[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        let s: Vec<usize> = (0..2 * n).filter(|&i| in_s[i]).collect();
+
+        // The steady state: static deflection and one complex solve per frequency.
+        let mut xp0 = vec![0.0; 2 * n];
+        let constant: Vec<f64> = (0..n).map(|i| family.coefficient(lane, i, 0)).collect();
+        let mut q_static = vec![0.0; n];
+        if constant.iter().any(|&f| f != 0.0) {
+            let mut lu = Lu::new(n);
+            lu.factor(&dense(&k)).ok()?;
+            q_static.copy_from_slice(&constant);
+            lu.solve(&mut q_static, &mut scratch);
+        }
+        xp0[..n].copy_from_slice(&q_static);
+        let frequencies = family.frequencies();
+        let mut responses = Vec::with_capacity(frequencies.len());
+        for (j, &w) in frequencies.iter().enumerate() {
+            let mut dyn_a = vec![(0.0, 0.0); n * n];
+            for e in 0..n * n {
+                dyn_a[e] = (k[e] - w * w * m[e], w * c[e]);
+            }
+            // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
+            let mut x: Vec<(f64, f64)> = (0..n)
+                .map(|i| {
+                    let (sa, cb) = (
+                        family.coefficient(lane, i, 2 + 2 * j),
+                        family.coefficient(lane, i, 3 + 2 * j),
+                    );
+                    (cb, -sa)
+                })
+                .collect();
+            if !complex_solve(n, &mut dyn_a, &mut x, family.scale(lane, w)) {
+                return None;
+            }
+            for i in 0..n {
+                xp0[i] += x[i].0;
+                xp0[n + i] -= w * x[i].1;
+            }
+            responses.push(x);
+        }
+
+        // Each part: g_S, and its steady state L0 + Σ_j α_j cos ω_j t + β_j sin ω_j t, from
+        // q_p = Re X cos ωt − Im X sin ωt and q_p' = −ω Im X cos ωt − ω Re X sin ωt.
+        let mut g = Vec::new();
+        let mut part_constant = Vec::new();
+        let (mut cos, mut sin) = (Vec::new(), Vec::new());
+        for p in &self.parts {
+            g.push(s.iter().map(|&i| p.g[i]).collect::<Vec<f64>>());
+            part_constant.push(p.g0 + (0..n).map(|i| p.g[i] * q_static[i]).sum::<f64>());
+            let (mut alpha, mut beta) = (Vec::new(), Vec::new());
+            for (x, &w) in responses.iter().zip(frequencies) {
+                let (mut al, mut be) = (0.0, 0.0);
+                for i in 0..n {
+                    let (re, im) = x[i];
+                    al += p.g[i] * re - p.g[n + i] * w * im;
+                    be += -p.g[i] * im - p.g[n + i] * w * re;
+                }
+                alpha.push(al);
+                beta.push(be);
+            }
+            cos.push(alpha);
+            sin.push(beta);
+        }
+        let e0: Vec<f64> = s.iter().map(|&i| self.x0[i] - xp0[i]).collect();
+        let r = s.len();
+        let mut a_s = Dense::zeros(r);
+        for (p, &i) in s.iter().enumerate() {
+            for (q, &j) in s.iter().enumerate() {
+                a_s[(p, q)] = a[(i, j)] * self.h;
+            }
+        }
+        let phi = match r {
+            0 => Dense::zeros(0),
+            2 => exp2(&a_s),
+            _ => sulky_ode::expm::expm(&a_s).ok()?,
+        };
+        if phi.as_slice().iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        Some(Prepared {
+            s,
+            phi,
+            e0,
+            g,
+            constant: part_constant,
+            cos,
+            sin,
+        })
+    }
+
+    /// The output points of one case, a block of [`BLOCK`] points at a time: with the rows
+    /// G_j = g_S Φ^j (j < BLOCK) computed once, the points of a block are
+    /// y_{b+j} = G_j · e_b + steady(t_{b+j}), independent of one another (the loop over j
+    /// vectorises), and only the block's start state is stepped, e_{b+BLOCK} = Φ^BLOCK e_b.
+    fn step(&self, p: &Prepared, w: &mut Work) -> Option<smallvec::SmallVec<[f64; 4]>> {
+        let r = p.s.len();
+        let parts = self.parts.len();
+        // rows[o][s][j] = (g_S Φ^j)_s.
+        w.rows.resize(parts * r * BLOCK, 0.0);
+        w.row.resize(r, 0.0);
+        w.next.resize(r, 0.0);
+        for o in 0..parts {
+            w.row.copy_from_slice(&p.g[o]);
+            for j in 0..BLOCK {
+                for s in 0..r {
+                    w.rows[(o * r + s) * BLOCK + j] = w.row[s];
+                }
+                // row ← row · Φ.
+                for s in 0..r {
+                    w.next[s] = (0..r).map(|q| w.row[q] * p.phi[(q, s)]).sum();
+                }
+                std::mem::swap(&mut w.row, &mut w.next);
+            }
+        }
+        // Φ^BLOCK by squaring (BLOCK is a power of two).
+        let mut jump = p.phi.clone();
+        let mut square = Dense::zeros(r);
+        for _ in 0..BLOCK.trailing_zeros() {
+            jump.mul_into(&jump, &mut square);
+            std::mem::swap(&mut jump, &mut square);
+        }
+        w.e.clear();
+        w.e.extend_from_slice(&p.e0);
+        let mut acc = vec![Accumulator::default(); parts];
+        let mut y = [0.0; BLOCK];
+        let mut start = 0;
+        while start <= self.steps {
+            let len = BLOCK.min(self.steps + 1 - start);
+            if start + len > self.first {
+                for (o, a) in acc.iter_mut().enumerate() {
+                    let y = &mut y[..len];
+                    let rows = |s: usize| &w.rows[(o * r + s) * BLOCK..][..len];
+                    match (r, self.cos.len()) {
+                        // The common case in one fused pass: two states, one frequency.
+                        (2, 1) if len == BLOCK && start >= self.first && !self.parts[o].rms => {
+                            let part = &self.parts[o];
+                            let mut m = [if part.abs { a.peak_abs } else { a.peak }; 4];
+                            kernel2(
+                                [block(rows(0)), block(rows(1))],
+                                [
+                                    block(&self.cos[0][start..start + len]),
+                                    block(&self.sin[0][start..start + len]),
+                                ],
+                                [p.constant[o], w.e[0], w.e[1], p.cos[o][0], p.sin[o][0]],
+                                part.abs,
+                                &mut m,
+                            );
+                            let best = m.into_iter().fold(f64::NEG_INFINITY, f64::max);
+                            if part.abs {
+                                a.peak_abs = best;
+                            } else {
+                                a.peak = best;
+                            }
+                            a.count += BLOCK;
+                            continue;
+                        }
+                        _ => {
+                            y.fill(p.constant[o]);
+                            for s in 0..r {
+                                let e = w.e[s];
+                                for (y, g) in y.iter_mut().zip(rows(s)) {
+                                    *y += g * e;
+                                }
+                            }
+                            for j in 0..self.cos.len() {
+                                let (al, be) = (p.cos[o][j], p.sin[o][j]);
+                                let c = &self.cos[j][start..start + len];
+                                let sn = &self.sin[j][start..start + len];
+                                for ((y, c), s) in y.iter_mut().zip(c).zip(sn) {
+                                    *y += al * c + be * s;
+                                }
+                            }
+                        }
+                    }
+                    let skip = self.first.saturating_sub(start);
+                    a.add_all(&y[skip..], &self.parts[o]);
+                }
+            }
+            w.next.resize(r, 0.0);
+            jump.mul_vec(&w.e, &mut w.next);
+            std::mem::swap(&mut w.e, &mut w.next);
+            start += BLOCK;
+        }
+        if w.e.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        Some(self.finish(&acc))
+    }
+
+    fn finish(&self, acc: &[Accumulator]) -> smallvec::SmallVec<[f64; 4]> {
+        acc.iter()
+            .zip(&self.parts)
+            .map(|(a, p)| {
+                if p.rms {
+                    (a.squares / a.count as f64).sqrt()
+                } else if p.abs {
+                    a.peak_abs
+                } else {
+                    a.peak
+                }
+            })
+            .collect()
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Accumulator {
+    peak: f64,
+    peak_abs: f64,
+    squares: f64,
+    count: usize,
+}
+
+impl Default for Accumulator {
+    fn default() -> Self {
+        Accumulator {
+            peak: f64::NEG_INFINITY,
+            peak_abs: f64::NEG_INFINITY,
+            squares: 0.0,
+            count: 0,
+        }
+    }
+}
+
+impl Accumulator {
+    /// Takes in the values `ys`, only what `part` reduces by. The maxima run four
+    /// accumulators side by side (a maximum does not depend on the order, so this vectorises
+    /// and gives the sequential result); the sum of squares, whose rounding does depend on the
+    /// order, is summed in order.
+    fn add_all(&mut self, ys: &[f64], part: &LinearPart) {
+        self.count += ys.len();
+        if part.rms {
+            self.squares += ys.iter().map(|y| y * y).sum::<f64>();
+            return;
+        }
+        let (start, abs) = if part.abs {
+            (self.peak_abs, true)
+        } else {
+            (self.peak, false)
+        };
+        let mut m = [start; 4];
+        let chunks = ys.chunks_exact(4);
+        let rest = chunks.remainder();
+        if abs {
+            for c in chunks {
+                for i in 0..4 {
+                    m[i] = m[i].max(c[i].abs());
+                }
+            }
+        } else {
+            for c in chunks {
+                for i in 0..4 {
+                    m[i] = m[i].max(c[i]);
+                }
+            }
+        }
+        let mut best = m.into_iter().fold(start, f64::max);
+        for &v in rest {
+            best = best.max(if abs { v.abs() } else { v });
+        }
+        if abs {
+            self.peak_abs = best;
+        } else {
+            self.peak = best;
+        }
+    }
+}
+
+/// `v` as a whole block.
+fn block(v: &[f64]) -> &[f64; BLOCK] {
+    v.try_into().expect("a whole block")
+}
+
+/// One whole block with two states and one frequency, in one pass the compiler vectorises
+/// (every length is the block's): y_j = c₀ + G0_j e₀ + G1_j e₁ + α cos_j + β sin_j, with
+/// `v` = [c₀, e₀, e₁, α, β], folded into four running maxima of y_j (or |y_j|). The maxima
+/// use a plain comparison (one instruction); a NaN cannot arise from finite Φ, e and
+/// coefficients, and an overflow to infinity is caught on the final state.
+#[inline(always)]
+fn kernel2(
+    [g0, g1]: [&[f64; BLOCK]; 2],
+    [c, s]: [&[f64; BLOCK]; 2],
+    [c0, e0, e1, al, be]: [f64; 5],
+    abs: bool,
+    m: &mut [f64; 4],
+) {
+    let value = |j: usize| c0 + g0[j] * e0 + g1[j] * e1 + (al * c[j] + be * s[j]);
+    if abs {
+        for j in (0..BLOCK).step_by(4) {
+            for i in 0..4 {
+                let v = value(j + i).abs();
+                m[i] = if v > m[i] { v } else { m[i] };
+            }
+        }
+    } else {
+        for j in (0..BLOCK).step_by(4) {
+            for i in 0..4 {
+                let v = value(j + i);
+                m[i] = if v > m[i] { v } else { m[i] };
+            }
+        }
+    }
+}
+
+/// Scratch for [`Transient::step`], reused across cases.
+#[derive(Default)]
+struct Work {
+    rows: Vec<f64>,
+    row: Vec<f64>,
+    next: Vec<f64>,
+    e: Vec<f64>,
+}
+
+/// Output points per block (a power of two).
+const BLOCK: usize = 64;
+
+/// e^B for a 2×2 B, in closed form: with s = tr B / 2 and B' = B − s I (so B'² = δ² I,
+/// δ² = ((b00 − b11)/2)² + b01 b10), e^B = e^s (cosh δ · I + sinh δ / δ · B'); for δ² < 0 the
+/// hyperbolic functions become cos and sin of √(−δ²), and near δ = 0 both come from their
+/// series (error below 1e-17 for |δ²| < 1e-3).
+pub(crate) fn exp2(b: &Dense) -> Dense {
+    let s = 0.5 * (b[(0, 0)] + b[(1, 1)]);
+    let d = 0.5 * (b[(0, 0)] - b[(1, 1)]);
+    let z = d * d + b[(0, 1)] * b[(1, 0)];
+    let (ch, sh) = if z.abs() < 1e-3 {
+        (
+            1.0 + z * (0.5 + z * (1.0 / 24.0 + z / 720.0)),
+            1.0 + z * (1.0 / 6.0 + z * (1.0 / 120.0 + z / 5040.0)),
+        )
+    } else if z > 0.0 {
+        let x = z.sqrt();
+        (x.cosh(), x.sinh() / x)
+    } else {
+        let x = (-z).sqrt();
+        (x.cos(), x.sin() / x)
+    };
+    let es = s.exp();
+    let mut out = Dense::zeros(2);
+    out[(0, 0)] = es * (ch + sh * d);
+    out[(1, 1)] = es * (ch - sh * d);
+    out[(0, 1)] = es * sh * b[(0, 1)];
+    out[(1, 0)] = es * sh * b[(1, 0)];
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::exp2;
+    use sulky_ode::linalg::Dense;
+
+    /// The closed form against the Padé exponential, in each regime (complex, real and nearly
+    /// repeated eigenvalues).
+    #[test]
+    fn exp2_matches_pade() {
+        for rows in [
+            [[0.0, 1.0], [-4.0, -0.4]],
+            [[0.0, 1.0], [-1.0, -5.0]],
+            [[-1.0, 1e-5], [1e-5, -1.0]],
+            [[0.3, 2.0], [-0.7, 0.1]],
+            [[0.0, 1e-2], [-9.0, -60.0]],
+        ] {
+            let b = Dense::from_rows(&rows.map(|r| r.to_vec()));
+            let want = sulky_ode::expm::expm(&b).unwrap();
+            let got = exp2(&b);
+            let scale = want.norm_1();
+            for (g, w) in got.as_slice().iter().zip(want.as_slice()) {
+                assert!((g - w).abs() <= 1e-14 * scale, "{rows:?}: {g} vs {w}");
+            }
+        }
+    }
+}

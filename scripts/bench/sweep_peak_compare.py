@@ -1,0 +1,178 @@
+#!/usr/bin/env python3
+"""The thesis grid of the disk model (k from 10 to 2000 lb/ft, c from 0 to critical) with the
+time-domain metric peak(|theta|) over 10 s on a 1 ms output grid, computed in the same run by
+
+* `sulky sweep ... --metric 'peak(abs(theta))'` (exact discretisation, its `compute_s`),
+* a vectorised numpy fixed-step RK4 (h = 1 ms) over the whole grid, split over the cores with
+  multiprocessing (one process per core),
+* scipy's `solve_ivp` RK45 (rtol 1e-6, atol 1e-9, `t_eval` on the grid) on a sample of cases,
+  timed per case and reported as cases per second,
+
+and the closed-form response of the rotation (steady state plus the free vibration from rest)
+on a sample, the independent reference sulky must match to 1e-9. RK4 and RK45 are reported
+with their own error against it.
+
+The disk model (models/thesis/disk-newton.yaml, units none) gives for the rotation alone
+    I θ'' + c R² θ' + k R² θ = c R x1' + k R x1,   x1 = −X sin(w t),   θ(0) = θ'(0) = 0.
+
+Usage: python3 scripts/bench/sweep_peak_compare.py [--cases-k 399 --cases-c 3000]
+       [--scipy-cases 10]
+(numpy and scipy from scripts/bench/requirements.txt; builds sulky in release mode first).
+"""
+
+import argparse
+import csv
+import json
+import multiprocessing
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+I, m, R, X, w = 2.966, 52.5, 14 / 12, 0.409, 23.72
+T_END, H = 10.0, 1e-3
+STEPS = round(T_END / H)
+
+
+def grid(nk, nc):
+    k = np.linspace(10.0, 2000.0, nk)
+    frac = np.linspace(0.0, 1.0, nc)
+    kk = np.repeat(k, nc)
+    cc = np.tile(frac, nk) * 2.0 * np.sqrt(kk * m)
+    return kk, cc
+
+
+def rk4_peaks(args):
+    """Peak |θ| over the grid by fixed-step RK4, vectorised over the cases given."""
+    kk, cc = args
+    a, b = kk * R * R / I, cc * R * R / I
+    fk, fc = kk * R / I, cc * R / I
+
+    def accel(t, q, v):
+        x1, v1 = -X * np.sin(w * t), -X * w * np.cos(w * t)
+        return fc * v1 + fk * x1 - b * v - a * q
+
+    q = np.zeros_like(kk)
+    v = np.zeros_like(kk)
+    peak = np.zeros_like(kk)
+    for n in range(STEPS):
+        t = n * H
+        k1q, k1v = v, accel(t, q, v)
+        k2q, k2v = v + 0.5 * H * k1v, accel(t + 0.5 * H, q + 0.5 * H * k1q, v + 0.5 * H * k1v)
+        k3q, k3v = v + 0.5 * H * k2v, accel(t + 0.5 * H, q + 0.5 * H * k2q, v + 0.5 * H * k2v)
+        k4q, k4v = v + H * k3v, accel(t + H, q + H * k3q, v + H * k3v)
+        q = q + H / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+        v = v + H / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        np.maximum(peak, np.abs(q), out=peak)
+    return peak
+
+
+def exact_peak(k, c):
+    """Peak |θ| on the grid from the closed-form response (from rest)."""
+    a, b = k * R * R / I, c * R * R / I
+    # Steady state: θp = Re[Θ e^{iwt}], Θ = R (k + i w c) X̂ / (k R² − I w² + i w c R²), X̂ = iX.
+    theta = R * (k + 1j * w * c) * (1j * X) / (k * R * R - I * w * w + 1j * w * c * R * R)
+    t = np.arange(STEPS + 1) * H
+    tp = np.real(theta * np.exp(1j * w * t))
+    q0 = -np.real(theta)
+    v0 = -np.real(1j * w * theta)
+    # Free vibration q'' + b q' + a q = 0 with q(0) = q0, q'(0) = v0.
+    disc = b * b - 4 * a
+    if abs(disc) < 1e-9 * b * b:
+        s = -b / 2
+        th = (q0 + (v0 - s * q0) * t) * np.exp(s * t)
+    else:
+        r = np.sqrt(complex(disc))
+        s1, s2 = (-b + r) / 2, (-b - r) / 2
+        c2 = (v0 - s1 * q0) / (s2 - s1)
+        c1 = q0 - c2
+        th = np.real(c1 * np.exp(s1 * t) + c2 * np.exp(s2 * t))
+    return np.max(np.abs(tp + th))
+
+
+def scipy_peaks(kk, cc):
+    from scipy.integrate import solve_ivp
+
+    t_eval = np.arange(STEPS + 1) * H
+    out = []
+    t0 = time.perf_counter()
+    for k, c in zip(kk, cc):
+        a, b = k * R * R / I, c * R * R / I
+
+        def f(t, y):
+            x1, v1 = -X * np.sin(w * t), -X * w * np.cos(w * t)
+            return [y[1], (c * R * v1 + k * R * x1) / I - b * y[1] - a * y[0]]
+
+        sol = solve_ivp(f, (0, T_END), [0.0, 0.0], method="RK45", rtol=1e-6, atol=1e-9,
+                        t_eval=t_eval)
+        out.append(np.max(np.abs(sol.y[0])))
+    return np.array(out), time.perf_counter() - t0
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cases-k", type=int, default=399)
+    ap.add_argument("--cases-c", type=int, default=3000)
+    ap.add_argument("--scipy-cases", type=int, default=10)
+    ap.add_argument("--exact-cases", type=int, default=200)
+    args = ap.parse_args()
+    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
+    sulky = os.path.join(ROOT, "target", "release", "sulky")
+    model = os.path.join(ROOT, "models", "thesis", "disk-newton.yaml")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "sweep.csv")
+        run = subprocess.run(
+            [
+                sulky, "sweep", model,
+                "--vary", f"k=linspace(10, 2000, {args.cases_k})",
+                "--vary", f"c=linspace(0, 2*sqrt(k*m), {args.cases_c})",
+                "--metric", "peak(abs(theta))",
+                "--t-end", str(T_END), "--output-step", str(H),
+                "-o", out, "--format", "json",
+            ],
+            check=True, capture_output=True, text=True,
+        )
+        summary = json.loads(run.stdout)
+        with open(out) as f:
+            rows = list(csv.reader(f))[1:]
+    got = np.array([float(r[3]) for r in rows])
+    kk, cc = grid(args.cases_k, args.cases_c)
+    n = len(got)
+
+    cores = os.cpu_count() or 1
+    parts = [(a, b) for a, b in zip(np.array_split(kk, cores), np.array_split(cc, cores))]
+    t0 = time.perf_counter()
+    with multiprocessing.Pool(cores) as pool:
+        rk4 = np.concatenate(pool.map(rk4_peaks, parts))
+    numpy_s = time.perf_counter() - t0
+
+    rng = np.random.default_rng(7)
+    sample = rng.choice(n, size=min(args.exact_cases, n), replace=False)
+    exact = np.array([exact_peak(kk[i], cc[i]) for i in sample])
+    err_sulky = np.max(np.abs(got[sample] - exact) / exact)
+    err_rk4 = np.max(np.abs(rk4[sample] - exact) / exact)
+    few = sample[: args.scipy_cases]
+    sp, scipy_s = scipy_peaks(kk[few], cc[few])
+    err_scipy = np.max(np.abs(sp - exact[: len(few)]) / exact[: len(few)])
+
+    rate = lambda count, s: count / s
+    print(f"cases: {n} ({STEPS + 1} output points each)")
+    print(f"sulky compute_s: {summary['compute_s']:.2f} s, {rate(n, summary['compute_s']):.0f} cases/s; "
+          f"path: {summary['path']}")
+    print(f"numpy RK4 on {cores} processes: {numpy_s:.2f} s, {rate(n, numpy_s):.0f} cases/s")
+    print(f"scipy RK45, {len(few)} cases: {scipy_s:.2f} s, {rate(len(few), scipy_s):.2f} cases/s")
+    print(f"ratio numpy RK4 / sulky: {numpy_s / summary['compute_s']:.2f}")
+    print(f"ratio scipy RK45 (per case) / sulky: "
+          f"{(scipy_s / len(few)) / (summary['compute_s'] / n):.0f}")
+    print(f"largest relative error against the closed form on {len(sample)} cases: "
+          f"sulky {err_sulky:.2e}, numpy RK4 {err_rk4:.2e}, scipy RK45 {err_scipy:.2e}")
+    if not err_sulky < 1e-9:
+        sys.exit("sulky and the closed form disagree")
+
+
+if __name__ == "__main__":
+    main()
