@@ -47,28 +47,56 @@ def grid(nk, nc):
 
 
 def rk4_peaks(args):
-    """Peak |θ| over the grid by fixed-step RK4, vectorised over the cases given."""
+    """Peak |θ| over the grid by fixed-step RK4, vectorised over the cases given: blocks of
+    2^15 cases (their arrays stay in cache), every operation in place into preallocated
+    arrays (no temporaries), the forcing x1(t) and x1'(t) computed once per stage time."""
     kk, cc = args
-    a, b = kk * R * R / I, cc * R * R / I
-    fk, fc = kk * R / I, cc * R / I
+    out = np.empty_like(kk)
+    block = 1 << 15
+    for lo in range(0, len(kk), block):
+        k, c = kk[lo:lo + block], cc[lo:lo + block]
+        a, b = k * R * R / I, c * R * R / I
+        fk, fc = k * R / I, c * R / I
+        q, v, peak = np.zeros_like(k), np.zeros_like(k), np.zeros_like(k)
+        qs, vs, kq, kv, dq, dv, tmp = (np.empty_like(k) for _ in range(7))
 
-    def accel(t, q, v):
-        x1, v1 = -X * np.sin(w * t), -X * w * np.cos(w * t)
-        return fc * v1 + fk * x1 - b * v - a * q
+        def accel(t, qq, vv, into):
+            x1, v1 = -X * np.sin(w * t), -X * w * np.cos(w * t)
+            np.multiply(fc, v1, out=into)
+            np.multiply(fk, x1, out=tmp)
+            into += tmp
+            np.multiply(b, vv, out=tmp)
+            into -= tmp
+            np.multiply(a, qq, out=tmp)
+            into -= tmp
 
-    q = np.zeros_like(kk)
-    v = np.zeros_like(kk)
-    peak = np.zeros_like(kk)
-    for n in range(STEPS):
-        t = n * H
-        k1q, k1v = v, accel(t, q, v)
-        k2q, k2v = v + 0.5 * H * k1v, accel(t + 0.5 * H, q + 0.5 * H * k1q, v + 0.5 * H * k1v)
-        k3q, k3v = v + 0.5 * H * k2v, accel(t + 0.5 * H, q + 0.5 * H * k2q, v + 0.5 * H * k2v)
-        k4q, k4v = v + H * k3v, accel(t + H, q + H * k3q, v + H * k3v)
-        q = q + H / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-        v = v + H / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        np.maximum(peak, np.abs(q), out=peak)
-    return peak
+        for n in range(STEPS):
+            t = n * H
+            # Stage 1: (kq, kv) = (v, a(t, q, v)); dq, dv collect k1 + 2 k2 + 2 k3 + k4.
+            np.copyto(kq, v)
+            accel(t, q, v, kv)
+            np.copyto(dq, kq)
+            np.copyto(dv, kv)
+            for frac, weight in ((0.5, 2.0), (0.5, 2.0), (1.0, 1.0)):
+                # The stage state from the previous stage's slopes.
+                np.multiply(kq, frac * H, out=qs)
+                qs += q
+                np.multiply(kv, frac * H, out=vs)
+                vs += v
+                np.copyto(kq, vs)
+                accel(t + frac * H, qs, vs, kv)
+                np.multiply(kq, weight, out=tmp)
+                dq += tmp
+                np.multiply(kv, weight, out=tmp)
+                dv += tmp
+            dq *= H / 6
+            q += dq
+            dv *= H / 6
+            v += dv
+            np.abs(q, out=tmp)
+            np.maximum(peak, tmp, out=peak)
+        out[lo:lo + block] = peak
+    return out
 
 
 def exact_peak(k, c):
