@@ -1,13 +1,19 @@
 //! sulky parameter studies.
 
+pub mod active;
+mod conic;
 pub mod evaluate;
 pub mod grid;
 pub mod metric;
+pub mod optimize;
 pub mod range;
 pub mod sweep;
 
+pub use active::{Active, ActiveError, Force, Limit, Objective, Parametrisation, Problem};
+pub use conic::SolverReport;
 pub use evaluate::{Evaluator, Path};
 pub use grid::{Grid, MAX_CASES, Shard};
 pub use metric::{Metric, Part};
+pub use optimize::{Bound, BoundError, OptimizeError, Optimum, Side, Space, minimize};
 pub use range::{Kind, Range, RangeError};
 pub use sweep::{CaseResult, Extremes, csv, csv_field, extremes, fingerprint, run};

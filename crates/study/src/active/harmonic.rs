@@ -1,0 +1,281 @@
+//! The harmonic actuator: a·sin ωt + b·cos ωt at the excitation frequency, chosen from the
+//! steady state X = X_p + h·F̂ by a second-order cone program.
+
+use super::*;
+use crate::conic::{Cone, Conic};
+
+impl Setup<'_> {
+    /// The objective signal's steady-state phasor at each frequency of `mech`'s forcing, with
+    /// the frequencies.
+    fn steady_state(&self, mech: &mut Mechanical, t1: f64) -> Result<Vec<(f64, C)>, ActiveError> {
+        let fit = mech
+            .harmonic_forcing(0.0, t1)
+            .map_err(|e| error(self.flag(), format!("the forcing cannot be evaluated: {e}")))?
+            .ok_or_else(|| {
+                error(
+                    self.flag(),
+                    "the forcing is not a sum of sinusoids and constants, so there is no steady state: use --parametrise piecewise-linear with --t-end",
+                )
+            })?;
+        let n = self.eqs.coordinates.len();
+        let scale = fit
+            .coefficients
+            .data
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        if (0..n).any(|i| fit.ramp(i).abs() * t1 > 1e-9 * scale) {
+            return Err(error(
+                self.flag(),
+                "the forcing grows linearly in t, so there is no steady state: use --parametrise piecewise-linear",
+            ));
+        }
+        let (m, c, k) = mech
+            .matrices()
+            .map_err(|e| error("the model", e.to_string()))?;
+        let i = self.objective.coordinate;
+        let mut out = Vec::new();
+        for (j, &w) in fit.frequencies.iter().enumerate() {
+            let a = dynamic_stiffness(&m, &c, &k, w);
+            let f: Vec<C> = (0..n)
+                .map(|r| {
+                    let (sa, cb) = fit.sin_cos(r, j);
+                    C::of(sa, cb)
+                })
+                .collect();
+            let x = complex_solve(n, a, f).ok_or_else(|| singular(w))?;
+            out.push((w, self.rate(x[i], w)));
+        }
+        Ok(out)
+    }
+
+    fn rate(&self, x: C, w: f64) -> C {
+        if self.objective.rate {
+            C(0.0, w).mul(x)
+        } else {
+            x
+        }
+    }
+
+    /// The value of the harmonic objective: the amplitude at ω (|x|) and the others.
+    fn harmonic_value(&self, at_w: f64, others: &[f64]) -> f64 {
+        match self.objective.reduce {
+            Reduce::PeakAbs | Reduce::Peak => at_w + others.iter().sum::<f64>(),
+            Reduce::Rms => ((at_w * at_w + others.iter().map(|v| v * v).sum::<f64>()) / 2.0).sqrt(),
+        }
+    }
+
+    pub(super) fn harmonic(mut self) -> Result<Active, ActiveError> {
+        let w0 = self.frequency(true)?.expect("required");
+        let t1 = self
+            .problem
+            .settings
+            .t_end
+            .max(20.0 * std::f64::consts::TAU / w0);
+        let mut base = self.base.clone();
+        let base_ss = self.steady_state(&mut base, t1)?;
+        let close = |w: f64| (w - w0).abs() <= 1e-9 * w0;
+        let xp = base_ss
+            .iter()
+            .find(|(w, _)| close(*w))
+            .map(|&(_, x)| x)
+            .unwrap_or(C(0.0, 0.0));
+        let others: Vec<f64> = base_ss
+            .iter()
+            .filter(|(w, _)| !close(*w))
+            .map(|(_, x)| x.abs())
+            .collect();
+        if base_ss.iter().all(|(w, _)| !close(*w)) {
+            self.notes.push(format!(
+                "the forcing without the actuator has no component at ω = {w0} rad/s, so the actuator has nothing to cancel there"
+            ));
+        }
+        // The passive case: the model as written.
+        let (passive, passive_x) = if self.passive_is_base {
+            (self.harmonic_value(xp.abs(), &others), xp)
+        } else {
+            let mut full = Mechanical::new(&mut self.eqs.clone())
+                .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
+            let ss = self.steady_state(&mut full, t1)?;
+            let at = ss
+                .iter()
+                .find(|(w, _)| close(*w))
+                .map(|&(_, x)| x)
+                .unwrap_or(C(0.0, 0.0));
+            let rest: Vec<f64> = ss
+                .iter()
+                .filter(|(w, _)| !close(*w))
+                .map(|(_, x)| x.abs())
+                .collect();
+            (self.harmonic_value(at.abs(), &rest), at)
+        };
+        // The actuator's frequency response at ω.
+        let (m, c, k) = self
+            .base
+            .matrices()
+            .map_err(|e| error("the model", e.to_string()))?;
+        let n = self.eqs.coordinates.len();
+        let b: Vec<C> = (0..n)
+            .map(|r| {
+                C(
+                    self.columns[0][r] - w0 * w0 * self.columns[2][r],
+                    w0 * self.columns[1][r],
+                )
+            })
+            .collect();
+        let hx =
+            complex_solve(n, dynamic_stiffness(&m, &c, &k, w0), b).ok_or_else(|| singular(w0))?;
+        let h = self.rate(hx[self.objective.coordinate], w0);
+        if h.abs() == 0.0 {
+            return Err(error(
+                format!("--actuator {}", self.problem.actuator),
+                format!(
+                    "`{}` does not move `{}` at ω = {w0} rad/s (zero frequency response): choose another objective coordinate or actuator",
+                    self.problem.actuator, self.objective.signal
+                ),
+            ));
+        }
+        // min t  s.t. ‖X/S‖ ≤ t, ‖w‖ ≤ 1, with F̂ = F_max·w and X = X_p + h F̂ scaled by S.
+        let fmax = self.bound;
+        let s = if xp.abs() > 0.0 {
+            xp.abs()
+        } else {
+            h.abs() * fmax
+        };
+        let p = xp.scale(1.0 / s);
+        let g = h.scale(fmax / s);
+        let conic = Conic {
+            n: 3,
+            q: vec![1.0, 0.0, 0.0],
+            p: vec![],
+            a: vec![
+                (0, 0, -1.0),
+                (1, 1, -g.0),
+                (1, 2, g.1),
+                (2, 1, -g.1),
+                (2, 2, -g.0),
+                (4, 1, -1.0),
+                (5, 2, -1.0),
+            ],
+            b: vec![0.0, p.0, p.1, 1.0, 0.0, 0.0],
+            cones: vec![Cone::SecondOrder(3), Cone::SecondOrder(3)],
+        };
+        let solved = conic
+            .solve()
+            .map_err(|f| solver_error(f, &self.problem.limit.text))?;
+        let z = C(solved.x[1], solved.x[2]).scale(fmax);
+        let x_opt = xp.add(h.mul(z));
+        let optimal = self.harmonic_value(x_opt.abs(), &others);
+        let excitation = self.excitation(w0)?;
+        let reference = excitation.as_ref().map(|(_, r)| *r);
+        // The closed form: F̂ = −X_p/h, clipped to the disk.
+        let mut zc = C(0.0, 0.0).sub(xp).div(h);
+        if zc.abs() > fmax {
+            zc = zc.scale(fmax / zc.abs());
+        }
+        let closed_form = ClosedForm {
+            force: sinusoid(zc, reference),
+            value: self.harmonic_value(xp.add(h.mul(zc)).abs(), &others),
+        };
+        let out_of_phase = reference.map(|r| {
+            let d = C(0.0, 0.0).sub(r).scale(1.0 / r.abs());
+            let hd = h.mul(d);
+            let at = |amp: f64| self.harmonic_value(xp.add(hd.scale(amp)).abs(), &others);
+            let best = (-(hd.conj().mul(xp)).0 / (hd.abs() * hd.abs())).clamp(0.0, fmax);
+            let value = at(fmax);
+            OutOfPhase {
+                force: sinusoid(d.scale(fmax), reference),
+                value,
+                reduction: 1.0 - value / passive,
+                best_amplitude: best,
+                best_value: at(best),
+            }
+        });
+        let (sa, cb) = z.sin_cos();
+        let force = Force::Harmonic {
+            omega: w0,
+            sin: sa,
+            cos: cb,
+        };
+        self.notes.push(format!(
+            "steady state at ω = {w0} rad/s: X = X_p + h·F̂ with X_p = {:.6e}{:+.6e}i and h = {:.6e}{:+.6e}i per unit force",
+            xp.0, xp.1, h.0, h.1
+        ));
+        Ok(Active {
+            actuator: self.problem.actuator.clone(),
+            bound: fmax,
+            objective: self.objective.text.clone(),
+            parametrisation: Parametrisation::Harmonic,
+            frequency: Some(w0),
+            excitation: excitation.map(|(name, r)| (name, sinusoid(r, None))),
+            passive,
+            optimal,
+            reduction: 1.0 - optimal / passive,
+            force,
+            fundamental: Some(sinusoid(z, reference)),
+            response: Some(sinusoid(x_opt, reference)),
+            passive_response: Some(sinusoid(passive_x, reference)),
+            bound_active: z.abs() >= fmax * (1.0 - 1e-6),
+            solver: solved.report,
+            out_of_phase,
+            closed_form: Some(closed_form),
+            series: None,
+            check: None,
+            output_step: None,
+            notes: self.notes,
+        })
+    }
+}
+
+/// K − ω²M + iωC, row-major.
+fn dynamic_stiffness(
+    m: &sulky_ode::linalg::Dense,
+    c: &sulky_ode::linalg::Dense,
+    k: &sulky_ode::linalg::Dense,
+    w: f64,
+) -> Vec<C> {
+    let n = m.n();
+    let mut a = Vec::with_capacity(n * n);
+    for r in 0..n {
+        for s in 0..n {
+            a.push(C(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]));
+        }
+    }
+    a
+}
+
+/// Solves A x = b (complex, partial pivoting); None when A is singular.
+fn complex_solve(n: usize, mut a: Vec<C>, mut b: Vec<C>) -> Option<Vec<C>> {
+    let norm = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if norm == 0.0 {
+        return None;
+    }
+    for col in 0..n {
+        let p = (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
+        if a[p * n + col].abs() <= 1e-14 * norm * n as f64 {
+            return None;
+        }
+        if p != col {
+            for s in 0..n {
+                a.swap(p * n + s, col * n + s);
+            }
+            b.swap(p, col);
+        }
+        for r in col + 1..n {
+            let f = a[r * n + col].div(a[col * n + col]);
+            for s in col..n {
+                let v = f.mul(a[col * n + s]);
+                a[r * n + s] = a[r * n + s].sub(v);
+            }
+            let v = f.mul(b[col]);
+            b[r] = b[r].sub(v);
+        }
+    }
+    for r in (0..n).rev() {
+        let mut acc = b[r];
+        for s in r + 1..n {
+            acc = acc.sub(a[r * n + s].mul(b[s]));
+        }
+        b[r] = acc.div(a[r * n + r]);
+    }
+    Some(b)
+}
