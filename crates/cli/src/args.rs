@@ -28,6 +28,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Join the shards of a sweep, checking every case appears exactly once.
     Merge(MergeArgs),
+    /// The best passive parameters (--vary), or the optimal force of an actuator (--actuator).
+    Optimize(crate::optimize_cmd::OptimizeArgs),
     /// Are two models the same equations of motion? If not, which terms differ (exit 1).
     Compare(CompareArgs),
     /// Eigenvalues, frequencies, damping ratios, mode shapes, stability classes, diagnosis.

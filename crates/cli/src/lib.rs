@@ -45,6 +45,7 @@ mod expr_cmd;
 mod frf_cmd;
 mod model_cmd;
 mod modes_cmd;
+mod optimize_cmd;
 mod run_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
@@ -66,6 +67,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate_cmd::run(&a),
         Command::Sweep(a) => sweep_cmd::sweep(&a),
         Command::Merge(a) => sweep_cmd::merge(&a),
+        Command::Optimize(a) => optimize_cmd::optimize(&a),
         Command::Compare(a) => model_cmd::compare(&a),
         Command::Modes(a) => modes_cmd::modes(&a),
         Command::Frf(a) => frf_cmd::frf(&a),

@@ -328,6 +328,8 @@ pub struct OutOfPhase {
     pub best_amplitude: f64,
     /// The objective at the best amplitude.
     pub best_value: f64,
+    /// The objective coordinate's steady state with the full-bound force (harmonic).
+    pub response: Option<Sinusoid>,
 }
 
 /// The closed-form harmonic optimum: F̂ = −X_p/h, clipped to the disk |F̂| ≤ F_max.
@@ -346,7 +348,8 @@ pub struct Check {
     pub method: String,
     /// The objective of that simulation.
     pub value: f64,
-    /// |value − optimal| / optimal.
+    /// |value − optimal| / optimal (or over 1e-9 × the passive value when the optimum is
+    /// nearly zero).
     pub relative_difference: f64,
 }
 
@@ -361,6 +364,8 @@ pub struct Series {
     pub optimal: Vec<f64>,
     /// The optimal force.
     pub force: Vec<f64>,
+    /// The signal with the out-of-phase force, when there is an excitation.
+    pub out_of_phase: Option<Vec<f64>>,
 }
 
 /// The optimal actuator force and what it achieves.
@@ -463,7 +468,14 @@ fn wrap(deg: f64) -> f64 {
     } else if d > 180.0 {
         d -= 360.0;
     }
-    d
+    // No −0.
+    d + 0.0
+}
+
+/// A time or step for a note, to six decimals.
+fn short(v: f64) -> String {
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 fn sinusoid(z: C, reference: Option<C>) -> Sinusoid {

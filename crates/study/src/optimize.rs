@@ -133,7 +133,8 @@ impl Space<'_> {
         self.bounds.is_empty()
     }
 
-    /// Checks the names (each a parameter, none twice) before a search.
+    /// Checks the names (each a parameter, none twice) and that the bounds can be evaluated
+    /// (at the middle of the box) before a search.
     pub fn check(&self) -> Result<(), BoundError> {
         for (i, b) in self.bounds.iter().enumerate() {
             if self.bounds[..i].iter().any(|o| o.name == b.name) {
@@ -149,6 +150,7 @@ impl Space<'_> {
                 });
             }
         }
+        self.values(&vec![0.5; self.len()])?;
         Ok(())
     }
 

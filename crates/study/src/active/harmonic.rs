@@ -162,7 +162,11 @@ impl Setup<'_> {
         let solved = conic
             .solve()
             .map_err(|f| solver_error(f, &self.problem.limit.text))?;
-        let z = C(solved.x[1], solved.x[2]).scale(fmax);
+        let mut z = C(solved.x[1], solved.x[2]).scale(fmax);
+        // The interior-point solution may sit outside the disk by the solver's tolerance.
+        if z.abs() > fmax {
+            z = z.scale(fmax / z.abs());
+        }
         let x_opt = xp.add(h.mul(z));
         let optimal = self.harmonic_value(x_opt.abs(), &others);
         let excitation = self.excitation(w0)?;
@@ -188,6 +192,7 @@ impl Setup<'_> {
                 reduction: 1.0 - value / passive,
                 best_amplitude: best,
                 best_value: at(best),
+                response: Some(sinusoid(xp.add(hd.scale(fmax)), reference)),
             }
         });
         let (sa, cb) = z.sin_cos();

@@ -47,7 +47,8 @@ impl Setup<'_> {
             && (h - h_out).abs() > 1e-9 * h
         {
             self.notes.push(format!(
-                "output step {h_out} s instead of {h} s, so that the force's nodes fall on output points"
+                "output step {} s instead of {h} s, so that the force's nodes fall on output points",
+                short(h_out)
             ));
         }
         let points = pieces * per_piece + 1;
@@ -263,6 +264,7 @@ impl Setup<'_> {
             fundamental(&samples, w, &rows.iter().map(|&k| t[k]).collect::<Vec<_>>())
                 .map(|(a, b)| sinusoid(C::of(a, b), reference))
         });
+        let mut y_out_of_phase = None;
         let out_of_phase = match (w0, reference) {
             (Some(w), Some(r)) => {
                 let d = C(0.0, 0.0).sub(r).scale(fmax / r.abs());
@@ -286,50 +288,60 @@ impl Setup<'_> {
                 };
                 let best = golden_section(&at, 0.0, fmax);
                 let value = self.objective.of(&y_oop, &rows);
+                let best_value = at(best);
+                y_out_of_phase = Some(y_oop);
                 Some(OutOfPhase {
                     force: sinusoid(d, reference),
                     value,
                     reduction: 1.0 - value / passive,
                     best_amplitude: best,
-                    best_value: at(best),
+                    best_value,
+                    response: None,
                 })
             }
             _ => None,
         };
-        let check = if self.problem.check {
-            let mut eqs = with_definition(self.eqs, self.actuator, |pool| force.expression(pool));
-            let mut mech = Mechanical::new(&mut eqs)
-                .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
-            let s = Settings {
-                method: Method::Dopri5,
-                rtol: Some(1e-10),
-                atol: Some(1e-12),
-                output_step: Some(h_out),
-                dt: None,
-                ..settings
-            };
-            let sim = simulate(&mut mech, &s, &mut |_| {})
-                .map_err(|e| error(self.flag(), format!("the check simulation failed: {e}")))?;
-            let ys = sim.series(column);
-            let value = if ys.len() == points {
-                self.objective.of(&ys, &rows)
-            } else {
-                f64::NAN
-            };
-            Some(Check {
+        let check =
+            if self.problem.check {
+                let mut eqs =
+                    with_definition(self.eqs, self.actuator, |pool| force.expression(pool));
+                let mut mech = Mechanical::new(&mut eqs)
+                    .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
+                let s = Settings {
+                    method: Method::Dopri5,
+                    rtol: Some(1e-10),
+                    atol: Some(1e-12),
+                    output_step: Some(h_out),
+                    dt: None,
+                    ..settings
+                };
+                let sim = simulate(&mut mech, &s, &mut |_| {})
+                    .map_err(|e| error(self.flag(), format!("the check simulation failed: {e}")))?;
+                let ys = sim.series(column);
+                let value = if ys.len() == points {
+                    self.objective.of(&ys, &rows)
+                } else {
+                    f64::NAN
+                };
+                Some(Check {
                 method:
                     "dopri5 (rtol 1e-10, atol 1e-12) with the optimal force written into the model"
                         .into(),
                 value,
-                relative_difference: (value - optimal).abs() / optimal.abs().max(f64::MIN_POSITIVE),
+                // Relative to the optimum, or to a billionth of the passive value when the
+                // optimum is (nearly) zero.
+                relative_difference: (value - optimal).abs()
+                    / optimal.abs().max(1e-9 * passive.abs()).max(f64::MIN_POSITIVE),
             })
-        } else {
-            None
-        };
+            } else {
+                None
+            };
         self.notes.push(format!(
-            "{pieces} pieces of {h_node} s, {} output points from t = {} s (step {h_out} s); the response to each hat by exact discretisation with a first-order hold",
+            "{pieces} pieces of {} s, {} output points from t = {} s (step {} s); the response to each hat by exact discretisation with a first-order hold",
+            short(h_node),
             rows.len(),
-            rows[0] as f64 * h_out
+            short(rows[0] as f64 * h_out),
+            short(h_out)
         ));
         Ok(Active {
             actuator: self.problem.actuator.clone(),
@@ -354,6 +366,7 @@ impl Setup<'_> {
                 passive: y_passive,
                 optimal: y,
                 force: force_series,
+                out_of_phase: y_out_of_phase,
             }),
             check,
             output_step: Some(h_out),
