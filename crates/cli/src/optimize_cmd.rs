@@ -468,7 +468,13 @@ fn active_text(r: &Value, a: &Active) -> String {
         .map(|(n, _)| format!("relative to {n}"))
         .unwrap_or_else(|| "relative to sin(ωt)".into());
     let pct = |v: f64| format!("{:.1}%", 100.0 * v);
-    let deg = |v: f64| format!("{}°", num(v));
+    let deg = |v: f64| {
+        if v.is_nan() {
+            "none (zero amplitude)".to_string()
+        } else {
+            format!("{}°", num(v))
+        }
+    };
     // Rounding residue of a coefficient that is zero (a force exactly in phase).
     let clean = |v: f64| if v.abs() < 1e-12 * a.bound { 0.0 } else { v };
     let mut out = format!(
@@ -541,7 +547,7 @@ fn active_text(r: &Value, a: &Active) -> String {
     }
     if let Some(o) = &a.out_of_phase {
         out.push_str(&format!(
-            "  thesis (pushing exactly out of phase with {}, amplitude {}): {} (reduction {}), {} above the optimum ({} of it); the best amplitude at that phase, {}, gives {}\n",
+            "  thesis (pushing exactly out of phase with {}, amplitude {}): {} (reduction {} against the optimum's {}); the best amplitude at that phase, {}, gives {}\n",
             a.excitation
                 .as_ref()
                 .map(|(n, _)| n.as_str())
@@ -549,8 +555,7 @@ fn active_text(r: &Value, a: &Active) -> String {
             num(o.force.amplitude),
             num(o.value),
             pct(o.reduction),
-            num(o.value - a.optimal),
-            pct((o.value - a.optimal) / a.optimal.abs().max(f64::MIN_POSITIVE)),
+            pct(a.reduction),
             num(o.best_amplitude),
             num(o.best_value)
         ));

@@ -236,7 +236,8 @@ pub struct Sinusoid {
     pub cos: f64,
     /// The amplitude A.
     pub amplitude: f64,
-    /// φ − φ_excitation in degrees, in (−180, 180] (φ itself when there is no excitation).
+    /// φ − φ_excitation in degrees, in (−180, 180] (φ itself when there is no excitation);
+    /// NaN when the amplitude is zero (within rounding) and there is no phase.
     pub phase_deg: f64,
 }
 
@@ -478,10 +479,13 @@ fn short(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-fn sinusoid(z: C, reference: Option<C>) -> Sinusoid {
+/// The sinusoid of phasor z, its phase relative to `reference`; no phase (NaN) when its
+/// amplitude is below 1e-12 of `scale`, where the phase is rounding noise.
+fn sinusoid(z: C, reference: Option<C>, scale: f64) -> Sinusoid {
     let (a, b) = z.sin_cos();
     let own = phase(a, b);
     let phase_deg = match reference {
+        _ if z.abs() <= 1e-12 * scale => f64::NAN,
         Some(r) => {
             let (ra, rb) = r.sin_cos();
             wrap(own - phase(ra, rb))
@@ -914,7 +918,7 @@ mod tests {
         assert!((phase(-1.0, 0.0) - 180.0).abs() < 1e-12);
         assert!((phase(0.0, 1.0) - 90.0).abs() < 1e-12);
         let r = C::of(-0.4, 0.0);
-        let s = sinusoid(C::of(1.0, 0.0), Some(r));
+        let s = sinusoid(C::of(1.0, 0.0), Some(r), 1.0);
         assert!((s.phase_deg.abs() - 180.0).abs() < 1e-12, "{s:?}");
         assert!((wrap(-190.0) - 170.0).abs() < 1e-12 && (wrap(540.0) - 180.0).abs() < 1e-12);
     }

@@ -19,11 +19,11 @@ fn model(path: &str, set: &[(&str, &str)]) -> Model {
     sulky_model::load_file(std::path::Path::new(&file), &set).unwrap()
 }
 
-fn evaluator(model: &Model, names: &[&str], metric: &str) -> Evaluator {
+fn evaluator(model: &Model, names: &[&str], metric: &str, settings: Settings) -> Evaluator {
     let mut eqs = sulky_mech::derive(model).unwrap();
     let names: Vec<String> = names.iter().map(|s| s.to_string()).collect();
     let metrics = [Metric::parse(metric).unwrap()];
-    Evaluator::new(model, &mut eqs, &names, &metrics, Settings::default(), 0.0).unwrap()
+    Evaluator::new(model, &mut eqs, &names, &metrics, settings, 0.0).unwrap()
 }
 
 /// The optimum of `metric` over `bounds` (passive search with the given grid).
@@ -33,9 +33,19 @@ fn passive(
     metric: &str,
     grid: usize,
 ) -> (optimize::Optimum, Evaluator) {
+    passive_with(model, bounds, metric, grid, Settings::default())
+}
+
+fn passive_with(
+    model: &Model,
+    bounds: &[&str],
+    metric: &str,
+    grid: usize,
+    simulation: Settings,
+) -> (optimize::Optimum, Evaluator) {
     let bounds: Vec<Bound> = bounds.iter().map(|b| Bound::parse(b).unwrap()).collect();
     let names: Vec<&str> = bounds.iter().map(|b| b.name.as_str()).collect();
-    let ev = evaluator(model, &names, metric);
+    let ev = evaluator(model, &names, metric, simulation);
     let params = |n: &str| model.parameter(n).map(|p| p.value);
     let space = Space {
         bounds: &bounds,
@@ -123,6 +133,32 @@ fn thesis_disk_optimum_is_within_one_step_of_the_brute_force_sweep() {
     }
 }
 
+#[test]
+fn transient_peak_has_an_interior_damping_optimum_that_a_fine_sweep_confirms() {
+    // The 10 s transient from rest (thesis.md's time-domain column) at the softest spring:
+    // damping kills the free vibration but raises the transmissibility, so the best c is
+    // inside the range, where a 20-value damping grid cannot see it.
+    let disk = model("thesis/disk-newton.yaml", &[("k", "10")]);
+    let s = Settings {
+        t_end: 10.0,
+        output_step: Some(1e-3),
+        ..Settings::default()
+    };
+    let (opt, ev) = passive_with(&disk, &["c=0..2*sqrt(k*m)"], "peak(abs(theta))", 11, s);
+    let (best, value, _) = brute_force(&disk, &["c=linspace(0, 2*sqrt(k*m), 200)"], &ev);
+    let step = 2.0 * (10.0f64 * 52.5).sqrt() / 199.0;
+    let c = opt.best.values[0];
+    assert!((c - best[0]).abs() <= step, "c {c} vs sweep {}", best[0]);
+    assert!(
+        opt.best.value <= value * (1.0 + 1e-9),
+        "{} vs {value}",
+        opt.best.value
+    );
+    assert_eq!(opt.sides, vec![Side::Interior]);
+    // Inside the first step of the 20-value grid, whose best point is c = 0.
+    assert!(c > 0.1 && c < 2.0 * (10.0f64 * 52.5).sqrt() / 19.0, "{c}");
+}
+
 /// The largest primary amplitude over forcing frequency, in units of the static deflection,
 /// of an undamped primary with an absorber of mass ratio μ, tuning f = ω_a/ω_p and damping
 /// ratio ζ (of the absorber, at its own frequency); g = ω/ω_p.
@@ -191,9 +227,9 @@ fn tuned_mass_damper_h_infinity_optimum_is_the_analytic_one() {
             / (3.0 * (64.0 + 80.0 * mu + 27.0 * mu * mu)))
             .sqrt();
     let zeta_exact = 0.25 * ((8.0 + 9.0 * mu - 4.0 * (4.0 + 3.0 * mu).sqrt()) / (1.0 + mu)).sqrt();
-    assert!((f / f_exact - 1.0).abs() < 2e-5, "f {f} vs {f_exact}");
+    assert!((f / f_exact - 1.0).abs() < 1e-6, "f {f} vs {f_exact}");
     assert!(
-        (zeta / zeta_exact - 1.0).abs() < 2e-3,
+        (zeta / zeta_exact - 1.0).abs() < 1e-5,
         "zeta {zeta} vs {zeta_exact}"
     );
     assert!(h <= h_infinity(mu, f_exact, zeta_exact) * (1.0 + 1e-7));

@@ -170,6 +170,8 @@ impl Setup<'_> {
         let x_opt = xp.add(h.mul(z));
         let optimal = self.harmonic_value(x_opt.abs(), &others);
         let excitation = self.excitation(w0)?;
+        // The response's scale, for telling a zero amplitude (no phase) from a small one.
+        let scale_x = xp.abs().max(passive_x.abs()).max(h.abs() * fmax);
         let reference = excitation.as_ref().map(|(_, r)| *r);
         // The closed form: F̂ = −X_p/h, clipped to the disk.
         let mut zc = C(0.0, 0.0).sub(xp).div(h);
@@ -177,22 +179,22 @@ impl Setup<'_> {
             zc = zc.scale(fmax / zc.abs());
         }
         let closed_form = ClosedForm {
-            force: sinusoid(zc, reference),
+            force: sinusoid(zc, reference, fmax),
             value: self.harmonic_value(xp.add(h.mul(zc)).abs(), &others),
         };
         let out_of_phase = reference.map(|r| {
             let d = C(0.0, 0.0).sub(r).scale(1.0 / r.abs());
             let hd = h.mul(d);
             let at = |amp: f64| self.harmonic_value(xp.add(hd.scale(amp)).abs(), &others);
-            let best = (-(hd.conj().mul(xp)).0 / (hd.abs() * hd.abs())).clamp(0.0, fmax);
+            let best = (-(hd.conj().mul(xp)).0 / (hd.abs() * hd.abs())).clamp(0.0, fmax) + 0.0;
             let value = at(fmax);
             OutOfPhase {
-                force: sinusoid(d.scale(fmax), reference),
+                force: sinusoid(d.scale(fmax), reference, fmax),
                 value,
                 reduction: 1.0 - value / passive,
                 best_amplitude: best,
                 best_value: at(best),
-                response: Some(sinusoid(xp.add(hd.scale(fmax)), reference)),
+                response: Some(sinusoid(xp.add(hd.scale(fmax)), reference, scale_x)),
             }
         });
         let (sa, cb) = z.sin_cos();
@@ -202,8 +204,12 @@ impl Setup<'_> {
             cos: cb,
         };
         self.notes.push(format!(
-            "steady state at ω = {w0} rad/s: X = X_p + h·F̂ with X_p = {:.6e}{:+.6e}i and h = {:.6e}{:+.6e}i per unit force",
-            xp.0, xp.1, h.0, h.1
+            "steady state at ω = {} rad/s: X = X_p + h·F̂ with X_p = {:.6e}{:+.6e}i and h = {:.6e}{:+.6e}i per unit force",
+            short(w0),
+            xp.0,
+            xp.1,
+            h.0,
+            h.1
         ));
         Ok(Active {
             actuator: self.problem.actuator.clone(),
@@ -211,14 +217,14 @@ impl Setup<'_> {
             objective: self.objective.text.clone(),
             parametrisation: Parametrisation::Harmonic,
             frequency: Some(w0),
-            excitation: excitation.map(|(name, r)| (name, sinusoid(r, None))),
+            excitation: excitation.map(|(name, r)| (name, sinusoid(r, None, 0.0))),
             passive,
             optimal,
             reduction: 1.0 - optimal / passive,
             force,
-            fundamental: Some(sinusoid(z, reference)),
-            response: Some(sinusoid(x_opt, reference)),
-            passive_response: Some(sinusoid(passive_x, reference)),
+            fundamental: Some(sinusoid(z, reference, fmax)),
+            response: Some(sinusoid(x_opt, reference, scale_x)),
+            passive_response: Some(sinusoid(passive_x, reference, scale_x)),
             bound_active: z.abs() >= fmax * (1.0 - 1e-6),
             solver: solved.report,
             out_of_phase,

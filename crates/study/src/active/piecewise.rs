@@ -262,7 +262,7 @@ impl Setup<'_> {
             let samples = |tk: f64| Some(force.at(tk));
             // Over the objective's window, as a least-squares fit (it need not be exact).
             fundamental(&samples, w, &rows.iter().map(|&k| t[k]).collect::<Vec<_>>())
-                .map(|(a, b)| sinusoid(C::of(a, b), reference))
+                .map(|(a, b)| sinusoid(C::of(a, b), reference, fmax))
         });
         let mut y_out_of_phase = None;
         let out_of_phase = match (w0, reference) {
@@ -291,7 +291,7 @@ impl Setup<'_> {
                 let best_value = at(best);
                 y_out_of_phase = Some(y_oop);
                 Some(OutOfPhase {
-                    force: sinusoid(d, reference),
+                    force: sinusoid(d, reference, fmax),
                     value,
                     reduction: 1.0 - value / passive,
                     best_amplitude: best,
@@ -349,7 +349,7 @@ impl Setup<'_> {
             objective: self.objective.text.clone(),
             parametrisation: Parametrisation::PiecewiseLinear,
             frequency: w0,
-            excitation: excitation.map(|(name, r)| (name, sinusoid(r, None))),
+            excitation: excitation.map(|(name, r)| (name, sinusoid(r, None, 0.0))),
             passive,
             optimal,
             reduction: 1.0 - optimal / passive,
