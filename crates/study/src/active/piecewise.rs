@@ -70,9 +70,12 @@ impl Setup<'_> {
                 ),
             ));
         }
+        // The exact discretisation steps on the output grid (its step is --dt otherwise); the
+        // other methods keep the step they were given.
+        let exact = matches!(settings.method, Method::Auto | Method::Exact);
         let sim_settings = Settings {
             output_step: Some(h_out),
-            dt: None,
+            dt: if exact { None } else { settings.dt },
             ..settings
         };
         let n = self.eqs.coordinates.len();
