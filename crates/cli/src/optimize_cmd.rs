@@ -27,8 +27,8 @@ pub struct OptimizeArgs {
     /// peak(abs(x)), peak(x) or rms(x) of one coordinate (active).
     #[arg(long, value_name = "EXPR")]
     pub minimize: String,
-    /// Grid points per variable before the local search (default 21, fewer above two
-    /// variables).
+    /// Grid points per variable before the local search (default: the most, up to 21, that
+    /// keep the grid within 10,000 points: 21 for up to three variables, 10 for four).
     #[arg(long, value_name = "N")]
     pub grid: Option<usize>,
     /// How many grid points start a local search.

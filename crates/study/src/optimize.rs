@@ -219,8 +219,8 @@ impl Space<'_> {
 /// How to search.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
-    /// Grid points per variable, both ends included (0: 21, fewer above two variables so the
-    /// grid stays near 10,000 points).
+    /// Grid points per variable, both ends included (0: the most, up to 21, that keep the grid
+    /// within 10,000 points: 21 for up to three variables, 10 for four).
     pub grid: usize,
     /// How many grid points start a local search.
     pub starts: usize,
