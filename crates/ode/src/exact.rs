@@ -172,6 +172,23 @@ impl Stepper for Exact {
             options.t_end,
             &mut self.stats.rhs_evaluations,
         )?;
+        // The fit must also hold at every time the first-order hold would sample, or a short
+        // pulse between its sample times would vanish.
+        let fitted = match fitted {
+            Some(h)
+                if crate::harmonic::matches_on_grid(
+                    &h,
+                    sys,
+                    options.t0,
+                    options.t_end,
+                    self.h,
+                    &mut self.stats.rhs_evaluations,
+                )? =>
+            {
+                Some(h)
+            }
+            _ => None,
+        };
         self.hold = Some(match fitted {
             Some(h) => {
                 self.p = h.coefficients;

@@ -107,6 +107,49 @@ pub fn fit(
     }))
 }
 
+/// The most grid times [`matches_on_grid`] evaluates the input at (a longer grid is checked at
+/// every k-th time).
+pub const MAX_GRID_CHECKS: usize = 200_000;
+
+/// Whether the fitted `h` reproduces g(t) at the grid times t0 + k·step in [t0, t1] (to the
+/// fit's own tolerance): the fit samples a few dozen times, so a short pulse between them
+/// would pass it, while a stepper on this grid samples the input at every step.
+pub fn matches_on_grid(
+    h: &Harmonic,
+    sys: &mut dyn System,
+    t0: f64,
+    t1: f64,
+    step: f64,
+    evaluations: &mut u64,
+) -> Result<bool, SolveError> {
+    let m = h.coefficients.rows;
+    let nb = h.coefficients.cols;
+    let steps = ((t1 - t0) / step).ceil().max(0.0) as usize;
+    let stride = steps.div_ceil(MAX_GRID_CHECKS).max(1);
+    let scale = h
+        .coefficients
+        .data
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut g = vec![0.0; m];
+    let mut row = vec![0.0; nb];
+    for k in (0..=steps).step_by(stride) {
+        let t = (t0 + k as f64 * step).min(t1);
+        sys.lti_input(t, &mut g)
+            .map_err(|e| SolveError::evaluation(t, e))?;
+        *evaluations += 1;
+        basis(&h.frequencies, t, &mut row);
+        for (i, &gi) in g.iter().enumerate() {
+            let fitted: f64 = (0..nb).map(|j| h.coefficients.get(i, j) * row[j]).sum();
+            let err = (fitted - gi).abs();
+            if err.is_nan() || err > 1e-10 * scale.max(gi.abs()).max(f64::MIN_POSITIVE) {
+                return Ok(false);
+            }
+        }
+    }
+    Ok(true)
+}
+
 /// Minimises ‖Φ P − G‖ column by column (P returned transposed: one row per column of G),
 /// by Householder QR. None when Φ is rank-deficient.
 fn least_squares(phi: &Rect, g: &Rect) -> Option<Rect> {

@@ -284,3 +284,53 @@ fn dopri5_rational() {
         }
     }
 }
+
+/// A short force pulse between the harmonic fit's sample times: the exact method must not
+/// mistake the input for zero. It falls back to the first-order hold, which is exact for this
+/// triangle (its corners lie on the grid), and agrees with fine-step RK4.
+#[test]
+fn exact_does_not_miss_a_short_pulse() {
+    let yaml = r#"
+sulky: 1
+name: pulse
+units: none
+parameters:
+  m: 2
+  k: 800
+  c: 4
+coordinates:
+  x: {}
+inputs:
+  F: 1000*max(0, 1 - abs(t - 0.5)/0.01)
+components:
+  - {type: mass, name: body, coordinate: x, value: m}
+  - {type: spring, name: spring, between: [x, 0], stiffness: k}
+  - {type: damper, name: damper, between: [x, 0], coefficient: c}
+  - {type: force, name: pulse, at: x, value: F}
+"#;
+    use sulky_ode::{Method, Settings};
+    let peak = |method: Method, dt: Option<f64>| {
+        let mut eqs = common::equations_text(yaml);
+        let mut mech = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+        let s = Settings {
+            method,
+            t_end: 1.0,
+            dt,
+            output_step: Some(0.005),
+            ..Settings::default()
+        };
+        let sim = sulky_ode::simulate(&mut mech, &s, &mut |_| {}).unwrap();
+        sim.states
+            .chunks(2)
+            .map(|x| x[0].abs())
+            .fold(0.0f64, f64::max)
+    };
+    let exact = peak(Method::Exact, None);
+    let rk4 = peak(Method::Rk4, Some(1e-5));
+    // The impulse is 10 N·s: roughly 10/(m ω) = 0.25 m of swing.
+    assert!(exact > 0.1, "the pulse was missed: peak {exact}");
+    assert!(
+        ((exact - rk4) / rk4).abs() < 1e-6,
+        "exact {exact} vs rk4 {rk4}"
+    );
+}
