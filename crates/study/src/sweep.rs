@@ -37,27 +37,32 @@ pub fn run(
     // Chunks of cases: an evaluator batches what its path allows within a chunk and writes
     // into the chunk's slots of the result (allocated once, in case order); the progress
     // counter is touched once per chunk.
-    let mut metrics: Vec<Result<Values, String>> = vec![Ok(Values::new()); cases.len()];
-    pool.install(|| {
-        metrics
-            .par_chunks_mut(CHUNK)
-            .zip(cases.par_chunks(CHUNK))
-            .for_each_init(
-                || (evaluator.clone(), Vec::new()),
-                |(ev, values), (out, chunk)| {
-                    values.clear();
-                    values.extend(chunk.iter().map(|&k| grid.case(k)));
-                    ev.evaluate_into(values, out);
-                    let d = done.fetch_add(chunk.len(), std::sync::atomic::Ordering::Relaxed);
-                    progress(d + chunk.len());
-                },
-            );
-    });
-    let results = cases
-        .into_iter()
-        .zip(metrics)
-        .map(|(index, metrics)| CaseResult { index, metrics })
+    // The results are allocated once, in case order, and each chunk's are moved in from a
+    // small buffer that stays in cache.
+    let mut results: Vec<CaseResult> = cases
+        .iter()
+        .map(|&index| CaseResult {
+            index,
+            metrics: Ok(Values::new()),
+        })
         .collect();
+    pool.install(|| {
+        results.par_chunks_mut(CHUNK).for_each_init(
+            || (evaluator.clone(), Vec::new(), Vec::new()),
+            |(ev, values, slots), out| {
+                values.clear();
+                values.extend(out.iter().map(|r| grid.case(r.index)));
+                slots.clear();
+                slots.resize(out.len(), Ok(Values::new()));
+                ev.evaluate_into(values, slots);
+                for (r, m) in out.iter_mut().zip(slots.drain(..)) {
+                    r.metrics = m;
+                }
+                let d = done.fetch_add(out.len(), std::sync::atomic::Ordering::Relaxed);
+                progress(d + out.len());
+            },
+        );
+    });
     Ok(results)
 }
 
