@@ -9,12 +9,24 @@
 //!
 //! Compilation also picks cheaper, more accurate operations than the canonical form spells out:
 //! `a + (-1)*b` becomes `a - b`, `a * b^-1` becomes `a / b`, `x^2` a multiplication, `x^(1/2)`
-//! a square root and small integer powers `powi`.
+//! a square root and small integer powers `powi`. Two instructions with the same operation on
+//! the same registers (which different DAG nodes can lower to) are merged, instructions no
+//! output needs are dropped, and `sin` and `cos` of one argument are computed by one call
+//! (`sin_cos`). None of this changes a result by a bit: every value is computed by the same
+//! operation from the same operands as the canonical form's lowering.
+//!
+//! **Fixed inputs.** In a simulation most inputs are parameters, which stay the same over
+//! millions of evaluations. [`Tape::compile_split`] declares the inputs after a given position
+//! *fixed*: the instructions that depend on fixed inputs and constants alone are placed first,
+//! run once by [`Tape::set_fixed`], and skipped by [`Tape::eval_varying`], which reads only the
+//! varying inputs. [`Tape::eval`] always runs every instruction.
 
 #![allow(
     clippy::float_cmp,
     reason = "canonical forms compare numbers exactly: 1, -1, 1/2 and 2 are identities or special forms, not approximations"
 )]
+
+use std::cell::Cell;
 
 use crate::hash::FastMap;
 
@@ -23,7 +35,7 @@ use crate::func::Func;
 use crate::pool::{Expr, Leaf, Node, Pool};
 
 /// One tape instruction; operands are register indices.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Op {
     Add(u32, u32),
     Sub(u32, u32),
@@ -37,6 +49,10 @@ enum Op {
     Powf(u32, u32),
     F1(Func, u32),
     F2(Func, u32, u32),
+    /// `sin` of the operand into this instruction's register and its `cos` into the next
+    /// one's. The next instruction is always `F1(Func::Cos, a)` of the same operand, so an
+    /// evaluator that does not fuse the two may treat this one as `F1(Func::Sin, a)`.
+    SinCos(u32),
 }
 
 /// A tape needs a value for a leaf that is not among its inputs.
@@ -61,17 +77,37 @@ pub struct TapeError {
 #[derive(Clone, Debug)]
 pub struct Tape {
     inputs: usize,
+    /// Inputs `[..varying]` vary between calls of [`Tape::eval_varying`]; the others are fixed.
+    varying: usize,
     constants: Vec<f64>,
     ops: Vec<Op>,
+    /// `ops[..fixed]` read fixed inputs, constants and each other only.
+    fixed: usize,
     /// The node each instruction computes, for [`Tape::eval_checked`].
     sources: Vec<Expr>,
     outputs: Vec<u32>,
+    /// The length of a workspace's registers: the registers in use, padded to a power of two
+    /// (see `run`).
+    padded: usize,
 }
 
 /// The registers of one evaluation; make one per thread with [`Tape::workspace`].
 #[derive(Clone, Debug)]
 pub struct TapeWorkspace {
     registers: Vec<f64>,
+    fixed: Fixed,
+}
+
+/// What the registers of the fixed inputs and instructions hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Fixed {
+    /// Nothing yet: [`Tape::eval_varying`] needs [`Tape::set_fixed`] first.
+    Unset,
+    /// Fixed inputs, but the instructions may not have run on them all (a checked evaluation
+    /// stopped early): [`Tape::eval_varying`] runs them first.
+    Stale,
+    /// Fixed inputs and the values of every instruction that depends on them alone.
+    Ready,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
@@ -89,6 +125,8 @@ struct Compiler<'a> {
     constants: Vec<f64>,
     constant_index: FastMap<u64, u32>,
     ops: Vec<(Op, Expr)>,
+    /// Every instruction emitted, by operation and operands (value numbering).
+    op_index: FastMap<Op, u32>,
     memo: FastMap<Key, u32>,
 }
 
@@ -115,6 +153,35 @@ impl Tape {
     /// assert_eq!(out[0], 18.0);
     /// ```
     pub fn compile(pool: &Pool, outputs: &[Expr], inputs: &[Leaf]) -> Result<Tape, MissingInput> {
+        Tape::compile_split(pool, outputs, inputs, inputs.len())
+    }
+
+    /// Compiles like [`Tape::compile`], with `inputs[varying..]` fixed (parameters): the
+    /// instructions that depend on them and on constants alone run in [`Tape::set_fixed`],
+    /// the others in [`Tape::eval_varying`].
+    ///
+    /// ```
+    /// use sulky_expr::{Pool, Scope, Tape};
+    /// let mut pool = Pool::new();
+    /// let e = pool.parse("k*m*x", &Scope::default()).unwrap();
+    /// let inputs = [pool.sym_leaf("x", 0), pool.sym_leaf("k", 0), pool.sym_leaf("m", 0)];
+    /// let tape = Tape::compile_split(&pool, &[e], &inputs, 1).unwrap();
+    /// let mut ws = tape.workspace();
+    /// tape.set_fixed(&[2.0, 5.0], &mut ws); // k·m is computed here, once
+    /// let mut out = [0.0];
+    /// tape.eval_varying(&[3.0], &mut ws, &mut out);
+    /// assert_eq!(out[0], 30.0);
+    /// ```
+    ///
+    /// # Panics
+    /// When `varying` exceeds the number of inputs.
+    pub fn compile_split(
+        pool: &Pool,
+        outputs: &[Expr],
+        inputs: &[Leaf],
+        varying: usize,
+    ) -> Result<Tape, MissingInput> {
+        assert!(varying <= inputs.len(), "more varying inputs than inputs");
         let order = pool.topological(outputs);
         let mut c = Compiler {
             pool,
@@ -126,25 +193,34 @@ impl Tape {
             constants: Vec::new(),
             constant_index: FastMap::default(),
             ops: Vec::new(),
+            op_index: FastMap::default(),
             memo: FastMap::default(),
         };
         for &e in &order {
             c.emit(e)?;
         }
         let outputs: Vec<u32> = outputs.iter().map(|&e| c.memo[&Key::Node(e)]).collect();
-        Ok(c.finish(inputs.len(), outputs))
+        Ok(c.finish(inputs.len(), varying, outputs))
     }
 
     /// A fresh set of registers for this tape (the only allocation evaluation needs).
     pub fn workspace(&self) -> TapeWorkspace {
-        let mut registers = vec![0.0; self.inputs + self.constants.len() + self.ops.len()];
+        let mut registers = vec![0.0; self.padded];
         registers[self.inputs..self.inputs + self.constants.len()].copy_from_slice(&self.constants);
-        TapeWorkspace { registers }
+        TapeWorkspace {
+            registers,
+            fixed: Fixed::Unset,
+        }
     }
 
     /// How many inputs it reads.
     pub fn inputs(&self) -> usize {
         self.inputs
+    }
+
+    /// How many of its inputs vary between calls of [`Tape::eval_varying`] (the first ones).
+    pub fn varying_inputs(&self) -> usize {
+        self.varying
     }
 
     /// How many outputs it writes.
@@ -157,9 +233,20 @@ impl Tape {
         self.ops.len()
     }
 
+    /// How many of them [`Tape::eval_varying`] runs (the others depend on fixed inputs only).
+    pub fn varying_len(&self) -> usize {
+        self.ops.len() - self.fixed
+    }
+
     /// Whether it runs no instruction (every output is an input or a constant).
     pub fn is_empty(&self) -> bool {
         self.ops.is_empty()
+    }
+
+    /// Checks that `ws` was made by this tape.
+    #[inline]
+    fn check_workspace(&self, ws: &TapeWorkspace) {
+        assert_eq!(ws.registers.len(), self.padded, "workspace of another tape");
     }
 
     /// Evaluates every output. Unchecked: a value outside a function's domain gives NaN, which
@@ -171,20 +258,67 @@ impl Tape {
     pub fn eval(&self, inputs: &[f64], ws: &mut TapeWorkspace, out: &mut [f64]) {
         assert_eq!(inputs.len(), self.inputs, "tape input count");
         assert_eq!(out.len(), self.outputs.len(), "tape output count");
-        let r = &mut ws.registers;
-        assert_eq!(
-            r.len(),
-            self.inputs + self.constants.len() + self.ops.len(),
-            "workspace of another tape"
-        );
-        r[..self.inputs].copy_from_slice(inputs);
+        self.check_workspace(ws);
+        ws.registers[..self.inputs].copy_from_slice(inputs);
         let base = self.inputs + self.constants.len();
-        for (i, op) in self.ops.iter().enumerate() {
-            r[base + i] = apply(op, r);
+        run(&self.ops, &mut ws.registers, base);
+        ws.fixed = Fixed::Ready;
+        gather(&self.outputs, &ws.registers, out);
+    }
+
+    /// Sets the fixed inputs (`inputs[varying..]` of [`Tape::compile_split`]) and runs the
+    /// instructions that depend on them alone, for the calls of [`Tape::eval_varying`] that
+    /// follow.
+    ///
+    /// # Panics
+    /// When `fixed` or the workspace do not have this tape's sizes.
+    pub fn set_fixed(&self, fixed: &[f64], ws: &mut TapeWorkspace) {
+        assert_eq!(
+            fixed.len(),
+            self.inputs - self.varying,
+            "tape fixed input count"
+        );
+        self.check_workspace(ws);
+        ws.registers[self.varying..self.inputs].copy_from_slice(fixed);
+        let base = self.inputs + self.constants.len();
+        run(&self.ops[..self.fixed], &mut ws.registers, base);
+        ws.fixed = Fixed::Ready;
+    }
+
+    /// Evaluates every output from the varying inputs (`inputs[..varying]` of
+    /// [`Tape::compile_split`]) and the fixed ones last given to [`Tape::set_fixed`] (or to
+    /// [`Tape::eval`]), running only the instructions that depend on varying inputs. Unchecked,
+    /// as [`Tape::eval`].
+    ///
+    /// # Panics
+    /// When `varying`, `out` or the workspace do not have this tape's sizes, or the workspace
+    /// has never been given fixed inputs.
+    #[inline]
+    pub fn eval_varying(&self, varying: &[f64], ws: &mut TapeWorkspace, out: &mut [f64]) {
+        assert_eq!(varying.len(), self.varying, "tape varying input count");
+        assert_eq!(out.len(), self.outputs.len(), "tape output count");
+        self.check_workspace(ws);
+        if ws.fixed != Fixed::Ready {
+            self.redo_fixed(ws);
         }
-        for (o, &reg) in out.iter_mut().zip(&self.outputs) {
-            *o = r[reg as usize];
-        }
+        copy_small(&mut ws.registers[..self.varying], varying);
+        let base = self.inputs + self.constants.len() + self.fixed;
+        run(&self.ops[self.fixed..], &mut ws.registers, base);
+        gather(&self.outputs, &ws.registers, out);
+    }
+
+    /// Runs the fixed instructions on the fixed inputs in the registers, after a checked
+    /// evaluation that may have stopped before them.
+    #[cold]
+    #[inline(never)]
+    fn redo_fixed(&self, ws: &mut TapeWorkspace) {
+        assert!(
+            ws.fixed == Fixed::Stale,
+            "Tape::set_fixed must be called before Tape::eval_varying"
+        );
+        let base = self.inputs + self.constants.len();
+        run(&self.ops[..self.fixed], &mut ws.registers, base);
+        ws.fixed = Fixed::Ready;
     }
 
     /// Evaluates like [`Tape::eval`] but stops at the first instruction whose result is not
@@ -197,6 +331,8 @@ impl Tape {
     ) -> Result<(), TapeError> {
         assert_eq!(inputs.len(), self.inputs, "tape input count");
         assert_eq!(out.len(), self.outputs.len(), "tape output count");
+        self.check_workspace(ws);
+        ws.fixed = Fixed::Stale;
         let r = &mut ws.registers;
         r[..self.inputs].copy_from_slice(inputs);
         let base = self.inputs + self.constants.len();
@@ -215,13 +351,87 @@ impl Tape {
             }
             r[base + i] = v;
         }
-        for (o, &reg) in out.iter_mut().zip(&self.outputs) {
-            *o = r[reg as usize];
-        }
+        ws.fixed = Fixed::Ready;
+        gather(&self.outputs, r, out);
         Ok(())
     }
 }
 
+/// Runs `ops`, whose results go to the registers from `first` on. The registers are seen as
+/// cells so that the results can be written through an iterator while the operands are read
+/// by index, and there is a power of two of them, so that an index masked with their number
+/// less one is in bounds by construction: neither needs a bounds check (an operand index is
+/// always below the register count, so the mask leaves it unchanged).
+#[inline(always)]
+fn run(ops: &[Op], registers: &mut [f64], first: usize) {
+    let r = Cell::from_mut(registers).as_slice_of_cells();
+    let results = &r[first..first + ops.len()];
+    debug_assert!(r.len().is_power_of_two());
+    let mask = r.len().wrapping_sub(1);
+    let r = &r[..=mask];
+    let g = |i: u32| r[i as usize & mask].get();
+    let mut it = ops.iter().zip(results);
+    while let Some((op, result)) = it.next() {
+        let v = match *op {
+            Op::Add(a, b) => g(a) + g(b),
+            Op::Sub(a, b) => g(a) - g(b),
+            Op::Mul(a, b) => g(a) * g(b),
+            Op::Div(a, b) => g(a) / g(b),
+            Op::Neg(a) => -g(a),
+            Op::Recip(a) => 1.0 / g(a),
+            Op::Square(a) => {
+                let x = g(a);
+                x * x
+            }
+            Op::Sqrt(a) => g(a).sqrt(),
+            Op::Powi(a, n) => g(a).powi(n),
+            Op::Powf(a, b) => power(g(a), g(b)),
+            Op::F1(f, a) => f.apply(g(a), 0.0),
+            Op::F2(f, a, b) => f.apply(g(a), g(b)),
+            Op::SinCos(a) => {
+                let (s, c) = sin_cos(g(a));
+                // The next instruction is this operand's cos: write it and skip it.
+                if let Some((_, next)) = it.next() {
+                    next.set(c);
+                }
+                s
+            }
+        };
+        result.set(v);
+    }
+}
+
+/// `x.sin_cos()` in a function of its own: inlined into the loop, the cosine's call would be
+/// moved into the branch that stores it, and the two calls would no longer be fused into one
+/// (glibc's `sincos`, which gives the same bits as `sin` and `cos`).
+#[inline(never)]
+fn sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+
+/// out[k] = the register of output k.
+#[inline(always)]
+fn gather(outputs: &[u32], registers: &[f64], out: &mut [f64]) {
+    for (o, &reg) in out.iter_mut().zip(outputs) {
+        *o = registers[reg as usize];
+    }
+}
+
+/// `dst ← src` for the few values of a tape's varying inputs, without a call to `memcpy`.
+#[inline(always)]
+fn copy_small(dst: &mut [f64], src: &[f64]) {
+    match (dst, src) {
+        ([d], [s]) => *d = *s,
+        ([d0, d1], [s0, s1]) => {
+            *d0 = *s0;
+            *d1 = *s1;
+        }
+        (dst, src) => dst.copy_from_slice(src),
+    }
+}
+
+/// One instruction's value, each on its own (for [`Tape::eval_checked`]: a `SinCos` gives the
+/// sine, and the cosine that follows it is computed by itself).
 #[inline(always)]
 fn apply(op: &Op, r: &[f64]) -> f64 {
     let g = |i: u32| r[i as usize];
@@ -241,6 +451,7 @@ fn apply(op: &Op, r: &[f64]) -> f64 {
         Op::Powf(a, b) => power(g(a), g(b)),
         Op::F1(f, a) => f.apply(g(a), 0.0),
         Op::F2(f, a, b) => f.apply(g(a), g(b)),
+        Op::SinCos(a) => g(a).sin(),
     }
 }
 
@@ -252,9 +463,32 @@ fn operands(op: &Op) -> (u32, Option<u32>) {
         | Op::Div(a, b)
         | Op::Powf(a, b)
         | Op::F2(_, a, b) => (a, Some(b)),
-        Op::Neg(a) | Op::Recip(a) | Op::Square(a) | Op::Sqrt(a) | Op::Powi(a, _) | Op::F1(_, a) => {
-            (a, None)
-        }
+        Op::Neg(a)
+        | Op::Recip(a)
+        | Op::Square(a)
+        | Op::Sqrt(a)
+        | Op::Powi(a, _)
+        | Op::F1(_, a)
+        | Op::SinCos(a) => (a, None),
+    }
+}
+
+/// `op` with its operands renamed by `map`.
+fn map_operands(op: Op, map: impl Fn(u32) -> u32) -> Op {
+    match op {
+        Op::Add(a, b) => Op::Add(map(a), map(b)),
+        Op::Sub(a, b) => Op::Sub(map(a), map(b)),
+        Op::Mul(a, b) => Op::Mul(map(a), map(b)),
+        Op::Div(a, b) => Op::Div(map(a), map(b)),
+        Op::Neg(a) => Op::Neg(map(a)),
+        Op::Recip(a) => Op::Recip(map(a)),
+        Op::Square(a) => Op::Square(map(a)),
+        Op::Sqrt(a) => Op::Sqrt(map(a)),
+        Op::Powi(a, n) => Op::Powi(map(a), n),
+        Op::Powf(a, b) => Op::Powf(map(a), map(b)),
+        Op::F1(f, a) => Op::F1(f, map(a)),
+        Op::F2(f, a, b) => Op::F2(f, map(a), map(b)),
+        Op::SinCos(a) => Op::SinCos(map(a)),
     }
 }
 
@@ -270,6 +504,7 @@ fn explain(op: &Op, a: f64, b: f64, v: f64) -> String {
         Op::F1(f, _) | Op::F2(f, ..) => f
             .domain_error(a, b)
             .unwrap_or_else(|| format!("`{}` overflows to {v}", f.name())),
+        Op::SinCos(_) => format!("`sin` overflows to {v}"),
         _ => format!("the value overflows to {v}"),
     }
 }
@@ -286,9 +521,22 @@ impl Compiler<'_> {
         i
     }
 
+    /// The register of `op`: a new instruction, or the one that already computes it.
     fn push(&mut self, op: Op, source: Expr) -> u32 {
+        // a + b and a·b are the same numbers as b + a and b·a (IEEE 754 addition and
+        // multiplication commute), so one operand order serves both.
+        let op = match op {
+            Op::Add(a, b) if b < a => Op::Add(b, a),
+            Op::Mul(a, b) if b < a => Op::Mul(b, a),
+            op => op,
+        };
+        if let Some(&r) = self.op_index.get(&op) {
+            return r;
+        }
         self.ops.push((op, source));
-        TAG_OP | (self.ops.len() as u32 - 1)
+        let r = TAG_OP | (self.ops.len() as u32 - 1);
+        self.op_index.insert(op, r);
+        r
     }
 
     fn emit(&mut self, e: Expr) -> Result<u32, MissingInput> {
@@ -418,10 +666,7 @@ impl Compiler<'_> {
             };
             *slot = Some(match *slot {
                 None => r,
-                Some(a) => {
-                    self.ops.push((Op::Mul(a, r), e));
-                    TAG_OP | (self.ops.len() as u32 - 1)
-                }
+                Some(a) => self.push(Op::Mul(a, r), e),
             });
         }
         let magnitude = match (numerator, denominator) {
@@ -475,40 +720,108 @@ impl Compiler<'_> {
         Ok(r)
     }
 
-    /// Renumbers registers into `[inputs | constants | ops]`.
-    fn finish(self, inputs: usize, outputs: Vec<u32>) -> Tape {
+    /// Drops the instructions no output needs, puts those that depend on fixed inputs and
+    /// constants alone first, fuses `sin` and `cos` of one operand, and renumbers registers
+    /// into `[inputs | constants | ops]`.
+    fn finish(self, inputs: usize, varying: usize, outputs: Vec<u32>) -> Tape {
+        let n = self.ops.len();
+        let op_index = |r: u32| (r & TAG == TAG_OP).then_some((r & !TAG) as usize);
+        let mut live = vec![false; n];
+        for &o in &outputs {
+            if let Some(i) = op_index(o) {
+                live[i] = true;
+            }
+        }
+        for i in (0..n).rev() {
+            if live[i] {
+                let (a, b) = operands(&self.ops[i].0);
+                for r in std::iter::once(a).chain(b) {
+                    if let Some(j) = op_index(r) {
+                        live[j] = true;
+                    }
+                }
+            }
+        }
+        let mut fixed = vec![false; n];
+        for i in 0..n {
+            let (a, b) = operands(&self.ops[i].0);
+            fixed[i] = std::iter::once(a).chain(b).all(|r| match r & TAG {
+                TAG_INPUT => (r & !TAG) as usize >= varying,
+                TAG_CONST => true,
+                _ => fixed[(r & !TAG) as usize],
+            });
+        }
+        // Fixed instructions first, each group in its original (topological) order: a fixed
+        // instruction reads only fixed ones, so the order stays topological.
+        let order: Vec<usize> = (0..n)
+            .filter(|&i| live[i] && fixed[i])
+            .chain((0..n).filter(|&i| live[i] && !fixed[i]))
+            .collect();
+        let (mut sines, mut cosines) = (FastMap::default(), FastMap::default());
+        for &i in &order {
+            match self.ops[i].0 {
+                Op::F1(Func::Sin, a) => {
+                    sines.insert(a, i);
+                }
+                Op::F1(Func::Cos, a) => {
+                    cosines.insert(a, i);
+                }
+                _ => {}
+            }
+        }
+        // Each sin/cos pair moves to where the first of the two was: both read only their
+        // operand, which comes before either, and everything that reads them comes later.
+        let mut placed = vec![false; n];
+        let mut layout: Vec<(usize, bool)> = Vec::with_capacity(order.len());
+        for &i in &order {
+            if placed[i] {
+                continue;
+            }
+            let pair = match self.ops[i].0 {
+                Op::F1(Func::Sin, a) => cosines.get(&a).map(|&c| (i, c)),
+                Op::F1(Func::Cos, a) => sines.get(&a).map(|&s| (s, i)),
+                _ => None,
+            };
+            match pair {
+                Some((s, c)) => {
+                    layout.push((s, true));
+                    layout.push((c, false));
+                    placed[s] = true;
+                    placed[c] = true;
+                }
+                None => layout.push((i, false)),
+            }
+        }
+        let fixed_count = layout.iter().filter(|&&(i, _)| fixed[i]).count();
+        let mut position = vec![0u32; n];
+        for (k, &(i, _)) in layout.iter().enumerate() {
+            position[i] = k as u32;
+        }
         let base = (inputs + self.constants.len()) as u32;
         let map = |r: u32| -> u32 {
             let index = r & !TAG;
             match r & TAG {
                 TAG_INPUT => index,
                 TAG_CONST => inputs as u32 + index,
-                _ => base + index,
+                _ => base + position[index as usize],
             }
         };
-        let ops: Vec<Op> = self
-            .ops
+        let ops: Vec<Op> = layout
             .iter()
-            .map(|(op, _)| match *op {
-                Op::Add(a, b) => Op::Add(map(a), map(b)),
-                Op::Sub(a, b) => Op::Sub(map(a), map(b)),
-                Op::Mul(a, b) => Op::Mul(map(a), map(b)),
-                Op::Div(a, b) => Op::Div(map(a), map(b)),
-                Op::Neg(a) => Op::Neg(map(a)),
-                Op::Recip(a) => Op::Recip(map(a)),
-                Op::Square(a) => Op::Square(map(a)),
-                Op::Sqrt(a) => Op::Sqrt(map(a)),
-                Op::Powi(a, n) => Op::Powi(map(a), n),
-                Op::Powf(a, b) => Op::Powf(map(a), map(b)),
-                Op::F1(f, a) => Op::F1(f, map(a)),
-                Op::F2(f, a, b) => Op::F2(f, map(a), map(b)),
+            .map(|&(i, fused)| match map_operands(self.ops[i].0, map) {
+                Op::F1(Func::Sin, a) if fused => Op::SinCos(a),
+                op => op,
             })
             .collect();
+        let padded = (inputs + self.constants.len() + ops.len()).next_power_of_two();
         Tape {
             inputs,
+            varying,
+            padded,
             constants: self.constants,
-            sources: self.ops.iter().map(|&(_, s)| s).collect(),
+            sources: layout.iter().map(|&(i, _)| self.ops[i].1).collect(),
             ops,
+            fixed: fixed_count,
             outputs: outputs.into_iter().map(map).collect(),
         }
     }
@@ -528,6 +841,16 @@ mod tests {
         let leaves: Vec<Leaf> = inputs.iter().map(|n| pool.sym_leaf(n, 0)).collect();
         let tape = Tape::compile(&pool, &outputs, &leaves).unwrap();
         (pool, tape)
+    }
+
+    fn compile_split(src: &[&str], inputs: &[&str], varying: usize) -> Tape {
+        let mut pool = Pool::new();
+        let outputs: Vec<Expr> = src
+            .iter()
+            .map(|s| pool.parse(s, &Scope::default()).unwrap())
+            .collect();
+        let leaves: Vec<Leaf> = inputs.iter().map(|n| pool.sym_leaf(n, 0)).collect();
+        Tape::compile_split(&pool, &outputs, &leaves, varying).unwrap()
     }
 
     #[test]
@@ -561,6 +884,103 @@ mod tests {
         both.eval(&[0.5, 2.0], &mut ws, &mut out);
         let s = (1.0f64).sin().powi(2);
         assert!((out[0] - (s + 0.5)).abs() < 1e-15 && (out[1] - 2.0 * s).abs() < 1e-15);
+    }
+
+    /// xorshift in [−1, 1).
+    fn random(seed: &mut u64) -> f64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        (*seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+
+    #[test]
+    fn sine_and_cosine_of_one_argument_are_one_call() {
+        let (_, tape) = compile(
+            &["a*sin(w*s) + b*cos(w*s)", "cos(w*s)*sin(s)", "cos(s)"],
+            &["s", "w", "a", "b"],
+        );
+        let fused: Vec<usize> = (0..tape.ops.len())
+            .filter(|&i| matches!(tape.ops[i], Op::SinCos(_)))
+            .collect();
+        assert_eq!(fused.len(), 2, "{:?}", tape.ops);
+        for i in fused {
+            let Op::SinCos(a) = tape.ops[i] else {
+                unreachable!()
+            };
+            assert_eq!(tape.ops[i + 1], Op::F1(Func::Cos, a));
+        }
+        // The fused call gives the bits of separate ones (eval_checked computes them apart).
+        let mut seed = 7;
+        let mut ws = tape.workspace();
+        let (mut fast, mut slow) = ([0.0; 3], [0.0; 3]);
+        for _ in 0..1000 {
+            let x: Vec<f64> = (0..4).map(|k| random(&mut seed) * 10f64.powi(k)).collect();
+            tape.eval(&x, &mut ws, &mut fast);
+            tape.eval_checked(&x, &mut ws, &mut slow).unwrap();
+            assert_eq!(fast.map(f64::to_bits), slow.map(f64::to_bits), "at {x:?}");
+        }
+    }
+
+    #[test]
+    fn repeated_and_unused_instructions_are_dropped() {
+        // k*x*y and y*x*k are one product; the two outputs share it, and nothing else is run.
+        let (_, tape) = compile(&["k*x*y + 1", "y*(x*k) - 1"], &["x", "y", "k"]);
+        assert_eq!(tape.len(), 4, "{:?}", tape.ops);
+        let mut ws = tape.workspace();
+        let mut out = [0.0; 2];
+        tape.eval(&[2.0, 3.0, 5.0], &mut ws, &mut out);
+        assert_eq!(out, [31.0, 29.0]);
+    }
+
+    #[test]
+    fn fixed_inputs_are_hoisted_out_of_the_varying_evaluation() {
+        let src = ["k*m*sin(w*s) + c*x*cos(w*s)", "sqrt(k/m)*x + c^2"];
+        let names = ["s", "x", "k", "m", "w", "c"];
+        let (_, full) = compile(&src, &names);
+        let split = compile_split(&src, &names, 2);
+        // k·m, k/m, sqrt(k/m) and c² are fixed: only the rest runs per call.
+        assert_eq!(split.len(), full.len());
+        assert_eq!(split.varying_len(), full.len() - 4, "{:?}", split.ops);
+        let mut seed = 11;
+        let (mut ws, mut ws_full) = (split.workspace(), full.workspace());
+        let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+        for round in 0..20 {
+            let p: Vec<f64> = (0..4).map(|_| 1.5 + random(&mut seed)).collect();
+            split.set_fixed(&p, &mut ws);
+            for _ in 0..50 {
+                let v = [10.0 * random(&mut seed), random(&mut seed)];
+                split.eval_varying(&v, &mut ws, &mut a);
+                let all: Vec<f64> = v.iter().chain(&p).copied().collect();
+                full.eval(&all, &mut ws_full, &mut b);
+                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "round {round}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_failed_checked_evaluation_leaves_the_fixed_part_to_be_redone() {
+        let mut pool = Pool::new();
+        let e = pool.parse("x/c + log(c)", &Scope::default()).unwrap();
+        let leaves = [pool.sym_leaf("x", 0), pool.sym_leaf("c", 0)];
+        let tape = Tape::compile_split(&pool, &[e], &leaves, 1).unwrap();
+        let mut ws = tape.workspace();
+        let mut out = [0.0];
+        // log(c) fails in the fixed part; the registers then hold c = -1 but not log(c).
+        assert!(tape.eval_checked(&[1.0, -1.0], &mut ws, &mut out).is_err());
+        tape.eval_varying(&[2.0], &mut ws, &mut out);
+        assert!(out[0].is_nan());
+        tape.set_fixed(&[1.0], &mut ws);
+        tape.eval_varying(&[2.0], &mut ws, &mut out);
+        assert_eq!(out[0], 2.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "set_fixed")]
+    fn varying_evaluation_needs_fixed_inputs_first() {
+        let (_, tape) = compile(&["x*k"], &["x", "k"]);
+        let mut ws = tape.workspace();
+        tape.eval_varying(&[1.0, 2.0], &mut ws, &mut [0.0]);
     }
 
     #[test]
