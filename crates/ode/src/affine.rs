@@ -7,22 +7,112 @@
 //! per parameter set, and only f(t) = r(t, 0, 0, 0) is interpreted, with the input definitions
 //! substituted into it so that it reads t and the parameters alone (no separate tape for the
 //! inputs). On the chain of 1000 masses the residual tape has about 9000 instructions and f
-//! none.
+//! none. The parameters are f's fixed inputs ([`Tape::compile_split`]), so per call only the
+//! instructions that depend on t run (on the disk model, 10 of 17), and f at the last time asked
+//! is kept: Dormand–Prince's last two stages share their time.
+//!
+//! K, C and M are kept by rows ([`Rows`]), and each row's sum is accumulated in a register in
+//! the order the entry-by-entry updates `r_i += K_ij q_j` (then C, then M) would run, so the
+//! result is the same to the bit.
 
 use std::collections::HashMap;
 
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
 
-/// f(t) compiled, and the entries of K, C and M as (row, column, value).
+/// f(t) compiled, and the entries of K, C and M row by row.
 #[derive(Clone, Debug)]
 pub(crate) struct Affine {
-    /// f over the slots from t on: t and the parameters.
+    /// f over t and the parameters, the parameters fixed.
     forcing: Tape,
+    /// f at the time (its bits) last evaluated, when f varies with t: Dormand–Prince's last two
+    /// stages share their time.
+    last: Option<(u64, Vec<f64>)>,
+    /// The number of coordinates (rows).
+    n: usize,
     t_slot: usize,
     ws: TapeWorkspace,
-    k: Vec<(usize, usize, f64)>,
-    c: Vec<(usize, usize, f64)>,
-    m: Vec<(usize, usize, f64)>,
+    k: Rows,
+    c: Rows,
+    m: Rows,
+    /// K and C side by side, over y = [q, q'] (each row's K entries, then its C entries).
+    kc: Rows,
+}
+
+/// A sparse matrix by rows (compressed sparse rows): row i's entries are the (column, value)
+/// pairs `entries[start[i]..start[i + 1]]`, in the order they were given.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Rows {
+    start: Vec<usize>,
+    entries: Vec<(usize, f64)>,
+}
+
+impl Rows {
+    /// The n-row matrix with `entries` (row, column, value), each row's in the given order.
+    pub(crate) fn new(
+        n: usize,
+        entries: impl Iterator<Item = (usize, usize, f64)> + Clone,
+    ) -> Rows {
+        let mut start = vec![0; n + 1];
+        for (i, _, _) in entries.clone() {
+            start[i + 1] += 1;
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        let mut next = start.clone();
+        let mut out = vec![(0, 0.0); start[n]];
+        for (i, j, v) in entries {
+            out[next[i]] = (j, v);
+            next[i] += 1;
+        }
+        Rows {
+            start,
+            entries: out,
+        }
+    }
+
+    /// The nonzero entries of a dense matrix given row by row, `cols` to a row.
+    pub(crate) fn from_dense(rows: usize, cols: usize, data: &[f64]) -> Rows {
+        Rows::new(
+            rows,
+            (0..rows).flat_map(move |i| {
+                (0..cols).filter_map(move |j| {
+                    let v = data[i * cols + j];
+                    (v != 0.0).then_some((i, j, v))
+                })
+            }),
+        )
+    }
+
+    /// Each row's entries, in row order.
+    #[inline(always)]
+    pub(crate) fn rows(&self) -> impl Iterator<Item = &[(usize, f64)]> {
+        self.start.windows(2).map(|w| &self.entries[w[0]..w[1]])
+    }
+
+    /// out_i ← out_i + Σ_j a_ij x_j for each row i, the sum accumulated in a register in the
+    /// entries' order (the same additions as `out_i += a_ij x_j` entry by entry).
+    #[inline(always)]
+    pub(crate) fn add_product(&self, x: &[f64], out: &mut [f64]) {
+        let n = out.len().min(self.start.len().saturating_sub(1));
+        let (start, out) = (&self.start[..=n], &mut out[..n]);
+        for i in 0..n {
+            let mut acc = out[i];
+            for &(j, a) in &self.entries[start[i]..start[i + 1]] {
+                acc += a * x[j];
+            }
+            out[i] = acc;
+        }
+    }
+}
+
+/// acc + Σ a·x_j over a row's entries (j, a), in their order.
+#[inline(always)]
+pub(crate) fn row_dot(row: &[(usize, f64)], x: &[f64], mut acc: f64) -> f64 {
+    for &(j, a) in row {
+        acc += a * x[j];
+    }
+    acc
 }
 
 impl Affine {
@@ -60,16 +150,29 @@ impl Affine {
             .iter()
             .map(|&r| pool.substitute(r, &map))
             .collect();
-        // Only t and the parameters are left (the tape does not copy the other slots in).
-        let forcing = Tape::compile(pool, &forcing, &leaves[t_slot..]).ok()?;
+        // Only t and the parameters are left (the tape does not copy the other slots in), and
+        // only t varies between calls.
+        let forcing = Tape::compile_split(pool, &forcing, &leaves[t_slot..], 1).ok()?;
         Some(Affine {
+            last: None,
+            n,
             t_slot,
             ws: forcing.workspace(),
             forcing,
-            k: Vec::new(),
-            c: Vec::new(),
-            m: Vec::new(),
+            k: Rows::default(),
+            c: Rows::default(),
+            m: Rows::default(),
+            kc: Rows::default(),
         })
+    }
+
+    /// Sets the parameters of f from the slots.
+    pub(crate) fn set_parameters(&mut self, slots: &[f64]) {
+        self.forcing
+            .set_fixed(&slots[self.t_slot + 1..], &mut self.ws);
+        // Held at no time yet: the bits of NaN, which no time has.
+        self.last =
+            (self.forcing.varying_len() > 0).then(|| (f64::NAN.to_bits(), vec![0.0; self.n]));
     }
 
     /// Sets K and C from the tangent entries (row, column, 0 for K or 1 for C) and their values,
@@ -81,48 +184,80 @@ impl Affine {
         mass: &[(usize, usize)],
         mass_values: &[f64],
     ) {
-        self.k.clear();
-        self.c.clear();
-        for (&(i, j, which), &v) in tangent.iter().zip(tangent_values) {
-            if which == 0 {
-                self.k.push((i, j, v));
-            } else {
-                self.c.push((i, j, v));
+        let rows = self.n;
+        let entries = |which: u8| {
+            tangent
+                .iter()
+                .zip(tangent_values)
+                .filter(move |&(&(_, _, w), _)| w == which)
+                .map(|(&(i, j, _), &v)| (i, j, v))
+        };
+        self.k = Rows::new(rows, entries(0));
+        self.c = Rows::new(rows, entries(1));
+        let n = self.n;
+        // Rows keeps the given order within a row: each row's K entries before its C entries.
+        self.kc = Rows::new(
+            rows,
+            entries(0).chain(entries(1).map(move |(i, j, v)| (i, j + n, v))),
+        );
+        self.m = Rows::new(
+            rows,
+            mass.iter().zip(mass_values).map(|(&(i, j), &v)| (i, j, v)),
+        );
+    }
+
+    /// r = f(t).
+    #[inline]
+    pub(crate) fn forcing(&mut self, t: f64, r: &mut [f64]) {
+        match &mut self.last {
+            Some((at, f)) if *at == t.to_bits() && r.len() == f.len() => {
+                for (r, f) in r.iter_mut().zip(f.iter()) {
+                    *r = *f;
+                }
             }
+            Some((at, f)) => {
+                self.forcing.eval_varying(&[t], &mut self.ws, r);
+                if f.len() == r.len() {
+                    for (f, r) in f.iter_mut().zip(r.iter()) {
+                        *f = *r;
+                    }
+                    *at = t.to_bits();
+                }
+            }
+            None => self.forcing.eval_varying(&[t], &mut self.ws, r),
         }
-        self.m = mass
-            .iter()
-            .zip(mass_values)
-            .map(|(&(i, j), &v)| (i, j, v))
-            .collect();
     }
 
-    /// r = f(t), the slots holding t and the parameters.
-    pub(crate) fn forcing(&mut self, slots: &[f64], r: &mut [f64]) {
-        self.forcing.eval(&slots[self.t_slot..], &mut self.ws, r);
-    }
-
-    /// r = f(t) + K q + C v (+ M a when given), the slots holding t and the parameters.
+    /// r = f(t) + K q + C v (+ M a when given).
     pub(crate) fn residual(
         &mut self,
-        slots: &[f64],
+        t: f64,
         q: &[f64],
         v: &[f64],
         a: Option<&[f64]>,
         r: &mut [f64],
     ) {
-        self.forcing(slots, r);
-        for &(i, j, x) in &self.k {
-            r[i] += x * q[j];
-        }
-        for &(i, j, x) in &self.c {
-            r[i] += x * v[j];
-        }
-        if let Some(a) = a {
-            for &(i, j, x) in &self.m {
-                r[i] += x * a[j];
+        self.forcing(t, r);
+        // Row by row, in the order of the column-by-column sums r_i += K_ij q_j, then C, then
+        // M: the same additions in the same order, accumulated in a register.
+        for ((ri, k), (c, m)) in r
+            .iter_mut()
+            .zip(self.k.rows())
+            .zip(self.c.rows().zip(self.m.rows()))
+        {
+            let mut acc = row_dot(c, v, row_dot(k, q, *ri));
+            if let Some(a) = a {
+                acc = row_dot(m, a, acc);
             }
+            *ri = acc;
         }
+    }
+
+    /// r = f(t) + K q + C q' for y = [q, q'] (as [`Affine::residual`] without M, in one pass).
+    #[inline]
+    pub(crate) fn residual_y(&mut self, t: f64, y: &[f64], r: &mut [f64]) {
+        self.forcing(t, r);
+        self.kc.add_product(y, r);
     }
 }
 
@@ -197,6 +332,34 @@ mod tests {
                 fast.forcing(t, &mut ra).unwrap();
                 tape.forcing(t, &mut rb).unwrap();
                 close(&ra, &rb, &format!("{model}: forcing"));
+            }
+        }
+    }
+
+    #[test]
+    fn a_parameter_change_reaches_the_affine_form() {
+        // The forcing's parameters are the tape's fixed inputs and K, C, M numbers: both must
+        // follow set_parameters (checked against the model loaded with the new value).
+        for (model, name, value) in [
+            ("thesis/disk-newton.yaml", "X", "0.3"),
+            ("thesis/disk-newton.yaml", "k", "80"),
+            ("thesis/eight-dof.yaml", "Aleft", "100"),
+            ("thesis/eight-dof.yaml", "c1", "900"),
+        ] {
+            let mut fast = compiled(model, &[]);
+            let mut seed = 0x2545_f491_4f6c_dd1du64;
+            let d = fast.dim();
+            let (mut a, mut b) = (vec![0.0; d], vec![0.0; d]);
+            // Evaluate once before the change, so that nothing stale can hide.
+            fast.rhs(1.0, &vec![0.1; d], &mut a).unwrap();
+            fast.set_parameter(name, value.parse().unwrap()).unwrap();
+            let mut reference = compiled(model, &[(name, value)]).without_affine_form();
+            for _ in 0..10 {
+                let t = 5.0 * (random(&mut seed) + 1.0);
+                let y: Vec<f64> = (0..d).map(|_| 2.0 * random(&mut seed)).collect();
+                fast.rhs(t, &y, &mut a).unwrap();
+                reference.rhs(t, &y, &mut b).unwrap();
+                close(&a, &b, &format!("{model} with {name} = {value}"));
             }
         }
     }

@@ -21,15 +21,19 @@
 //!
 //! [`Mechanical::treatment`] says which was done, for the output.
 //!
+//! The parameters are the tapes' fixed inputs ([`Tape::compile_split`]): what depends on them
+//! alone is evaluated once per parameter set, not at every call.
+//!
 //! A linear model whose M, C and K depend on the parameters alone is also compiled in its
 //! affine form r = f(t) + K q + C q' + M q'' ([`crate::affine`]): the right-hand side and the
 //! residual then interpret only f(t) and multiply by the constant entries, while the tangents
-//! and error messages still come from the full tapes.
+//! and error messages still come from the full tapes. The reduced form's A and B are applied
+//! by their nonzero entries.
 
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
 use sulky_mech::Equations;
 
-use crate::affine::Affine;
+use crate::affine::{Affine, Rows, row_dot};
 use crate::error::EvalError;
 use crate::linalg::{Dense, Lu, Rect};
 use crate::system::{JacobianWork, SecondOrder, System};
@@ -64,6 +68,9 @@ struct Reduction {
     /// Whether the massless coordinates are first-order states (dampers) rather than condensed.
     first_order: bool,
     lti: Lti,
+    /// The nonzero entries of A and B, for the right-hand side.
+    a_rows: Rows,
+    b_rows: Rows,
     /// Condensed: q_b = S·q_a + P·F. First-order: v_b = S·[q_a, v_a, q_b] + P·F.
     s: Rect,
     p: Rect,
@@ -156,15 +163,17 @@ impl Mechanical {
         let second: Vec<Expr> = first.iter().map(|&e| eqs.pool.dt(e, &|_| false)).collect();
         input_outputs.extend(first);
         input_outputs.extend(second);
-        let inputs = Tape::compile(&eqs.pool, &input_outputs, &leaves[t_slot..]).map_err(|e| {
-            format!(
-                "an input definition uses `{}`, which is not a parameter",
-                e.name
-            )
-        })?;
+        let inputs =
+            Tape::compile_split(&eqs.pool, &input_outputs, &leaves[t_slot..], 1).map_err(|e| {
+                format!(
+                    "an input definition uses `{}`, which is not a parameter",
+                    e.name
+                )
+            })?;
 
         // Residuals, and the tangents of each by the coordinates it contains.
-        let residual = Tape::compile(&eqs.pool, &eqs.residuals, &leaves)
+        // Every tape reads the slots; those after t (the parameters) are its fixed inputs.
+        let residual = Tape::compile_split(&eqs.pool, &eqs.residuals, &leaves, t_slot + 1)
             .map_err(|e| format!("the equations use `{}`, which is not defined", e.name))?;
         let mut mass_entries = Vec::new();
         let mut mass_exprs = Vec::new();
@@ -222,7 +231,7 @@ impl Mechanical {
             None
         };
         let compile = |outputs: &[Expr]| {
-            Tape::compile(&eqs.pool, outputs, &leaves)
+            Tape::compile_split(&eqs.pool, outputs, &leaves, t_slot + 1)
                 .map_err(|e| format!("the equations use `{}`, which is not defined", e.name))
         };
         let mass = compile(&mass_exprs)?;
@@ -297,6 +306,14 @@ impl Mechanical {
         self.mode = Mode::Ordinary;
         self.dae_problem = None;
         self.inputs_at = None;
+        let parameters = &self.slots[3 * self.n + 3 * self.n_inputs + 1..];
+        self.inputs.set_fixed(parameters, &mut self.inputs_ws);
+        self.residual.set_fixed(parameters, &mut self.residual_ws);
+        self.mass.set_fixed(parameters, &mut self.mass_ws);
+        self.tangent.set_fixed(parameters, &mut self.tangent_ws);
+        if let Some(affine) = &mut self.affine {
+            affine.set_parameters(&self.slots);
+        }
         if !self.mass_constant {
             return Ok(());
         }
@@ -304,8 +321,11 @@ impl Mechanical {
         self.fill_mass(0.0, &zero).map_err(|e| e.0)?;
         if self.affine.is_some() {
             self.set_state(0.0, &zero, &zero, &zero).map_err(|e| e.0)?;
-            self.tangent
-                .eval(&self.slots, &mut self.tangent_ws, &mut self.tangent_out);
+            self.tangent.eval_varying(
+                &self.slots[..=self.t_slot()],
+                &mut self.tangent_ws,
+                &mut self.tangent_out,
+            );
             if let Some(k) = self.tangent_out.iter().position(|v| !v.is_finite()) {
                 let (i, j, which) = self.tangent_entries[k];
                 return Err(format!(
@@ -680,6 +700,11 @@ impl Mechanical {
         }
     }
 
+    /// The slot of t (the slots after it hold the parameters).
+    fn t_slot(&self) -> usize {
+        3 * self.n + 3 * self.n_inputs
+    }
+
     fn set_state(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), EvalError> {
         let n = self.n;
         self.slots[..n].copy_from_slice(q);
@@ -697,8 +722,8 @@ impl Mechanical {
         self.inputs_at = None;
         self.slots[t_slot] = t;
         if ni > 0 {
-            self.inputs.eval(
-                &self.slots[t_slot..],
+            self.inputs.eval_varying(
+                &self.slots[t_slot..=t_slot],
                 &mut self.inputs_ws,
                 &mut self.inputs_out,
             );
@@ -743,18 +768,12 @@ impl Mechanical {
         if self.affine.is_none() {
             return Ok(false);
         }
-        // The forcing tape reads t and the parameters only; the inputs in the slots stay valid
-        // for the time they were evaluated at.
-        let t_slot = 3 * self.n + 3 * self.n_inputs;
-        if self.inputs_at != Some(t.to_bits()) {
-            self.inputs_at = None;
-        }
-        self.slots[t_slot] = t;
+        // The forcing tape reads t and the parameters only (not the slots).
         let affine = self.affine.as_mut().expect("checked above");
         if q.is_empty() {
-            affine.forcing(&self.slots, &mut self.r);
+            affine.forcing(t, &mut self.r);
         } else {
-            affine.residual(&self.slots, q, v, a, &mut self.r);
+            affine.residual(t, q, v, a, &mut self.r);
         }
         if let Some(i) = self.r.iter().position(|x| !x.is_finite()) {
             let (n, value) = (self.n, self.r[i]);
@@ -780,8 +799,9 @@ impl Mechanical {
     /// r at the state already in the slots.
     fn eval_residual(&mut self, t: f64) -> Result<(), EvalError> {
         self.set_time(t)?;
+        let t_slot = self.t_slot();
         self.residual
-            .eval(&self.slots, &mut self.residual_ws, &mut self.r);
+            .eval_varying(&self.slots[..=t_slot], &mut self.residual_ws, &mut self.r);
         if let Some(i) = self.r.iter().position(|v| !v.is_finite()) {
             let why = self
                 .residual
@@ -821,8 +841,12 @@ impl Mechanical {
         let n = self.n;
         self.slots[..n].copy_from_slice(q);
         self.set_time(t)?;
-        self.mass
-            .eval(&self.slots, &mut self.mass_ws, &mut self.mass_out);
+        let t_slot = self.t_slot();
+        self.mass.eval_varying(
+            &self.slots[..=t_slot],
+            &mut self.mass_ws,
+            &mut self.mass_out,
+        );
         self.m.fill_zero();
         for (&(i, j), &v) in self.mass_entries.iter().zip(&self.mass_out) {
             if !v.is_finite() {
@@ -838,8 +862,12 @@ impl Mechanical {
 
     fn fill_tangent(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), EvalError> {
         self.set_state(t, q, v, a)?;
-        self.tangent
-            .eval(&self.slots, &mut self.tangent_ws, &mut self.tangent_out);
+        let t_slot = self.t_slot();
+        self.tangent.eval_varying(
+            &self.slots[..=t_slot],
+            &mut self.tangent_ws,
+            &mut self.tangent_out,
+        );
         self.kt.fill_zero();
         self.ct.fill_zero();
         for (&(i, j, which), &x) in self.tangent_entries.iter().zip(&self.tangent_out) {
@@ -993,6 +1021,8 @@ impl Mechanical {
                 massive,
                 massless,
                 first_order: false,
+                a_rows: Rows::from_dense(a.n(), a.n(), a.as_slice()),
+                b_rows: Rows::from_dense(b.rows, b.cols, &b.data),
                 lti: Lti { a, b, frequencies },
                 s,
                 p,
@@ -1074,6 +1104,8 @@ impl Mechanical {
             massive,
             massless,
             first_order: true,
+            a_rows: Rows::from_dense(a.n(), a.n(), a.as_slice()),
+            b_rows: Rows::from_dense(b.rows, b.cols, &b.data),
             lti: Lti { a, b, frequencies },
             s,
             p,
@@ -1081,15 +1113,17 @@ impl Mechanical {
     }
 }
 
-impl System for Mechanical {
-    fn dim(&self) -> usize {
-        match &self.mode {
-            Mode::Reduced(red) => red.lti.a.n(),
-            _ => 2 * self.n,
-        }
-    }
+/// Whether every value is finite.
+#[inline(always)]
+fn all_finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
 
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), EvalError> {
+impl Mechanical {
+    /// The right-hand side of every case, and the explanation of a value that is not finite
+    /// (the fast cases of [`System::rhs`] come here for that).
+    #[inline(never)]
+    fn rhs_general(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), EvalError> {
         let n = self.n;
         if matches!(self.mode, Mode::Reduced(_)) {
             let mut f = std::mem::take(&mut self.f);
@@ -1099,9 +1133,10 @@ impl System for Mechanical {
             let Mode::Reduced(red) = &self.mode else {
                 unreachable!("checked above")
             };
-            red.lti.a.mul_vec(y, dy);
-            for (i, d) in dy.iter_mut().enumerate() {
-                *d += crate::linalg::dot(red.lti.b.row(i), &self.f);
+            dy.fill(-0.0);
+            red.a_rows.add_product(y, dy);
+            for (d, b) in dy.iter_mut().zip(red.b_rows.rows()) {
+                *d += row_dot(b, &self.f, -0.0);
             }
             return Ok(());
         }
@@ -1126,6 +1161,55 @@ impl System for Mechanical {
         self.accelerations(t, q)?;
         dy[n..].copy_from_slice(&self.r);
         Ok(())
+    }
+}
+
+impl System for Mechanical {
+    fn dim(&self) -> usize {
+        match &self.mode {
+            Mode::Reduced(red) => red.lti.a.n(),
+            _ => 2 * self.n,
+        }
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), EvalError> {
+        let n = self.n;
+        match (&self.mode, self.affine.as_mut(), self.diagonal.as_deref()) {
+            (Mode::Ordinary, Some(affine), Some(d)) if y.len() == 2 * n && dy.len() == 2 * n => {
+                // The usual linear model: r straight into the accelerations' half, a = −r/m.
+                let (dq, da) = dy.split_at_mut(n);
+                affine.residual_y(t, y, da);
+                let (v, d) = (&y[n..], &d[..n]);
+                let mut finite = true;
+                for i in 0..n {
+                    finite &= da[i].is_finite();
+                    dq[i] = v[i];
+                    da[i] = -da[i] * d[i];
+                }
+                if finite {
+                    return Ok(());
+                }
+            }
+            (Mode::Reduced(red), Some(affine), _) => {
+                // F = −f(t); then (A y)_i + (B F)_i over the nonzero entries, each sum in
+                // column order from −0 (as the dense sums run: the terms left out are zeros).
+                affine.forcing(t, &mut self.f);
+                if all_finite(&self.f) {
+                    for x in self.f.iter_mut() {
+                        *x = -*x;
+                    }
+                    dy.fill(-0.0);
+                    red.a_rows.add_product(y, dy);
+                    for (d, b) in dy.iter_mut().zip(red.b_rows.rows()) {
+                        *d += row_dot(b, &self.f, -0.0);
+                    }
+                    return Ok(());
+                }
+            }
+            _ => {}
+        }
+        // Not finite (explained there), or not one of the fast cases.
+        self.rhs_general(t, y, dy)
     }
 
     fn jacobian(
