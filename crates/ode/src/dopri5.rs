@@ -9,6 +9,12 @@
 //!
 //! Two error norms: the weighted RMS norm of Hairer's code (default), and MATLAB's ode45 norm,
 //! max_i |e_i| / max(|y_i|, |y_new_i|, atol/rtol) compared with rtol, for the `ode45` preset.
+//!
+//! As in Hairer's code, the dense output's coefficients are computed only for a step that is
+//! interpolated in (output at the steps alone needs none), and the stiffness test runs at every
+//! 1000th accepted step, then at every step while one looks stiff.
+
+use std::cell::{Cell, RefCell};
 
 use crate::error::SolveError;
 use crate::solve::{InitialStepWork, Options, Stepper, initial_step, rms_norm, worst};
@@ -67,6 +73,9 @@ const D: [f64; 7] = [
     69997945.0 / 29380423.0,
 ];
 
+/// Accepted steps between two stiffness tests while none looks stiff (Hairer's NSTIFF).
+const STIFF_EVERY: u64 = 1000;
+
 /// Which error norm decides acceptance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Norm {
@@ -94,7 +103,13 @@ pub struct Dopri5 {
     /// Stage 6's argument, kept for the stiffness test.
     y_stiff: Vec<f64>,
     err: Vec<f64>,
-    rcont: [Vec<f64>; 5],
+    /// The dense output's coefficients for the last step, computed when first asked for
+    /// (`interpolate`), not at every step: output at the steps alone never needs them.
+    rcont: RefCell<[Vec<f64>; 5]>,
+    /// Whether `rcont` belongs to the last step.
+    rcont_valid: Cell<bool>,
+    /// The length of the last step, as its stages used it (t − t_prev may differ by rounding).
+    h_last: f64,
     fac_old: f64,
     last_rejected: bool,
     stiff_count: u32,
@@ -130,12 +145,37 @@ impl Dopri5 {
             y_stiff: Vec::new(),
             err: Vec::new(),
             rcont: Default::default(),
+            rcont_valid: Cell::new(false),
+            h_last: 0.0,
             fac_old: 1e-4,
             last_rejected: false,
             stiff_count: 0,
             nonstiff_count: 0,
             stats: Stats::default(),
         }
+    }
+
+    /// Shampine's dense output coefficients of the last step, from its start and end states
+    /// (now in `y_new` and `y`) and its stages (the first now in `k[6]`, the derivative at its
+    /// end in `k[0]`).
+    fn dense_coefficients(&self) {
+        let (n, h) = (self.y.len(), self.h_last);
+        let mut rcont = self.rcont.borrow_mut();
+        let [r0, r1, r2, r3, r4] = &mut *rcont;
+        let (y, y_new) = (&self.y_new[..n], &self.y[..n]);
+        let (k0, k6) = (&self.k[6][..n], &self.k[0][..n]);
+        let (r0, r1, r2, r3) = (&mut r0[..n], &mut r1[..n], &mut r2[..n], &mut r3[..n]);
+        for i in 0..n {
+            let dy = y_new[i] - y[i];
+            let bspl = h * k0[i] - dy;
+            r0[i] = y[i];
+            r1[i] = dy;
+            r2[i] = bspl;
+            r3[i] = dy - h * k6[i] - bspl;
+        }
+        let k = &self.k;
+        combination(r4, h, &D, [&k[6], &k[1], &k[2], &k[3], &k[4], &k[5], &k[0]]);
+        self.rcont_valid.set(true);
     }
 
     fn error_norm(&self) -> f64 {
@@ -190,7 +230,8 @@ impl Stepper for Dopri5 {
         self.tmp = vec![0.0; n];
         self.y_stiff = vec![0.0; n];
         self.err = vec![0.0; n];
-        self.rcont = std::array::from_fn(|_| vec![0.0; n]);
+        self.rcont = RefCell::new(std::array::from_fn(|_| vec![0.0; n]));
+        self.rcont_valid.set(false);
         self.fac_old = 1e-4;
         self.last_rejected = false;
         self.stiff_count = 0;
@@ -277,50 +318,43 @@ impl Stepper for Dopri5 {
             if err <= 1.0 {
                 self.fac_old = err.max(1e-4);
                 self.stats.steps += 1;
-                // Stiffness test on the last two stages, which share their abscissa.
-                let (mut num, mut den) = (0.0, 0.0);
-                let (k5, k6) = (&self.k[5][..n], &self.k[6][..n]);
-                let (y_new, y_stiff) = (&self.y_new[..n], &self.y_stiff[..n]);
-                for i in 0..n {
-                    num += (k6[i] - k5[i]).powi(2);
-                    den += (y_new[i] - y_stiff[i]).powi(2);
-                }
-                if den > 0.0 && h * (num / den).sqrt() > 3.25 {
-                    self.nonstiff_count = 0;
-                    self.stiff_count += 1;
-                    if self.stiff_count >= 15 && self.stats.steps > 1000 {
-                        let comp = worst(&self.err, &self.y_new, self.rtol, self.atol);
-                        return Err(SolveError::LooksStiff {
-                            method: self.name,
-                            t,
-                            h,
-                            steps: self.stats.steps,
-                            component: sys_label(sys, comp),
-                        });
-                    }
-                } else {
-                    self.nonstiff_count += 1;
-                    if self.nonstiff_count >= 6 {
-                        self.stiff_count = 0;
-                    }
-                }
-                {
-                    let [r0, r1, r2, r3, r4] = &mut self.rcont;
-                    let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
-                    let (k0, k6) = (&self.k[0][..n], &self.k[6][..n]);
-                    let (r0, r1, r2, r3) = (&mut r0[..n], &mut r1[..n], &mut r2[..n], &mut r3[..n]);
+                // Hairer's stiffness test, on the last two stages (which share their abscissa):
+                // at every 1000th accepted step, and at every step while a recent one looked
+                // stiff.
+                if self.stats.steps.is_multiple_of(STIFF_EVERY) || self.stiff_count > 0 {
+                    let (mut num, mut den) = (0.0, 0.0);
+                    let (k5, k6) = (&self.k[5][..n], &self.k[6][..n]);
+                    let (y_new, y_stiff) = (&self.y_new[..n], &self.y_stiff[..n]);
                     for i in 0..n {
-                        let dy = y_new[i] - y[i];
-                        let bspl = h * k0[i] - dy;
-                        r0[i] = y[i];
-                        r1[i] = dy;
-                        r2[i] = bspl;
-                        r3[i] = dy - h * k6[i] - bspl;
+                        num += (k6[i] - k5[i]).powi(2);
+                        den += (y_new[i] - y_stiff[i]).powi(2);
                     }
-                    combination(r4, h, &D, self.k.each_ref().map(Vec::as_slice));
+                    if den > 0.0 && h * (num / den).sqrt() > 3.25 {
+                        self.nonstiff_count = 0;
+                        self.stiff_count += 1;
+                        if self.stiff_count >= 15 {
+                            let comp = worst(&self.err, &self.y_new, self.rtol, self.atol);
+                            return Err(SolveError::LooksStiff {
+                                method: self.name,
+                                t,
+                                h,
+                                steps: self.stats.steps,
+                                component: sys_label(sys, comp),
+                            });
+                        }
+                    } else {
+                        self.nonstiff_count += 1;
+                        if self.nonstiff_count >= 6 {
+                            self.stiff_count = 0;
+                        }
+                    }
                 }
-                let (first, rest) = self.k.split_at_mut(1);
-                first[0].copy_from_slice(&rest[5]);
+                // FSAL: the last stage's derivative starts the next step. The first stage's
+                // goes to the last slot, where the dense output finds it (the next step
+                // overwrites it only at its last stage).
+                self.k.swap(0, 6);
+                self.rcont_valid.set(false);
+                self.h_last = h;
                 std::mem::swap(&mut self.y, &mut self.y_new);
                 self.t_prev = t;
                 self.t = if last { t_end } else { t + h };
@@ -363,9 +397,12 @@ impl Stepper for Dopri5 {
             out.copy_from_slice(&self.y);
             return;
         }
+        if !self.rcont_valid.get() {
+            self.dense_coefficients();
+        }
         let s = (t - self.t_prev) / h;
         let s1 = 1.0 - s;
-        let r = &self.rcont;
+        let r = self.rcont.borrow();
         for (i, o) in out.iter_mut().enumerate() {
             *o = r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])));
         }
