@@ -11,22 +11,22 @@
 //! instructions that depend on t run (on the disk model, 10 of 17), and f at the last time asked
 //! is kept: Dormand–Prince's last two stages share their time.
 //!
-//! K, C and M are kept by rows ([`Rows`]), and each row's sum is accumulated in a register in
-//! the order the entry-by-entry updates `r_i += K_ij q_j` (then C, then M) would run, so the
-//! result is the same to the bit.
+//! K, C and M are kept by rows ([`Rows`]), whose products give the same bits as the
+//! entry-by-entry updates `r_i += K_ij q_j` (then C, then M).
 
 use std::collections::HashMap;
 
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
+
+use crate::rows::Rows;
 
 /// f(t) compiled, and the entries of K, C and M row by row.
 #[derive(Clone, Debug)]
 pub(crate) struct Affine {
     /// f over t and the parameters, the parameters fixed.
     forcing: Tape,
-    /// f at the time (its bits) last evaluated, when f varies with t: Dormand–Prince's last two
-    /// stages share their time.
-    last: Option<(u64, Vec<f64>)>,
+    /// f's values kept between calls.
+    kept: Kept,
     /// The number of coordinates (rows).
     n: usize,
     t_slot: usize,
@@ -38,81 +38,14 @@ pub(crate) struct Affine {
     kc: Rows,
 }
 
-/// A sparse matrix by rows (compressed sparse rows): row i's entries are the (column, value)
-/// pairs `entries[start[i]..start[i + 1]]`, in the order they were given.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct Rows {
-    start: Vec<usize>,
-    entries: Vec<(usize, f64)>,
-}
-
-impl Rows {
-    /// The n-row matrix with `entries` (row, column, value), each row's in the given order.
-    pub(crate) fn new(
-        n: usize,
-        entries: impl Iterator<Item = (usize, usize, f64)> + Clone,
-    ) -> Rows {
-        let mut start = vec![0; n + 1];
-        for (i, _, _) in entries.clone() {
-            start[i + 1] += 1;
-        }
-        for i in 0..n {
-            start[i + 1] += start[i];
-        }
-        let mut next = start.clone();
-        let mut out = vec![(0, 0.0); start[n]];
-        for (i, j, v) in entries {
-            out[next[i]] = (j, v);
-            next[i] += 1;
-        }
-        Rows {
-            start,
-            entries: out,
-        }
-    }
-
-    /// The nonzero entries of a dense matrix given row by row, `cols` to a row.
-    pub(crate) fn from_dense(rows: usize, cols: usize, data: &[f64]) -> Rows {
-        Rows::new(
-            rows,
-            (0..rows).flat_map(move |i| {
-                (0..cols).filter_map(move |j| {
-                    let v = data[i * cols + j];
-                    (v != 0.0).then_some((i, j, v))
-                })
-            }),
-        )
-    }
-
-    /// Each row's entries, in row order.
-    #[inline(always)]
-    pub(crate) fn rows(&self) -> impl Iterator<Item = &[(usize, f64)]> {
-        self.start.windows(2).map(|w| &self.entries[w[0]..w[1]])
-    }
-
-    /// out_i ← out_i + Σ_j a_ij x_j for each row i, the sum accumulated in a register in the
-    /// entries' order (the same additions as `out_i += a_ij x_j` entry by entry).
-    #[inline(always)]
-    pub(crate) fn add_product(&self, x: &[f64], out: &mut [f64]) {
-        let n = out.len().min(self.start.len().saturating_sub(1));
-        let (start, out) = (&self.start[..=n], &mut out[..n]);
-        for i in 0..n {
-            let mut acc = out[i];
-            for &(j, a) in &self.entries[start[i]..start[i + 1]] {
-                acc += a * x[j];
-            }
-            out[i] = acc;
-        }
-    }
-}
-
-/// acc + Σ a·x_j over a row's entries (j, a), in their order.
-#[inline(always)]
-pub(crate) fn row_dot(row: &[(usize, f64)], x: &[f64], mut acc: f64) -> f64 {
-    for &(j, a) in row {
-        acc += a * x[j];
-    }
-    acc
+/// What [`Affine`] keeps of f between calls.
+#[derive(Clone, Debug)]
+enum Kept {
+    /// f does not depend on t (no forcing, or a constant one): its values.
+    Constant(Vec<f64>),
+    /// f at the time with these bits, the last it was evaluated at (Dormand–Prince's last two
+    /// stages share their time).
+    At(u64, Vec<f64>),
 }
 
 impl Affine {
@@ -154,7 +87,7 @@ impl Affine {
         // only t varies between calls.
         let forcing = Tape::compile_split(pool, &forcing, &leaves[t_slot..], 1).ok()?;
         Some(Affine {
-            last: None,
+            kept: Kept::Constant(Vec::new()),
             n,
             t_slot,
             ws: forcing.workspace(),
@@ -170,9 +103,14 @@ impl Affine {
     pub(crate) fn set_parameters(&mut self, slots: &[f64]) {
         self.forcing
             .set_fixed(&slots[self.t_slot + 1..], &mut self.ws);
-        // Held at no time yet: the bits of NaN, which no time has.
-        self.last =
-            (self.forcing.varying_len() > 0).then(|| (f64::NAN.to_bits(), vec![0.0; self.n]));
+        let mut f = vec![0.0; self.n];
+        self.kept = if self.forcing.varying_len() == 0 {
+            self.forcing.eval_varying(&[0.0], &mut self.ws, &mut f);
+            Kept::Constant(f)
+        } else {
+            // Held at no time yet: the bits of NaN, which no time has.
+            Kept::At(f64::NAN.to_bits(), f)
+        };
     }
 
     /// Sets K and C from the tangent entries (row, column, 0 for K or 1 for C) and their values,
@@ -209,22 +147,14 @@ impl Affine {
     /// r = f(t).
     #[inline]
     pub(crate) fn forcing(&mut self, t: f64, r: &mut [f64]) {
-        match &mut self.last {
-            Some((at, f)) if *at == t.to_bits() && r.len() == f.len() => {
-                for (r, f) in r.iter_mut().zip(f.iter()) {
-                    *r = *f;
-                }
-            }
-            Some((at, f)) => {
+        match &mut self.kept {
+            Kept::Constant(f) => r.copy_from_slice(f),
+            Kept::At(at, f) if *at == t.to_bits() => r.copy_from_slice(f),
+            Kept::At(at, f) => {
                 self.forcing.eval_varying(&[t], &mut self.ws, r);
-                if f.len() == r.len() {
-                    for (f, r) in f.iter_mut().zip(r.iter()) {
-                        *f = *r;
-                    }
-                    *at = t.to_bits();
-                }
+                f.copy_from_slice(r);
+                *at = t.to_bits();
             }
-            None => self.forcing.eval_varying(&[t], &mut self.ws, r),
         }
     }
 
@@ -238,18 +168,12 @@ impl Affine {
         r: &mut [f64],
     ) {
         self.forcing(t, r);
-        // Row by row, in the order of the column-by-column sums r_i += K_ij q_j, then C, then
-        // M: the same additions in the same order, accumulated in a register.
-        for ((ri, k), (c, m)) in r
-            .iter_mut()
-            .zip(self.k.rows())
-            .zip(self.c.rows().zip(self.m.rows()))
-        {
-            let mut acc = row_dot(c, v, row_dot(k, q, *ri));
-            if let Some(a) = a {
-                acc = row_dot(m, a, acc);
-            }
-            *ri = acc;
+        // Each row's sum in the order of the entry-by-entry updates r_i += K_ij q_j, then C,
+        // then M.
+        self.k.add_product(q, r);
+        self.c.add_product(v, r);
+        if let Some(a) = a {
+            self.m.add_product(a, r);
         }
     }
 

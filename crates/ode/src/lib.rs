@@ -36,6 +36,7 @@ pub mod newmark;
 mod plan;
 pub mod rk4;
 pub mod rodas4;
+mod rows;
 mod solve;
 mod stats;
 mod system;

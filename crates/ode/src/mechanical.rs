@@ -33,9 +33,10 @@
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
 use sulky_mech::Equations;
 
-use crate::affine::{Affine, Rows, row_dot};
+use crate::affine::Affine;
 use crate::error::EvalError;
 use crate::linalg::{Dense, Lu, Rect};
+use crate::rows::Rows;
 use crate::system::{JacobianWork, SecondOrder, System};
 
 /// A linear time-invariant form x' = A·x + B·g(t).
@@ -1135,9 +1136,7 @@ impl Mechanical {
             };
             dy.fill(-0.0);
             red.a_rows.add_product(y, dy);
-            for (d, b) in dy.iter_mut().zip(red.b_rows.rows()) {
-                *d += row_dot(b, &self.f, -0.0);
-            }
+            red.b_rows.add_row_sums(&self.f, dy);
             return Ok(());
         }
         let (q, v) = y.split_at(n);
@@ -1200,9 +1199,7 @@ impl System for Mechanical {
                     }
                     dy.fill(-0.0);
                     red.a_rows.add_product(y, dy);
-                    for (d, b) in dy.iter_mut().zip(red.b_rows.rows()) {
-                        *d += row_dot(b, &self.f, -0.0);
-                    }
+                    red.b_rows.add_row_sums(&self.f, dy);
                     return Ok(());
                 }
             }
