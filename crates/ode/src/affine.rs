@@ -18,6 +18,7 @@ use std::collections::HashMap;
 
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
 
+use crate::linalg::copy;
 use crate::rows::Rows;
 
 /// f(t) compiled, and the entries of K, C and M row by row.
@@ -148,11 +149,11 @@ impl Affine {
     #[inline]
     pub(crate) fn forcing(&mut self, t: f64, r: &mut [f64]) {
         match &mut self.kept {
-            Kept::Constant(f) => r.copy_from_slice(f),
-            Kept::At(at, f) if *at == t.to_bits() => r.copy_from_slice(f),
+            Kept::Constant(f) => copy(r, f),
+            Kept::At(at, f) if *at == t.to_bits() => copy(r, f),
             Kept::At(at, f) => {
                 self.forcing.eval_varying(&[t], &mut self.ws, r);
-                f.copy_from_slice(r);
+                copy(f, r);
                 *at = t.to_bits();
             }
         }

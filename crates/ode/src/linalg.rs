@@ -150,6 +150,22 @@ impl std::ops::IndexMut<(usize, usize)> for Dense {
     }
 }
 
+/// `dst ← src`. A small system's few values are copied one by one, since a call to `memcpy`
+/// costs more than such a copy.
+///
+/// # Panics
+/// When the lengths differ.
+#[inline(always)]
+pub(crate) fn copy(dst: &mut [f64], src: &[f64]) {
+    match (dst, src) {
+        ([d], [s]) => *d = *s,
+        ([d0, d1], [s0, s1]) => (*d0, *d1) = (*s0, *s1),
+        ([d0, d1, d2], [s0, s1, s2]) => (*d0, *d1, *d2) = (*s0, *s1, *s2),
+        ([d0, d1, d2, d3], [s0, s1, s2, s3]) => (*d0, *d1, *d2, *d3) = (*s0, *s1, *s2, *s3),
+        (dst, src) => dst.copy_from_slice(src),
+    }
+}
+
 /// The dot product.
 #[inline]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
