@@ -293,7 +293,7 @@ impl Tape {
     /// # Panics
     /// When `varying`, `out` or the workspace do not have this tape's sizes, or the workspace
     /// has never been given fixed inputs.
-    #[inline]
+    #[inline(always)]
     pub fn eval_varying(&self, varying: &[f64], ws: &mut TapeWorkspace, out: &mut [f64]) {
         assert_eq!(varying.len(), self.varying, "tape varying input count");
         assert_eq!(out.len(), self.outputs.len(), "tape output count");

@@ -146,7 +146,7 @@ impl Affine {
     }
 
     /// r = f(t).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn forcing(&mut self, t: f64, r: &mut [f64]) {
         match &mut self.kept {
             Kept::Constant(f) => copy(r, f),
