@@ -77,6 +77,17 @@ struct Reduction {
     p: Rect,
 }
 
+/// Buffers of [`Mechanical::expand`]: the forcing (at t and t ± dt) and the two parts of the
+/// massless coordinates' values.
+#[derive(Clone, Debug, Default)]
+struct ExpandWork {
+    f: Vec<f64>,
+    fp: Vec<f64>,
+    fm: Vec<f64>,
+    b: Vec<f64>,
+    pf: Vec<f64>,
+}
+
 /// Equations of motion, compiled for the solvers. Cloning gives an independent copy (its own
 /// workspaces) for another thread.
 #[derive(Clone, Debug)]
@@ -123,6 +134,7 @@ pub struct Mechanical {
     r: Vec<f64>,
     f: Vec<f64>,
     scratch: Vec<f64>,
+    expand_work: ExpandWork,
     kt: Dense,
     ct: Dense,
     /// Jacobian workspace: the accelerations, and [−K, −C] (then M⁻¹ applied).
@@ -288,6 +300,7 @@ impl Mechanical {
             r: vec![0.0; n],
             f: vec![0.0; n],
             scratch: vec![0.0; n],
+            expand_work: ExpandWork::default(),
             kt: Dense::zeros(n),
             ct: Dense::zeros(n),
             scratch_a: vec![0.0; n],
@@ -496,38 +509,57 @@ impl Mechanical {
         let Mode::Reduced(red) = mode else {
             unreachable!("called for reduced systems only")
         };
-        let mut f = vec![0.0; n];
-        self.forcing(t, &mut f)?;
+        // Buffers kept between calls (one call per output row).
+        let mut work = std::mem::take(&mut self.expand_work);
+        let nb = red.massless.len();
+        for (v, len) in [(&mut work.f, n), (&mut work.fp, n), (&mut work.fm, n)] {
+            v.resize(len, 0.0);
+        }
+        work.b.resize(nb, 0.0);
+        work.pf.resize(nb, 0.0);
+        let result = self.expand_with(red, t, x, out, &mut work);
+        self.expand_work = work;
+        result
+    }
+
+    fn expand_with(
+        &mut self,
+        red: &Reduction,
+        t: f64,
+        x: &[f64],
+        out: &mut [f64],
+        work: &mut ExpandWork,
+    ) -> Result<(), EvalError> {
+        let n = self.n;
+        let ExpandWork { f, fp, fm, b, pf } = work;
+        self.forcing(t, f)?;
         let na = red.massive.len();
         for (k, &i) in red.massive.iter().enumerate() {
             out[i] = x[k];
             out[n + i] = x[na + k];
         }
-        let mut b = vec![0.0; red.massless.len()];
-        let mut pf = vec![0.0; red.massless.len()];
         if red.first_order {
-            red.s.mul_vec(x, &mut b);
-            red.p.mul_vec(&f, &mut pf);
+            red.s.mul_vec(x, b);
+            red.p.mul_vec(f, pf);
             for (k, &i) in red.massless.iter().enumerate() {
                 out[i] = x[2 * na + k];
                 out[n + i] = b[k] + pf[k];
             }
         } else {
-            red.s.mul_vec(&x[..na], &mut b);
-            red.p.mul_vec(&f, &mut pf);
+            red.s.mul_vec(&x[..na], b);
+            red.p.mul_vec(f, pf);
             for (k, &i) in red.massless.iter().enumerate() {
                 out[i] = b[k] + pf[k];
             }
             // q_b' = S q_a' + P F'(t), with F' by central differences.
             let dt = 1e-6 * t.abs().max(1.0);
-            let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
-            self.forcing(t + dt, &mut fp)?;
-            self.forcing(t - dt, &mut fm)?;
-            for (d, (p, m)) in f.iter_mut().zip(fp.iter().zip(&fm)) {
+            self.forcing(t + dt, fp)?;
+            self.forcing(t - dt, fm)?;
+            for (d, (p, m)) in f.iter_mut().zip(fp.iter().zip(fm.iter())) {
                 *d = (p - m) / (2.0 * dt);
             }
-            red.s.mul_vec(&x[na..2 * na], &mut b);
-            red.p.mul_vec(&f, &mut pf);
+            red.s.mul_vec(&x[na..2 * na], b);
+            red.p.mul_vec(f, pf);
             for (k, &i) in red.massless.iter().enumerate() {
                 out[n + i] = b[k] + pf[k];
             }
