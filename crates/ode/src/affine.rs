@@ -7,22 +7,46 @@
 //! per parameter set, and only f(t) = r(t, 0, 0, 0) is interpreted, with the input definitions
 //! substituted into it so that it reads t and the parameters alone (no separate tape for the
 //! inputs). On the chain of 1000 masses the residual tape has about 9000 instructions and f
-//! none.
+//! none. The parameters are f's fixed inputs ([`Tape::compile_split`]), so per call only the
+//! instructions that depend on t run (on the disk model, 10 of 17), and f at the last time asked
+//! is kept: Dormand–Prince's last two stages share their time.
+//!
+//! K, C and M are kept by rows ([`Rows`]), whose products give the same bits as the
+//! entry-by-entry updates `r_i += K_ij q_j` (then C, then M).
 
 use std::collections::HashMap;
 
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
 
-/// f(t) compiled, and the entries of K, C and M as (row, column, value).
+use crate::linalg::copy;
+use crate::rows::Rows;
+
+/// f(t) compiled, and the entries of K, C and M row by row.
 #[derive(Clone, Debug)]
 pub(crate) struct Affine {
-    /// f over the slots from t on: t and the parameters.
+    /// f over t and the parameters, the parameters fixed.
     forcing: Tape,
+    /// f's values kept between calls.
+    kept: Kept,
+    /// The number of coordinates (rows).
+    n: usize,
     t_slot: usize,
     ws: TapeWorkspace,
-    k: Vec<(usize, usize, f64)>,
-    c: Vec<(usize, usize, f64)>,
-    m: Vec<(usize, usize, f64)>,
+    k: Rows,
+    c: Rows,
+    m: Rows,
+    /// K and C side by side, over y = [q, q'] (each row's K entries, then its C entries).
+    kc: Rows,
+}
+
+/// What [`Affine`] keeps of f between calls.
+#[derive(Clone, Debug)]
+enum Kept {
+    /// f does not depend on t (no forcing, or a constant one): its values.
+    Constant(Vec<f64>),
+    /// f at the time with these bits, the last it was evaluated at (Dormand–Prince's last two
+    /// stages share their time).
+    At(u64, Vec<f64>),
 }
 
 impl Affine {
@@ -60,16 +84,34 @@ impl Affine {
             .iter()
             .map(|&r| pool.substitute(r, &map))
             .collect();
-        // Only t and the parameters are left (the tape does not copy the other slots in).
-        let forcing = Tape::compile(pool, &forcing, &leaves[t_slot..]).ok()?;
+        // Only t and the parameters are left (the tape does not copy the other slots in), and
+        // only t varies between calls.
+        let forcing = Tape::compile_split(pool, &forcing, &leaves[t_slot..], 1).ok()?;
         Some(Affine {
+            kept: Kept::Constant(Vec::new()),
+            n,
             t_slot,
             ws: forcing.workspace(),
             forcing,
-            k: Vec::new(),
-            c: Vec::new(),
-            m: Vec::new(),
+            k: Rows::default(),
+            c: Rows::default(),
+            m: Rows::default(),
+            kc: Rows::default(),
         })
+    }
+
+    /// Sets the parameters of f from the slots.
+    pub(crate) fn set_parameters(&mut self, slots: &[f64]) {
+        self.forcing
+            .set_fixed(&slots[self.t_slot + 1..], &mut self.ws);
+        let mut f = vec![0.0; self.n];
+        self.kept = if self.forcing.varying_len() == 0 {
+            self.forcing.eval_varying(&[0.0], &mut self.ws, &mut f);
+            Kept::Constant(f)
+        } else {
+            // Held at no time yet: the bits of NaN, which no time has.
+            Kept::At(f64::NAN.to_bits(), f)
+        };
     }
 
     /// Sets K and C from the tangent entries (row, column, 0 for K or 1 for C) and their values,
@@ -81,48 +123,66 @@ impl Affine {
         mass: &[(usize, usize)],
         mass_values: &[f64],
     ) {
-        self.k.clear();
-        self.c.clear();
-        for (&(i, j, which), &v) in tangent.iter().zip(tangent_values) {
-            if which == 0 {
-                self.k.push((i, j, v));
-            } else {
-                self.c.push((i, j, v));
+        let rows = self.n;
+        let entries = |which: u8| {
+            tangent
+                .iter()
+                .zip(tangent_values)
+                .filter(move |&(&(_, _, w), _)| w == which)
+                .map(|(&(i, j, _), &v)| (i, j, v))
+        };
+        self.k = Rows::new(rows, entries(0));
+        self.c = Rows::new(rows, entries(1));
+        let n = self.n;
+        // Rows keeps the given order within a row: each row's K entries before its C entries.
+        self.kc = Rows::new(
+            rows,
+            entries(0).chain(entries(1).map(move |(i, j, v)| (i, j + n, v))),
+        );
+        self.m = Rows::new(
+            rows,
+            mass.iter().zip(mass_values).map(|(&(i, j), &v)| (i, j, v)),
+        );
+    }
+
+    /// r = f(t).
+    #[inline(always)]
+    pub(crate) fn forcing(&mut self, t: f64, r: &mut [f64]) {
+        match &mut self.kept {
+            Kept::Constant(f) => copy(r, f),
+            Kept::At(at, f) if *at == t.to_bits() => copy(r, f),
+            Kept::At(at, f) => {
+                self.forcing.eval_varying(&[t], &mut self.ws, r);
+                copy(f, r);
+                *at = t.to_bits();
             }
         }
-        self.m = mass
-            .iter()
-            .zip(mass_values)
-            .map(|(&(i, j), &v)| (i, j, v))
-            .collect();
     }
 
-    /// r = f(t), the slots holding t and the parameters.
-    pub(crate) fn forcing(&mut self, slots: &[f64], r: &mut [f64]) {
-        self.forcing.eval(&slots[self.t_slot..], &mut self.ws, r);
-    }
-
-    /// r = f(t) + K q + C v (+ M a when given), the slots holding t and the parameters.
+    /// r = f(t) + K q + C v (+ M a when given).
     pub(crate) fn residual(
         &mut self,
-        slots: &[f64],
+        t: f64,
         q: &[f64],
         v: &[f64],
         a: Option<&[f64]>,
         r: &mut [f64],
     ) {
-        self.forcing(slots, r);
-        for &(i, j, x) in &self.k {
-            r[i] += x * q[j];
-        }
-        for &(i, j, x) in &self.c {
-            r[i] += x * v[j];
-        }
+        self.forcing(t, r);
+        // Each row's sum in the order of the entry-by-entry updates r_i += K_ij q_j, then C,
+        // then M.
+        self.k.add_product(q, r);
+        self.c.add_product(v, r);
         if let Some(a) = a {
-            for &(i, j, x) in &self.m {
-                r[i] += x * a[j];
-            }
+            self.m.add_product(a, r);
         }
+    }
+
+    /// r = f(t) + K q + C q' for y = [q, q'] (as [`Affine::residual`] without M, in one pass).
+    #[inline]
+    pub(crate) fn residual_y(&mut self, t: f64, y: &[f64], r: &mut [f64]) {
+        self.forcing(t, r);
+        self.kc.add_product(y, r);
     }
 }
 
@@ -197,6 +257,34 @@ mod tests {
                 fast.forcing(t, &mut ra).unwrap();
                 tape.forcing(t, &mut rb).unwrap();
                 close(&ra, &rb, &format!("{model}: forcing"));
+            }
+        }
+    }
+
+    #[test]
+    fn a_parameter_change_reaches_the_affine_form() {
+        // The forcing's parameters are the tape's fixed inputs and K, C, M numbers: both must
+        // follow set_parameters (checked against the model loaded with the new value).
+        for (model, name, value) in [
+            ("thesis/disk-newton.yaml", "X", "0.3"),
+            ("thesis/disk-newton.yaml", "k", "80"),
+            ("thesis/eight-dof.yaml", "Aleft", "100"),
+            ("thesis/eight-dof.yaml", "c1", "900"),
+        ] {
+            let mut fast = compiled(model, &[]);
+            let mut seed = 0x2545_f491_4f6c_dd1du64;
+            let d = fast.dim();
+            let (mut a, mut b) = (vec![0.0; d], vec![0.0; d]);
+            // Evaluate once before the change, so that nothing stale can hide.
+            fast.rhs(1.0, &vec![0.1; d], &mut a).unwrap();
+            fast.set_parameter(name, value.parse().unwrap()).unwrap();
+            let mut reference = compiled(model, &[(name, value)]).without_affine_form();
+            for _ in 0..10 {
+                let t = 5.0 * (random(&mut seed) + 1.0);
+                let y: Vec<f64> = (0..d).map(|_| 2.0 * random(&mut seed)).collect();
+                fast.rhs(t, &y, &mut a).unwrap();
+                reference.rhs(t, &y, &mut b).unwrap();
+                close(&a, &b, &format!("{model} with {name} = {value}"));
             }
         }
     }
