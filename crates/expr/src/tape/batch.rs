@@ -89,6 +89,9 @@ impl Tape {
                 Op::Sqrt(a) => unary(dst, reg(a), f64::sqrt),
                 Op::Powi(a, n) => unary(dst, reg(a), |x| x.powi(n)),
                 Op::F1(f, a) => unary(dst, reg(a), |x| f.apply(x, 0.0)),
+                // The cos that follows is computed by its own instruction: a lane-wise loop of
+                // one function vectorises better than the fused pair.
+                Op::SinCos(a) => unary(dst, reg(a), f64::sin),
             }
         }
         for (o, &reg) in out.chunks_exact_mut(lanes).zip(&self.outputs) {
