@@ -527,13 +527,26 @@ impl Pool {
                 let product = self.mul([a, exponent]);
                 return self.pow(b, product);
             }
-            (Node::Mul(factors), Some(_)) if integer.is_some() => {
+            // (a·b)ⁿ = aⁿ·bⁿ, unless a number's power would overflow or underflow where the
+            // product's does not ((2z)^2187 with z = 0.1 is 0, 2^2187·z^2187 is inf·0).
+            (Node::Mul(factors), Some(n))
+                if integer.is_some() && factors.iter().all(|&f| self.power_is_normal(f, n)) =>
+            {
                 let powered: Vec<Expr> = factors.iter().map(|&f| self.pow(f, exponent)).collect();
                 return self.mul(powered);
             }
             _ => {}
         }
         self.intern(Node::Pow(base, exponent))
+    }
+
+    /// Whether `f ^ n` is not a number, or is a number whose power is finite and, for a
+    /// nonzero number, nonzero.
+    fn power_is_normal(&self, f: Expr, n: f64) -> bool {
+        self.as_num(f).is_none_or(|b| {
+            let v = crate::eval::power(b, n);
+            v.is_finite() && (v != 0.0 || b == 0.0)
+        })
     }
 
     /// `func(args)`, folded when every argument is a number and the result is finite.
@@ -664,6 +677,24 @@ mod tests {
         let n = p.len();
         let _ = p.add([x, y]);
         assert_eq!(p.len(), n);
+    }
+
+    #[test]
+    fn a_power_is_distributed_over_a_product_only_where_no_factor_overflows() {
+        let mut p = Pool::new();
+        let z = p.sym("z", 0);
+        let two = p.num(2.0);
+        let product = p.mul([two, z]);
+        // 2^2187 overflows, (2z)^2187 at z = 0.1 is 0: kept as one power.
+        let big = p.powf(product, 2187.0);
+        assert!(matches!(p.node(big), Node::Pow(b, _) if *b == product));
+        let value = p.eval(big, &|_| Some(0.1)).unwrap();
+        assert_eq!(value.to_bits(), 0f64.to_bits());
+        // 2^3 is fine: distributed as usual.
+        let cube = p.powf(product, 3.0);
+        let eight = p.num(8.0);
+        let z3 = p.powf(z, 3.0);
+        assert_eq!(cube, p.mul([eight, z3]));
     }
 
     #[test]

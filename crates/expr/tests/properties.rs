@@ -210,16 +210,43 @@ fn well_conditioned(ast: &Ast, p: &[f64; 5]) -> bool {
                 Func::Min | Func::Max => v.len() == 2 && (v[0] - v[1]).abs() < 1e-3,
                 Func::Asin | Func::Acos => v.first().is_some_and(|x| x.abs() > 0.999),
                 Func::Log | Func::Sqrt => v.first().is_some_and(|x| *x < 1e-3),
-                Func::Tan => v.first().is_some_and(|x| x.cos().abs() < 1e-3),
+                Func::Tan => v
+                    .first()
+                    .is_some_and(|x| x.cos().abs() < 1e-3 || x.abs() > 10.0),
+                // A large argument's rounding (a few ulps of |x|) is the result's absolute
+                // error: sin(3.2^(6y)) against sin((3.2^y)^6) at 3.2^(6y) = 25,500.
+                Func::Sin | Func::Cos => v.first().is_some_and(|x| x.abs() > 10.0),
                 _ => false,
             };
             ok &= !near_kink;
+        }
+        // b^e with b near 0: its derivative by e carries log b (0 · log 0 at b = 0).
+        if let AstKind::Pow(base, _) = &node.kind
+            && base
+                .eval(&lookup(p), &NoUnits)
+                .is_ok_and(|b| b.abs() < 1e-3)
+        {
+            ok = false;
         }
         if let Ok(v) = node.eval(&lookup(p), &NoUnits) {
             ok &= v.abs() < 1e6;
         }
     });
     ok
+}
+
+/// The largest derivative magnitude (with `seed`) among the nodes of `ast` at `p`, at least 1:
+/// the scale of the rounding in a symbolic derivative. The derivative of min, max, abs and sign
+/// is written with `sign`, so it carries both branches' derivatives before one cancels, and its
+/// rounding is relative to the larger of them, not to the result.
+fn derivative_scale(ast: &Ast, p: &[f64; 5], seed: &dyn Fn(&str) -> f64) -> f64 {
+    let mut scale = 1.0f64;
+    ast.walk(&mut |node| {
+        if let Some((_, d)) = dual(node, p, seed) {
+            scale = scale.max(d.abs());
+        }
+    });
+    scale
 }
 
 proptest! {
@@ -268,7 +295,9 @@ proptest! {
         let Ok(symbolic) = s.pool.eval(d, &dag_lookup(&s, &p)) else {
             return Err(TestCaseError::fail(format!("{src}: derivative {} fails to evaluate", s.pool.to_text(d))));
         };
-        prop_assert!(close(symbolic, reference, 1e-10), "d({src})/d{var} = {}: {symbolic} vs dual {reference}", s.pool.to_text(d));
+        let seed = |n: &str| if n == var { 1.0 } else { 0.0 };
+        let tol = 1e-10 * derivative_scale(&ast, &p, &seed);
+        prop_assert!(close(symbolic, reference, tol), "d({src})/d{var} = {}: {symbolic} vs dual {reference}", s.pool.to_text(d));
 
         // A central difference agrees to its own accuracy.
         let h = 1e-6;
@@ -302,7 +331,9 @@ proptest! {
         let value = s.pool.eval(d, &dag_lookup(&s, &p));
         prop_assert!(value.is_ok(), "{src}: d/dt = {} fails: {:?}", s.pool.to_text(d), value);
         let value = value.unwrap();
-        prop_assert!(close(value, reference, 1e-10), "d/dt({src}) = {}: {value} vs dual {reference}", s.pool.to_text(d));
+        let seed = |n: &str| match n { "x" => p[4], "t" => 1.0, _ => 0.0 };
+        let tol = 1e-10 * derivative_scale(&ast, &p, &seed);
+        prop_assert!(close(value, reference, tol), "d/dt({src}) = {}: {value} vs dual {reference}", s.pool.to_text(d));
     }
 }
 

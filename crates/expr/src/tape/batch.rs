@@ -124,12 +124,16 @@ mod tests {
     #[test]
     fn lanes_equal_scalar_evaluations() {
         let mut pool = Pool::new();
-        let text =
-            "a*b - a/b + (-a) + 1/b + a^2 + sqrt(b) + a^3 + b^a + sin(a) + atan2(a, b) + cos(t)";
+        let text = "a*b - a/b + (-a) + 1/b + a^2 + sqrt(b) + a^3 + b^a + sin(a) + atan2(a, b) + cos(t) + a*cos(a)";
         let e = pool.parse(text, &Scope::default()).unwrap();
         let inputs = [pool.sym_leaf("a", 0), pool.sym_leaf("b", 0), Leaf::Time];
         let two = pool.num(2.0);
         let tape = Tape::compile(&pool, &[e, two], &inputs).unwrap();
+        assert!(
+            tape.ops.iter().any(|op| matches!(op, super::Op::SinCos(_))),
+            "sin(a) and cos(a) are one instruction: {:?}",
+            tape.ops
+        );
         let lanes = 5;
         let sets: Vec<[f64; 3]> = (0..lanes)
             .map(|l| [0.3 + l as f64, 1.7 + 0.25 * l as f64, -0.4 * l as f64])
