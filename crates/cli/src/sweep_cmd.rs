@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde_json::{Value, json};
 use sulky_mech::derive;
-use sulky_study::{CaseResult, Evaluator, Grid, Metric, Range, Shard};
+use sulky_study::{Evaluator, Grid, Metric, Range, Results, Shard};
 
 use crate::Failure;
 use crate::args::{Format, MergeArgs, SweepArgs};
@@ -117,7 +117,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     }
     let write_s = written.elapsed().as_secs_f64();
 
-    let failed: Vec<&CaseResult> = results.iter().filter(|r| r.metrics.is_err()).collect();
+    let first_failure = results.errors.first().map(|(r, e)| (results.index(*r), e));
     let extremes = sulky_study::extremes(&names, &results);
     let at = |k: usize| -> Value {
         grid.names
@@ -135,8 +135,8 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         "path": path,
         "compute_s": compute_s,
         "write_s": write_s,
-        "failed": failed.len(),
-        "first_failure": failed.first().map(|r| json!({"index": r.index, "at": at(r.index), "error": r.metrics.as_ref().err()})),
+        "failed": results.errors.len(),
+        "first_failure": first_failure.map(|(k, e)| json!({"index": k, "at": at(k), "error": e})),
         "metrics": extremes.iter().map(|e| json!({
             "metric": e.metric,
             "min": e.min.map(|(v, k)| json!({"value": v, "index": k, "at": at(k)})),
@@ -240,7 +240,7 @@ fn heat_map(
     title: &str,
     grid: &Grid,
     metrics: &[String],
-    results: &[CaseResult],
+    results: &Results,
 ) -> Result<(), Failure> {
     if grid.names.len() != 2 {
         return Err(fail("--plot draws a heat map of two swept parameters"));
@@ -285,9 +285,9 @@ fn heat_map(
     };
     let cols = outer.len();
     let mut z = vec![f64::NAN; rows * cols];
-    for r in results {
-        let (i, j) = (r.index / rows, r.index % rows);
-        if let Ok(v) = &r.metrics {
+    for (index, row) in results.iter() {
+        let (i, j) = (index / rows, index % rows);
+        if let Ok(v) = row {
             z[j * cols + i] = v[0];
         }
     }

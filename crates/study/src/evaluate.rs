@@ -34,6 +34,27 @@ pub enum Path {
     Simulation,
 }
 
+/// Where [`Evaluator::evaluate_into`] writes: row r's metrics at
+/// `values[r * width..(r + 1) * width]`, a failed row NaN and listed in `errors`.
+struct Rows<'a> {
+    values: &'a mut [f64],
+    width: usize,
+    errors: &'a mut Vec<(usize, String)>,
+}
+
+impl Rows<'_> {
+    fn put(&mut self, r: usize, result: Result<Values, String>) {
+        let row = &mut self.values[r * self.width..(r + 1) * self.width];
+        match result {
+            Ok(v) => row.copy_from_slice(&v),
+            Err(e) => {
+                row.fill(f64::NAN);
+                self.errors.push((r, e));
+            }
+        }
+    }
+}
+
 /// A compiled time-domain reduction.
 #[derive(Clone, Debug)]
 struct Reduction {
@@ -79,6 +100,8 @@ pub struct Evaluator {
     lone: Vec<bool>,
     /// Whether every metric is one part alone (no metric reads the parameters).
     all_lone: bool,
+    /// Per batch: the lanes whose derived parameters failed, and why.
+    failed_lanes: Vec<(usize, String)>,
 }
 
 /// The forcing of the current case on [1, t, sin ω_j t, cos ω_j t].
@@ -114,6 +137,11 @@ impl Evaluator {
         settings: Settings,
         settle: f64,
     ) -> Result<Evaluator, String> {
+        if metrics.is_empty() {
+            return Err(
+                "give at least one metric, such as 'amplitude(theta)' or 'peak(abs(theta))'".into(),
+            );
+        }
         let n = eqs.coordinates.len();
         let coordinates = eqs.coordinates.clone();
         let parameters = eqs.parameters.clone();
@@ -311,6 +339,7 @@ impl Evaluator {
             amplitude_part,
             needed,
             all_lone: metrics.iter().all(is_lone_part),
+            failed_lanes: Vec::new(),
             lone: {
                 // Indexed by each metric's first part.
                 let mut lone = vec![false; metrics.iter().map(|m| m.parts.len()).sum()];
@@ -353,122 +382,190 @@ impl Evaluator {
         }
     }
 
+    /// The number of metrics (the values per case).
+    pub fn width(&self) -> usize {
+        self.metrics.len()
+    }
+
     /// The metric values of one case (`values` in the order of the swept names).
     pub fn evaluate(&mut self, values: &[f64]) -> Result<Vec<f64>, String> {
-        let mut out = [Ok(Values::new())];
-        self.evaluate_into(&[values], &mut out);
-        let [result] = out;
-        result.map(Values::into_vec)
+        let mut row = vec![0.0; self.width()];
+        let mut errors = Vec::new();
+        self.evaluate_into(values, &mut row, &mut errors);
+        match errors.pop() {
+            Some((_, e)) => Err(e),
+            None => Ok(row),
+        }
     }
 
     /// The metric values of several cases, in order; the same numbers as [`Evaluator::evaluate`]
     /// case by case, computed in batches where the path allows.
     pub fn evaluate_many(&mut self, cases: &[&[f64]]) -> Vec<Result<Vec<f64>, String>> {
-        let mut out = vec![Ok(Values::new()); cases.len()];
-        self.evaluate_into(cases, &mut out);
-        out.into_iter().map(|r| r.map(Values::into_vec)).collect()
+        let width = self.width();
+        let flat: Vec<f64> = cases.iter().flat_map(|c| c.iter().copied()).collect();
+        let mut values = vec![0.0; cases.len() * width];
+        let mut errors = Vec::new();
+        self.evaluate_into(&flat, &mut values, &mut errors);
+        let mut results: Vec<Result<Vec<f64>, String>> = values
+            .chunks_exact(width.max(1))
+            .map(|row| Ok(row.to_vec()))
+            .collect();
+        results.resize(cases.len(), Ok(Vec::new()));
+        for (r, e) in errors {
+            results[r] = Err(e);
+        }
+        results
     }
 
-    /// Like [`Evaluator::evaluate_many`], into `out` (one slot per case) without allocating
-    /// per case: the form the sweep runner uses.
+    /// The form the sweep runner uses: the cases are `cases` (the swept values of each, one
+    /// after the other; as many cases as `values` has rows of [`Evaluator::width`]), case
+    /// r's metrics go to `values[r * width..(r + 1) * width]`, and a case that fails gets NaN
+    /// there and (r, why) appended to `errors`, in case order. Nothing is allocated per case
+    /// on the batched paths.
     ///
     /// # Panics
-    /// When `out` and `cases` differ in length.
-    pub fn evaluate_into(&mut self, cases: &[&[f64]], out: &mut [Result<Values, String>]) {
-        assert_eq!(cases.len(), out.len(), "one result slot per case");
-        if self.transient.is_some() {
-            for (batch, slots) in cases.chunks(LANES).zip(out.chunks_mut(LANES)) {
-                self.evaluate_transient_batch(batch, slots);
+    /// When `cases` does not hold as many cases as `values` has rows.
+    pub fn evaluate_into(
+        &mut self,
+        cases: &[f64],
+        values: &mut [f64],
+        errors: &mut Vec<(usize, String)>,
+    ) {
+        let width = self.width();
+        let count = values.len().checked_div(width).unwrap_or(0);
+        let d = self.swept.len();
+        assert_eq!(cases.len(), count * d, "one row of values per case");
+        let mut rows = Rows {
+            values,
+            width,
+            errors,
+        };
+        let batched = self.transient.is_some() || self.family.is_some();
+        if !batched {
+            for r in 0..count {
+                let result = self.evaluate_one(&cases[r * d..(r + 1) * d]);
+                rows.put(r, result);
             }
             return;
         }
-        if self.family.is_none() {
-            for (o, v) in out.iter_mut().zip(cases) {
-                *o = self.evaluate_one(v);
+        for first in (0..count).step_by(LANES) {
+            let lanes = LANES.min(count - first);
+            let batch = &cases[first * d..(first + lanes) * d];
+            if self.transient.is_some() {
+                self.evaluate_transient_batch(batch, lanes, first, &mut rows);
+            } else {
+                self.evaluate_batch(batch, lanes, first, &mut rows);
             }
-            return;
-        }
-        for (batch, slots) in cases.chunks(LANES).zip(out.chunks_mut(LANES)) {
-            self.evaluate_batch(batch, slots);
         }
     }
 
-    /// Sets the family's lanes to the cases of `batch` (lanes past it repeat its last case;
-    /// their results are dropped), into `setup` whether each case's parameters could be set.
+    /// Sets the family's lanes to the `lanes` cases of `batch` (lanes past them repeat the
+    /// last case; their results are dropped) and evaluates it; (lane, why) into `failed` for
+    /// each case whose derived parameters cannot be computed.
     fn fill_lanes(
         &mut self,
         family: &mut Family,
-        batch: &[&[f64]],
-        setup: &mut [Result<(), String>; LANES],
+        batch: &[f64],
+        lanes: usize,
+        failed: &mut Vec<(usize, String)>,
     ) {
-        for lane in 0..LANES {
-            let values = batch[lane.min(batch.len() - 1)];
-            if self.derived.is_empty() {
-                // The family's inputs are the swept values themselves, in order.
-                for (i, &v) in values.iter().enumerate() {
-                    family.set(i, lane, v);
+        failed.clear();
+        let d = self.swept.len();
+        if self.derived.is_empty() {
+            // The family's inputs are the swept values themselves, in order: a transpose.
+            if d > 0 {
+                for i in 0..d {
+                    let lane_values = family.input_lanes(i);
+                    for (x, case) in lane_values.iter_mut().zip(batch.chunks_exact(d)) {
+                        *x = case[i];
+                    }
+                    let last = lane_values[lanes - 1];
+                    lane_values[lanes..].fill(last);
                 }
-                continue;
             }
-            let set = self.set_case(values);
+            family.evaluate();
+            return;
+        }
+        for lane in 0..LANES {
+            let at = lane.min(lanes - 1) * d;
+            if let Err(e) = self.set_case(&batch[at..at + d])
+                && lane < lanes
+            {
+                failed.push((lane, e));
+            }
             for i in 0..family.varying.len() {
                 let k = family.varying[i];
-                family.set(i, lane, self.parameters[k].1);
-            }
-            if lane < batch.len() {
-                setup[lane] = set;
+                family.input_lanes(i)[lane] = self.parameters[k].1;
             }
         }
         family.evaluate();
     }
 
-    /// One batch (at most [`LANES`] cases) through the specialised frequency response.
-    fn evaluate_batch(&mut self, batch: &[&[f64]], out: &mut [Result<Values, String>]) {
+    /// One batch (at most [`LANES`] cases, the first of them row `first`) through the
+    /// specialised frequency response.
+    fn evaluate_batch(&mut self, batch: &[f64], lanes: usize, first: usize, rows: &mut Rows) {
         let mut family = self.family.take().expect("called with a family");
-        let mut setup = [const { Ok(()) }; LANES];
-        self.fill_lanes(&mut family, batch, &mut setup);
-        let mut amplitudes: Values = smallvec::smallvec![0.0; self.needed.len()];
-        let mut part_values: Values = smallvec::smallvec![0.0; self.amplitude_of.len()];
-        for (lane, (set, slot)) in setup.iter_mut().zip(out.iter_mut()).enumerate() {
-            let result = std::mem::replace(set, Ok(()))
-                .and_then(|()| family.amplitudes(lane, &mut amplitudes));
-            *slot = match result {
-                Err(e) => Err(e),
-                Ok(()) if self.all_lone => {
-                    Ok(self.amplitude_part.iter().map(|&k| amplitudes[k]).collect())
-                }
-                Ok(()) => {
-                    for (p, &k) in part_values.iter_mut().zip(&self.amplitude_part) {
-                        *p = amplitudes[k];
-                    }
-                    self.combine_case(batch[lane], &part_values)
-                }
-            };
+        let mut failed = std::mem::take(&mut self.failed_lanes);
+        self.fill_lanes(&mut family, batch, lanes, &mut failed);
+        let d = self.swept.len();
+        let width = rows.width;
+        // Every metric one amplitude, in closed form: the rows are copied from the tape's
+        // outputs; only a batch with a failure goes lane by lane.
+        let copied = self.all_lone
+            && family.closed()
+            && failed.is_empty()
+            && family.closed_rows(
+                lanes,
+                &self.amplitude_part,
+                &mut rows.values[first * width..(first + lanes) * width],
+            );
+        if !copied {
+            let mut amplitudes: Values = smallvec::smallvec![0.0; self.needed.len()];
+            let mut part_values: Values = smallvec::smallvec![0.0; self.amplitude_of.len()];
+            for lane in 0..lanes {
+                let result = match failed.iter().position(|f| f.0 == lane) {
+                    Some(k) => Err(std::mem::take(&mut failed[k].1)),
+                    None => family.amplitudes(lane, &mut amplitudes).and_then(|()| {
+                        for (p, &k) in part_values.iter_mut().zip(&self.amplitude_part) {
+                            *p = amplitudes[k];
+                        }
+                        self.combine_case(&batch[lane * d..(lane + 1) * d], &part_values)
+                    }),
+                };
+                rows.put(first + lane, result);
+            }
         }
+        self.failed_lanes = failed;
         self.family = Some(family);
     }
 
-    /// One batch (at most [`LANES`] cases) through the written-out exact discretisation;
-    /// cases it does not cover go through the general simulation.
-    fn evaluate_transient_batch(&mut self, batch: &[&[f64]], out: &mut [Result<Values, String>]) {
+    /// One batch (at most [`LANES`] cases, the first of them row `first`) through the
+    /// written-out exact discretisation; cases it does not cover go through the general
+    /// simulation.
+    fn evaluate_transient_batch(
+        &mut self,
+        batch: &[f64],
+        lanes: usize,
+        first: usize,
+        rows: &mut Rows,
+    ) {
         let (mut family, transient) = self.transient.take().expect("called with a transient path");
-        let mut setup = [const { Ok(()) }; LANES];
-        self.fill_lanes(&mut family, batch, &mut setup);
-        let mut outcomes = Vec::with_capacity(batch.len());
-        transient.evaluate(&family, batch.len(), &mut outcomes);
+        let mut failed = std::mem::take(&mut self.failed_lanes);
+        self.fill_lanes(&mut family, batch, lanes, &mut failed);
+        let mut outcomes = Vec::with_capacity(lanes);
+        transient.evaluate(&family, lanes, &mut outcomes);
         self.transient = Some((family, transient));
-        for (((set, slot), outcome), values) in setup
-            .iter_mut()
-            .zip(out.iter_mut())
-            .zip(outcomes)
-            .zip(batch)
-        {
-            *slot = match (std::mem::replace(set, Ok(())), outcome) {
-                (Err(e), _) => Err(e),
-                (Ok(()), Outcome::Values(parts)) => self.combine_case(values, &parts),
-                (Ok(()), Outcome::General) => self.evaluate_one(values),
+        let d = self.swept.len();
+        for (lane, outcome) in outcomes.into_iter().enumerate() {
+            let values = &batch[lane * d..(lane + 1) * d];
+            let result = match (failed.iter().position(|f| f.0 == lane), outcome) {
+                (Some(k), _) => Err(std::mem::take(&mut failed[k].1)),
+                (None, Outcome::Values(parts)) => self.combine_case(values, &parts),
+                (None, Outcome::General) => self.evaluate_one(values),
             };
+            rows.put(first + lane, result);
         }
+        self.failed_lanes = failed;
     }
 
     /// Sets the swept values and recomputes the parameters derived from them.

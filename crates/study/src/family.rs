@@ -12,6 +12,7 @@
 //! varying quantity. A forcing that does not split this way (a product of sinusoids, a power of
 //! t) has no family: the sweep then fits the forcing case by case.
 
+use std::cmp::Ordering;
 use std::collections::HashMap;
 
 use sulky_expr::{BatchWorkspace, Expr, Func, Leaf, Node, Pool, Tape};
@@ -49,10 +50,13 @@ pub(crate) struct Family {
     pub(crate) varying: Vec<usize>,
     tape: Tape,
     ws: BatchWorkspace,
-    /// Tape inputs and outputs, lane-major per register.
+    /// Tape inputs and outputs, lane-major per register. The outputs are, in general, the
+    /// entries of M, C and K, then per coordinate the forcing's constant, ramp and (sin, cos)
+    /// coefficients per frequency; in closed form only the ramp coefficients (when the
+    /// forcing may have one), a nonsingularity margin per frequency and the amplitudes.
     inputs: Vec<f64>,
     out: Vec<f64>,
-    /// (row, column) of the M, C and K outputs, which come first, in this order.
+    /// (row, column) of the M, C and K entries, in this order.
     m_entries: Vec<(usize, usize)>,
     c_entries: Vec<(usize, usize)>,
     k_entries: Vec<(usize, usize)>,
@@ -161,13 +165,15 @@ impl Family {
                 c.push(coefficient(pool, cos, i));
             }
         }
-        let mut outputs: Vec<Expr> = m_exprs.clone();
-        outputs.extend(c_exprs.iter().copied());
-        outputs.extend(k_exprs.iter().copied());
-        outputs.extend(coefficients.iter().flatten().copied());
         let ramp = coefficients.iter().any(|c| !pool.is_num(c[1], 0.0));
         let closed = n <= CLOSED_FORM_LIMIT && !needed.is_empty();
+        // The outputs (see `Layout`): in closed form only what the amplitudes need, so that
+        // the tape computes nothing else.
+        let mut outputs: Vec<Expr> = Vec::new();
         if closed {
+            if ramp {
+                outputs.extend(coefficients.iter().map(|c| c[1]));
+            }
             let entries = Entries {
                 m: (&m_entries, &m_exprs),
                 c: (&c_entries, &c_exprs),
@@ -180,6 +186,11 @@ impl Family {
                 &coefficients,
                 needed,
             ));
+        } else {
+            outputs.extend(m_exprs.iter().copied());
+            outputs.extend(c_exprs.iter().copied());
+            outputs.extend(k_exprs.iter().copied());
+            outputs.extend(coefficients.iter().flatten().copied());
         }
         let tape = Tape::compile(pool, &outputs, &inputs).ok()?;
 
@@ -202,9 +213,9 @@ impl Family {
         })
     }
 
-    /// Sets varying parameter `i` (in the order of `varying`) of lane `lane`.
-    pub(crate) fn set(&mut self, i: usize, lane: usize, value: f64) {
-        self.inputs[i * LANES + lane] = value;
+    /// The lanes of varying parameter `i` (in the order of `varying`).
+    pub(crate) fn input_lanes(&mut self, i: usize) -> &mut [f64] {
+        &mut self.inputs[i * LANES..(i + 1) * LANES]
     }
 
     /// Evaluates the tape for every lane (call after setting the lanes' parameters).
@@ -223,13 +234,19 @@ impl Family {
         &self.frequencies
     }
 
+    /// Whether the tape gives the amplitudes in closed form (see [`Family::closed_rows`]).
+    pub(crate) fn closed(&self) -> bool {
+        self.closed
+    }
+
     /// Whether the forcing may have a ramp (its coefficient is not identically zero).
     pub(crate) fn may_ramp(&self) -> bool {
         self.ramp
     }
 
-    /// M, C and K of lane `lane` into dense row-major n×n slices.
+    /// M, C and K of lane `lane` into dense row-major n×n slices (not in closed form).
     pub(crate) fn matrices(&self, lane: usize, m: &mut [f64], c: &mut [f64], k: &mut [f64]) {
+        debug_assert!(!self.closed, "a closed-form family has no matrices");
         let n = self.n;
         let mut at = 0;
         for (entries, dst) in [
@@ -246,8 +263,9 @@ impl Family {
     }
 
     /// Forcing coefficient `b` (0 constant, 1 ramp, 2 + 2j sin ω_j t, 3 + 2j cos ω_j t) of
-    /// coordinate `i` in lane `lane`.
+    /// coordinate `i` in lane `lane` (not in closed form).
     pub(crate) fn coefficient(&self, lane: usize, i: usize, b: usize) -> f64 {
+        debug_assert!(!self.closed, "a closed-form family has no coefficients");
         let entries = self.m_entries.len() + self.c_entries.len() + self.k_entries.len();
         self.out[(entries + i * self.per() + b) * LANES + lane]
     }
@@ -271,36 +289,66 @@ impl Family {
         size.into_iter().fold(0.0, f64::max)
     }
 
+    /// Why lane `lane` has no steady state in closed form, if it has none: a ramp in the
+    /// forcing, or a dynamic stiffness too close to singular (a NaN margin fails too).
+    fn closed_failure(&self, lane: usize) -> Option<String> {
+        let n = self.n;
+        let output = |k: usize| self.out[k * LANES + lane];
+        let ramps = if self.ramp { n } else { 0 };
+        if (0..ramps).any(|i| output(i) != 0.0) {
+            return Some(RAMP.into());
+        }
+        self.frequencies
+            .iter()
+            .enumerate()
+            .find(|&(j, _)| output(ramps + j).partial_cmp(&0.0) != Some(Ordering::Greater))
+            .map(|(_, &w)| singular(w))
+    }
+
+    /// In closed form, for lanes `..count` of the last evaluation: amplitude `columns[j]`
+    /// (an index into the needed coordinates) of lane `l` into `rows[l * columns.len() + j]`.
+    /// False when some lane has no steady state ([`Family::amplitudes`] then says which and
+    /// why); its row holds whatever the tape gave.
+    pub(crate) fn closed_rows(&self, count: usize, columns: &[usize], rows: &mut [f64]) -> bool {
+        debug_assert!(self.closed);
+        let ramps = if self.ramp { self.n } else { 0 };
+        let register = |k: usize| &self.out[k * LANES..k * LANES + count];
+        let at = ramps + self.frequencies.len();
+        let width = columns.len();
+        for (j, &k) in columns.iter().enumerate() {
+            for (row, &v) in rows.chunks_exact_mut(width).zip(register(at + k)) {
+                row[j] = v;
+            }
+        }
+        let ramp_free = (0..ramps).all(|i| register(i).iter().all(|&v| v == 0.0));
+        let margins =
+            (0..self.frequencies.len()).all(|j| register(ramps + j).iter().all(|&v| v > 0.0));
+        ramp_free && margins
+    }
+
     /// Σ_ω |X(ω)| for each needed coordinate of lane `lane` (in the order given to
     /// [`Family::new`]), X = (K − ω²M + iωC)⁻¹ F̂, into `amplitudes`.
     pub(crate) fn amplitudes(&mut self, lane: usize, amplitudes: &mut [f64]) -> Result<(), String> {
+        if self.closed {
+            if let Some(e) = self.closed_failure(lane) {
+                return Err(e);
+            }
+            let ramps = if self.ramp { self.n } else { 0 };
+            let at = ramps + self.frequencies.len();
+            for (k, a) in amplitudes.iter_mut().enumerate() {
+                *a = self.out[(at + k) * LANES + lane];
+            }
+            return Ok(());
+        }
         let n = self.n;
         let per = self.per();
         let output = |k: usize| self.out[k * LANES + lane];
         let entries = self.m_entries.len() + self.c_entries.len() + self.k_entries.len();
         // After the matrices: per coordinate the constant, the ramp and the (sin, cos)
-        // coefficients; then
-        // (closed form) the nonsingularity margin per frequency and each needed amplitude.
+        // coefficients.
         let coefficient = |i: usize, b: usize| output(entries + i * per + b);
         if self.ramp && (0..n).any(|i| coefficient(i, 1) != 0.0) {
-            return Err(
-                "amplitude(...): the forcing grows linearly in t, so there is no steady state"
-                    .into(),
-            );
-        }
-        if self.closed {
-            let at = entries + n * per;
-            for (j, &w) in self.frequencies.iter().enumerate() {
-                // (NaN fails too.)
-                if output(at + j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-                    return Err(singular(w));
-                }
-            }
-            let at = at + self.frequencies.len();
-            for (k, a) in amplitudes.iter_mut().enumerate() {
-                *a = output(at + k);
-            }
-            return Ok(());
+            return Err(RAMP.into());
         }
         amplitudes.fill(0.0);
         for (j, &w) in self.frequencies.iter().enumerate() {
@@ -364,6 +412,9 @@ pub(crate) fn fixed_parameters(
     }
     fixed
 }
+
+/// The error for a forcing with a ramp.
+const RAMP: &str = "amplitude(...): the forcing grows linearly in t, so there is no steady state";
 
 /// The error for a singular dynamic stiffness.
 fn singular(w: f64) -> String {

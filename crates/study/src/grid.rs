@@ -148,6 +148,11 @@ impl Shard {
         Shard::parse(&format!("{}/{count}", index.trim()))
     }
 
+    /// How many of the cases 0..total this shard runs.
+    pub fn cases_of(self, total: usize) -> usize {
+        total.saturating_sub(self.index).div_ceil(self.count)
+    }
+
     /// Whether case k is in this shard.
     pub fn contains(self, k: usize) -> bool {
         k % self.count == self.index
@@ -183,6 +188,10 @@ mod tests {
     fn shards_partition_the_cases() {
         let s = Shard::parse("2/5").unwrap();
         assert!(s.contains(7) && !s.contains(8));
+        for total in 0..12 {
+            let counted = (0..total).filter(|&k| s.contains(k)).count();
+            assert_eq!(s.cases_of(total), counted, "{total} cases");
+        }
         assert!(Shard::parse("5/5").is_err() && Shard::parse("x").is_err());
         let env = |k: &str| match k {
             "SLURM_ARRAY_TASK_ID" => Some("3".to_string()),

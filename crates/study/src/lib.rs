@@ -18,4 +18,4 @@ pub use grid::{Grid, MAX_CASES, Shard};
 pub use metric::{Metric, Part};
 pub use optimize::{Bound, BoundError, OptimizeError, Optimum, Side, Space, minimize};
 pub use range::{Kind, Range, RangeError};
-pub use sweep::{CaseResult, Extremes, csv, csv_field, extremes, fingerprint, run};
+pub use sweep::{Extremes, Results, csv, csv_field, extremes, fingerprint, run};
