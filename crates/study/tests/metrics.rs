@@ -318,6 +318,28 @@ fn undamped_resonance_is_an_error_for_that_case() {
     let r = ev.evaluate_many(&[&resonant, &fine]);
     assert!(r[0].as_ref().unwrap_err().contains("singular"), "{r:?}");
     assert!(r[1].is_ok());
+
+    // In a run of 100 cases (two batches), only the resonant one fails, and the others of its
+    // batch get the values they have in a batch without a failure.
+    let cases: Vec<[f64; 2]> = (0..100)
+        .map(|i| {
+            if i == 70 {
+                resonant
+            } else {
+                [m * w * w * (0.5 + 0.01 * i as f64), 0.1 * (i % 7) as f64]
+            }
+        })
+        .collect();
+    let refs: Vec<&[f64]> = cases.iter().map(|c| &c[..]).collect();
+    let batched = ev.evaluate_many(&refs);
+    for (i, (case, got)) in cases.iter().zip(&batched).enumerate() {
+        if i == 70 {
+            assert!(got.as_ref().unwrap_err().contains("singular"), "{got:?}");
+            continue;
+        }
+        let alone = ev.evaluate(case).unwrap();
+        assert_eq!(got.as_ref().unwrap(), &alone, "case {i}");
+    }
 }
 
 /// peak(abs(x)), peak(x) and rms(x) over an output grid after a settling time, through the
