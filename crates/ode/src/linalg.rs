@@ -185,10 +185,52 @@ pub struct Singular {
 }
 
 /// An LU factorisation with partial pivoting, P·A = L·U, stored in place.
+///
+/// A matrix whose nonzeros lie in a narrow band around the diagonal (a chain's iteration
+/// matrix is tridiagonal) is factored within the band: O(n·p·q) work for p subdiagonals and q
+/// superdiagonals instead of O(n³), and O(n·(p + q)) per solve instead of O(n²). The row
+/// interchanges then act only from the diagonal rightwards, as in LAPACK's `dgbtrf`, so that
+/// L's multipliers stay in their band (U gains at most p superdiagonals from the interchanges).
 #[derive(Clone, Debug)]
 pub struct Lu {
     lu: Dense,
     perm: Vec<usize>,
+    /// Set when the last factorisation was banded.
+    band: Option<Band>,
+}
+
+/// The shape of a banded factorisation.
+#[derive(Clone, Debug)]
+struct Band {
+    /// Subdiagonals of A (and of L).
+    lower: usize,
+    /// Superdiagonals of U: A's, plus `lower` from the interchanges.
+    upper: usize,
+    /// The row swapped with row k at step k.
+    pivots: Vec<usize>,
+    /// The factors' band row by row, `lower + 1 + upper` entries per row (row i, column j at
+    /// `i·w + j − i + lower`), so that a solve reads a few contiguous kilobytes rather than a
+    /// few entries of every row of the dense n×n storage.
+    compact: Vec<f64>,
+}
+
+/// The smallest matrix factored as banded.
+const BAND_MIN: usize = 64;
+
+/// The number of subdiagonals and superdiagonals holding a nonzero (a NaN counts).
+fn bandwidths(a: &Dense) -> (usize, usize) {
+    let n = a.n();
+    let (mut lower, mut upper) = (0, 0);
+    for i in 0..n {
+        let row = a.row(i);
+        if let Some(first) = row.iter().position(|&v| v != 0.0) {
+            lower = lower.max(i.saturating_sub(first));
+        }
+        if let Some(last) = row.iter().rposition(|&v| v != 0.0) {
+            upper = upper.max(last.saturating_sub(i));
+        }
+    }
+    (lower, upper)
 }
 
 impl Lu {
@@ -197,7 +239,13 @@ impl Lu {
         Lu {
             lu: Dense::zeros(n),
             perm: (0..n).collect(),
+            band: None,
         }
+    }
+
+    /// Whether the last factorisation was done within a band (see the type's documentation).
+    pub fn is_banded(&self) -> bool {
+        self.band.is_some()
     }
 
     /// Factors `a` (copied; `a` is left alone). A pivot below n·ε·‖A‖ is reported as singular.
@@ -206,6 +254,14 @@ impl Lu {
         let n = a.n();
         let norm = a.norm_inf();
         let tiny = (n as f64) * f64::EPSILON * norm;
+        self.band = None;
+        if n >= BAND_MIN {
+            let (lower, upper) = bandwidths(a);
+            // Worth it when the band's work, n·p·(p + q), is well below the dense n³/3.
+            if 4 * (2 * lower + upper + 1) <= n {
+                return self.factor_banded(lower, upper, tiny, norm);
+            }
+        }
         for (i, p) in self.perm.iter_mut().enumerate() {
             *p = i;
         }
@@ -248,9 +304,96 @@ impl Lu {
         Ok(())
     }
 
+    /// Gaussian elimination within the band: at step k the pivot is sought among rows
+    /// k..=k + lower, rows are swapped from column k to the band's end, and the update touches
+    /// columns up to k + lower + upper only (everything beyond is zero).
+    fn factor_banded(
+        &mut self,
+        lower: usize,
+        upper: usize,
+        tiny: f64,
+        norm: f64,
+    ) -> Result<(), Singular> {
+        let n = self.lu.n();
+        let width = lower + upper;
+        let mut pivots = Vec::with_capacity(n);
+        let data = &mut self.lu.data;
+        for k in 0..n {
+            let last_row = (k + lower).min(n - 1);
+            let (mut p, mut best) = (k, data[k * n + k].abs());
+            for i in k + 1..=last_row {
+                let v = data[i * n + k].abs();
+                if v > best {
+                    (p, best) = (i, v);
+                }
+            }
+            if best <= tiny || best == 0.0 || !best.is_finite() {
+                return Err(Singular {
+                    column: k,
+                    pivot: best,
+                    norm,
+                });
+            }
+            pivots.push(p);
+            let last_col = (k + width).min(n - 1);
+            if p != k {
+                for j in k..=last_col {
+                    data.swap(k * n + j, p * n + j);
+                }
+            }
+            let pivot = data[k * n + k];
+            for i in k + 1..=last_row {
+                let l = data[i * n + k] / pivot;
+                data[i * n + k] = l;
+                if l == 0.0 {
+                    continue;
+                }
+                let (upper_rows, lower_rows) = data.split_at_mut(i * n);
+                let src = &upper_rows[k * n + k + 1..=k * n + last_col];
+                for (d, s) in lower_rows[k + 1..=last_col].iter_mut().zip(src) {
+                    *d -= l * s;
+                }
+            }
+        }
+        let w = lower + 1 + width;
+        let mut compact = vec![0.0; n * w];
+        for (i, row) in compact.chunks_exact_mut(w).enumerate() {
+            let first = i.saturating_sub(lower);
+            let last = (i + width).min(n - 1);
+            let at = first + lower - i;
+            row[at..at + last + 1 - first].copy_from_slice(&data[i * n + first..=i * n + last]);
+        }
+        self.band = Some(Band {
+            lower,
+            upper: width,
+            pivots,
+            compact,
+        });
+        Ok(())
+    }
+
     /// Solves A·x = b in place (`b` becomes x); `scratch` has length n.
     pub fn solve(&self, b: &mut [f64], scratch: &mut [f64]) {
         let n = self.lu.n();
+        if let Some(band) = &self.band {
+            let (lower, w) = (band.lower, band.lower + 1 + band.upper);
+            let at = |i: usize, j: usize| band.compact[i * w + j + lower - i];
+            // L with the interchanges in the order they were made, then U.
+            for (k, &p) in band.pivots.iter().enumerate() {
+                b.swap(k, p);
+                let bk = b[k];
+                let last_row = (k + lower).min(n - 1);
+                for i in k + 1..=last_row {
+                    b[i] -= at(i, k) * bk;
+                }
+            }
+            for i in (0..n).rev() {
+                let last = (i + band.upper).min(n - 1);
+                let row = &band.compact[i * w + lower + 1..i * w + lower + 1 + last - i];
+                b[i] = (b[i] - dot(row, &b[i + 1..=last])) / at(i, i);
+            }
+            return;
+        }
         for (s, &p) in scratch.iter_mut().zip(&self.perm) {
             *s = b[p];
         }
@@ -411,6 +554,64 @@ mod tests {
         for (got, want) in b.iter().zip(x) {
             assert!((got - want).abs() < 1e-14, "{got} vs {want}");
         }
+    }
+
+    /// A banded system that needs row interchanges: the band factorisation gives the
+    /// solution (to the residual's rounding) and the dense one's pivots' outcome, and a
+    /// singular band is reported at its column.
+    #[test]
+    fn banded_matrices_are_factored_within_the_band() {
+        let n = 200;
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut random = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        // Two subdiagonals, one superdiagonal, a weak diagonal: pivoting is needed.
+        let mut a = Dense::zeros(n);
+        for i in 0..n {
+            for j in i.saturating_sub(2)..=(i + 1).min(n - 1) {
+                a[(i, j)] = if i == j { 0.01 * random() } else { random() };
+            }
+        }
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut b = vec![0.0; n];
+        a.mul_vec(&x, &mut b);
+        let mut lu = Lu::new(n);
+        lu.factor(&a).unwrap();
+        assert!(lu.is_banded());
+        let mut s = vec![0.0; n];
+        let mut banded = b.clone();
+        lu.solve(&mut banded, &mut s);
+        // The same system with one far entry, which makes it dense.
+        let mut d = a.clone();
+        d[(0, n - 1)] = 1e-300;
+        let mut dense_lu = Lu::new(n);
+        dense_lu.factor(&d).unwrap();
+        assert!(!dense_lu.is_banded());
+        let mut dense = b.clone();
+        dense_lu.solve(&mut dense, &mut s);
+        for i in 0..n {
+            assert!(
+                (banded[i] - x[i]).abs() < 1e-10,
+                "x[{i}]: {} vs {}",
+                banded[i],
+                x[i]
+            );
+            assert!(
+                (banded[i] - dense[i]).abs() < 1e-12,
+                "x[{i}]: banded against dense"
+            );
+        }
+        // A zero column inside the band is singular there.
+        let mut z = a.clone();
+        for i in 0..n {
+            z[(i, 50)] = 0.0;
+        }
+        let err = Lu::new(n).factor(&z).unwrap_err();
+        assert_eq!(err.column, 50);
     }
 
     #[test]
