@@ -40,10 +40,12 @@ pub mod order;
 pub mod poly;
 pub mod pool;
 pub mod print;
+pub mod sinusoid;
 pub mod tape;
 
 pub use eval::EvalError;
 pub use lower::Scope;
 pub use poly::{Linear, NotPolynomial, Quadratic};
 pub use pool::{Expr, Leaf, Name, Node, Pool};
+pub use sinusoid::{Sinusoid, Sinusoidal};
 pub use tape::{BatchWorkspace, MissingInput, Tape, TapeError, TapeWorkspace};

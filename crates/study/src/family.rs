@@ -15,7 +15,7 @@
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
-use sulky_expr::{BatchWorkspace, Expr, Func, Leaf, Node, Pool, Tape};
+use sulky_expr::{BatchWorkspace, Expr, Leaf, Pool, Tape};
 use sulky_mech::Equations;
 
 use crate::evaluate::complex_solve;
@@ -568,85 +568,34 @@ struct Harmonics {
 type Terms = Vec<(usize, Expr)>;
 
 impl Harmonics {
-    /// Splits the forcing `f` of coordinate `i`; None when a term is not a t-free factor times
-    /// 1, t, sin(a·t + b), cos(a·t + b) (a a number) or a sum of these.
+    /// Splits the forcing `f` of coordinate `i` ([`Pool::split_sinusoidal`]); None when it has
+    /// no such split or a rate is not a nonzero number.
     fn add(&mut self, pool: &mut Pool, i: usize, f: Expr) -> Option<()> {
-        let one = pool.num(1.0);
-        self.add_scaled(pool, i, f, one)
-    }
-
-    /// `scale`·`f`, `scale` free of t.
-    fn add_scaled(&mut self, pool: &mut Pool, i: usize, f: Expr, scale: Expr) -> Option<()> {
-        let time = pool.time();
-        let terms = match pool.node(f) {
-            Node::Add(terms) => terms.to_vec(),
-            _ => vec![f],
-        };
-        for term in terms {
-            let factors = match pool.node(term) {
-                Node::Mul(factors) => factors.to_vec(),
-                _ => vec![term],
-            };
-            let (timed, free): (Vec<Expr>, Vec<Expr>) = factors
-                .into_iter()
-                .partition(|&e| pool.depends_on(e, Leaf::Time));
-            let mut free = free;
-            free.push(scale);
-            let coefficient = pool.mul(free);
-            match timed.as_slice() {
-                // A constant force shifts the equilibrium (no amplitude).
-                [] => self.constant.push((i, coefficient)),
-                [e] if *e == time => self.ramp.push((i, coefficient)),
-                [e] if matches!(pool.node(*e), Node::Add(_)) => {
-                    self.add_scaled(pool, i, *e, coefficient)?;
-                }
-                [e] => {
-                    let Node::Call(func @ (Func::Sin | Func::Cos), args) = pool.node(*e).clone()
-                    else {
-                        return None;
-                    };
-                    let rate = pool.dt(args[0], &|_| false);
-                    let a = pool.as_num(rate)?;
-                    let mut at_zero = HashMap::new();
-                    at_zero.insert(time, pool.num(0.0));
-                    let b = pool.substitute(args[0], &at_zero);
-                    if a == 0.0 || !a.is_finite() || pool.depends_on(b, Leaf::Time) {
-                        return None;
-                    }
-                    // sin(a t + b) = cos b sin(a t) + sin b cos(a t), and sin(a t) changes sign
-                    // with a while cos(a t) does not.
-                    let (sb, cb) = (pool.call(Func::Sin, &[b]), pool.call(Func::Cos, &[b]));
-                    let sign = pool.num(a.signum());
-                    let (on_sin, on_cos) = match func {
-                        Func::Sin => (
-                            pool.mul(vec![sign, cb, coefficient]),
-                            pool.mul(vec![sb, coefficient]),
-                        ),
-                        _ => {
-                            let minus = pool.num(-a.signum());
-                            (
-                                pool.mul(vec![minus, sb, coefficient]),
-                                pool.mul(vec![cb, coefficient]),
-                            )
-                        }
-                    };
-                    let w = a.abs();
-                    let k = match self
-                        .sinusoids
-                        .iter()
-                        .position(|s| (s.0 - w).abs() <= 1e-12 * w)
-                    {
-                        Some(k) => k,
-                        None => {
-                            self.sinusoids.push((w, Vec::new(), Vec::new()));
-                            self.sinusoids.len() - 1
-                        }
-                    };
-                    self.sinusoids[k].1.push((i, on_sin));
-                    self.sinusoids[k].2.push((i, on_cos));
-                }
-                _ => return None,
+        let split = pool.split_sinusoidal(f)?;
+        self.constant.push((i, split.constant));
+        self.ramp.push((i, split.ramp));
+        for term in split.terms {
+            let a = pool.as_num(term.rate)?;
+            if a == 0.0 || !a.is_finite() {
+                return None;
             }
+            // sin(a t) changes sign with a, cos(a t) does not.
+            let sign = pool.num(a.signum());
+            let on_sin = pool.mul(vec![sign, term.on_sin]);
+            let w = a.abs();
+            let k = match self
+                .sinusoids
+                .iter()
+                .position(|s| (s.0 - w).abs() <= 1e-12 * w)
+            {
+                Some(k) => k,
+                None => {
+                    self.sinusoids.push((w, Vec::new(), Vec::new()));
+                    self.sinusoids.len() - 1
+                }
+            };
+            self.sinusoids[k].1.push((i, on_sin));
+            self.sinusoids[k].2.push((i, term.on_cos));
         }
         Some(())
     }
