@@ -11,12 +11,17 @@
 //! instructions that depend on t run (on the disk model, 10 of 17), and f at the last time asked
 //! is kept: Dormand–Prince's last two stages share their time.
 //!
+//! A forcing that is a sum of sinusoids (the usual excitation) is not interpreted at all: it is
+//! split symbolically into a constant, a ramp and terms s·sin(a·t) + k·cos(a·t)
+//! ([`sulky_expr::Pool::split_sinusoidal`]), whose coefficients and rates a small tape computes
+//! once per parameter set, and a call costs one `sin_cos` per rate and a multiply-add per term.
+//!
 //! K, C and M are kept by rows ([`Rows`]), whose products give the same bits as the
 //! entry-by-entry updates `r_i += K_ij q_j` (then C, then M).
 
 use std::collections::HashMap;
 
-use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
+use sulky_expr::{Expr, Leaf, Pool, Sinusoidal, Tape, TapeWorkspace};
 
 use crate::linalg::copy;
 use crate::rows::Rows;
@@ -26,6 +31,8 @@ use crate::rows::Rows;
 pub(crate) struct Affine {
     /// f over t and the parameters, the parameters fixed.
     forcing: Tape,
+    /// f as a constant, a ramp and sinusoids, when it splits so (evaluated without the tape).
+    sinusoidal: Option<Sinusoids>,
     /// f's values kept between calls.
     kept: Kept,
     /// The number of coordinates (rows).
@@ -84,11 +91,13 @@ impl Affine {
             .iter()
             .map(|&r| pool.substitute(r, &map))
             .collect();
+        let sinusoidal = Sinusoids::compile(pool, &forcing, &leaves[t_slot..]);
         // Only t and the parameters are left (the tape does not copy the other slots in), and
         // only t varies between calls.
         let forcing = Tape::compile_split(pool, &forcing, &leaves[t_slot..], 1).ok()?;
         Some(Affine {
             kept: Kept::Constant(Vec::new()),
+            sinusoidal,
             n,
             t_slot,
             ws: forcing.workspace(),
@@ -104,6 +113,9 @@ impl Affine {
     pub(crate) fn set_parameters(&mut self, slots: &[f64]) {
         self.forcing
             .set_fixed(&slots[self.t_slot + 1..], &mut self.ws);
+        if let Some(s) = &mut self.sinusoidal {
+            s.set_parameters(&slots[self.t_slot + 1..]);
+        }
         let mut f = vec![0.0; self.n];
         self.kept = if self.forcing.varying_len() == 0 {
             self.forcing.eval_varying(&[0.0], &mut self.ws, &mut f);
@@ -145,6 +157,12 @@ impl Affine {
         );
     }
 
+    /// Whether f is evaluated as sinusoids (see [`Sinusoids`]).
+    #[cfg(test)]
+    pub(crate) fn is_sinusoidal(&self) -> bool {
+        self.sinusoidal.is_some()
+    }
+
     /// r = f(t).
     #[inline(always)]
     pub(crate) fn forcing(&mut self, t: f64, r: &mut [f64]) {
@@ -152,7 +170,10 @@ impl Affine {
             Kept::Constant(f) => copy(r, f),
             Kept::At(at, f) if *at == t.to_bits() => copy(r, f),
             Kept::At(at, f) => {
-                self.forcing.eval_varying(&[t], &mut self.ws, r);
+                match &self.sinusoidal {
+                    Some(s) => s.eval(t, r),
+                    None => self.forcing.eval_varying(&[t], &mut self.ws, r),
+                }
                 copy(f, r);
                 *at = t.to_bits();
             }
@@ -186,6 +207,120 @@ impl Affine {
     }
 }
 
+/// f(t) = c + d·t + Σ_j (s_j·sin(a_j·t) + k_j·cos(a_j·t)) row by row, its coefficients and
+/// rates computed from the parameters once per parameter set by a tape of their own
+/// ([`Pool::split_sinusoidal`] finds the form). A call then costs one `sin_cos` per rate and a
+/// multiply-add per nonzero coefficient, where the forcing's tape would interpret every
+/// instruction that depends on t.
+#[derive(Clone, Debug)]
+struct Sinusoids {
+    /// Outputs: c (n), d (n), the rates, then (s, k) per entry of `terms`.
+    coefficients: Tape,
+    ws: TapeWorkspace,
+    values: Vec<f64>,
+    n: usize,
+    /// Whether some row has a ramp.
+    ramp: bool,
+    /// The current parameters' c, d and rates.
+    constant: Vec<f64>,
+    slope: Vec<f64>,
+    rates: Vec<f64>,
+    /// (row, rate index, s, k) of each sinusoid, grouped by rate.
+    terms: Vec<(usize, usize, f64, f64)>,
+}
+
+impl Sinusoids {
+    /// The split of `forcing` (one expression per row, over `leaves` = [t, parameters...]),
+    /// None when some row does not split or nothing depends on t.
+    fn compile(pool: &mut Pool, forcing: &[Expr], leaves: &[Leaf]) -> Option<Sinusoids> {
+        if !forcing.iter().any(|&f| pool.depends_on(f, Leaf::Time)) {
+            return None;
+        }
+        let split: Vec<Sinusoidal> = forcing
+            .iter()
+            .map(|&f| pool.split_sinusoidal(f))
+            .collect::<Option<_>>()?;
+        let n = forcing.len();
+        let mut rates: Vec<Expr> = Vec::new();
+        let mut entries = Vec::new();
+        let mut on = Vec::new();
+        for (i, row) in split.iter().enumerate() {
+            for term in &row.terms {
+                let j = match rates.iter().position(|&r| r == term.rate) {
+                    Some(j) => j,
+                    None => {
+                        rates.push(term.rate);
+                        rates.len() - 1
+                    }
+                };
+                entries.push((i, j, term.on_sin, term.on_cos));
+            }
+        }
+        entries.sort_by_key(|e| e.1);
+        let mut outputs: Vec<Expr> = split.iter().map(|r| r.constant).collect();
+        outputs.extend(split.iter().map(|r| r.ramp));
+        outputs.extend(rates.iter().copied());
+        for &(_, _, s, k) in &entries {
+            on.push(s);
+            on.push(k);
+        }
+        outputs.extend(on);
+        let ramp = split.iter().any(|r| !pool.is_num(r.ramp, 0.0));
+        let coefficients = Tape::compile_split(pool, &outputs, leaves, 1).ok()?;
+        Some(Sinusoids {
+            ws: coefficients.workspace(),
+            values: vec![0.0; outputs.len()],
+            coefficients,
+            n,
+            ramp,
+            constant: vec![0.0; n],
+            slope: vec![0.0; n],
+            rates: vec![0.0; rates.len()],
+            terms: entries
+                .iter()
+                .map(|&(i, j, _, _)| (i, j, 0.0, 0.0))
+                .collect(),
+        })
+    }
+
+    /// Computes the coefficients and rates for `parameters`.
+    fn set_parameters(&mut self, parameters: &[f64]) {
+        self.coefficients.set_fixed(parameters, &mut self.ws);
+        self.coefficients
+            .eval_varying(&[0.0], &mut self.ws, &mut self.values);
+        let n = self.n;
+        let (constant, rest) = self.values.split_at(n);
+        let (slope, rest) = rest.split_at(n);
+        let (rates, on) = rest.split_at(self.rates.len());
+        self.constant.copy_from_slice(constant);
+        self.slope.copy_from_slice(slope);
+        self.rates.copy_from_slice(rates);
+        for (term, sk) in self.terms.iter_mut().zip(on.chunks_exact(2)) {
+            (term.2, term.3) = (sk[0], sk[1]);
+        }
+    }
+
+    /// r = f(t).
+    #[inline]
+    fn eval(&self, t: f64, r: &mut [f64]) {
+        copy(r, &self.constant);
+        if self.ramp {
+            for (r, d) in r.iter_mut().zip(&self.slope) {
+                *r += d * t;
+            }
+        }
+        let mut current = usize::MAX;
+        let (mut sin, mut cos) = (0.0, 0.0);
+        for &(i, j, s, k) in &self.terms {
+            if j != current {
+                (sin, cos) = (self.rates[j] * t).sin_cos();
+                current = j;
+            }
+            r[i] += s * sin + k * cos;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::mechanical::Mechanical;
@@ -216,13 +351,31 @@ mod tests {
     }
 
     fn close(a: &[f64], b: &[f64], what: &str) {
+        close_at(a, b, 0.0, what);
+    }
+
+    /// As `close`, allowing also for the rounding of a sinusoid's argument, which the affine
+    /// form and the tape compute in different orders ((2πv/L)·t against 2π·v·t/L): about
+    /// ε·|ω·t| times the forcing's amplitude `size` (ω up to 100 rad/s in these models).
+    fn close_at(a: &[f64], b: &[f64], size: f64, what: &str) {
         let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         for (i, (x, y)) in a.iter().zip(b).enumerate() {
             assert!(
-                (x - y).abs() <= 1e-13 * scale,
+                (x - y).abs() <= 1e-13 * scale + size,
                 "{what}[{i}]: affine {x} against tape {y}"
             );
         }
+    }
+
+    /// The largest forcing component over t in [0, 10], from the tape.
+    fn amplitude(m: &mut Mechanical) -> f64 {
+        let mut f = vec![0.0; m.coordinates().len()];
+        (0..200)
+            .map(|k| {
+                m.forcing(0.05 * k as f64, &mut f).unwrap();
+                f.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+            })
+            .fold(0.0, f64::max)
     }
 
     #[test]
@@ -237,7 +390,14 @@ mod tests {
         ] {
             let mut fast = compiled(model, overrides);
             assert!(fast.has_affine_form(), "{model}");
+            // Every forcing here is a sum of sinusoids but the chain's, which has none.
+            assert_eq!(
+                fast.has_sinusoidal_forcing(),
+                !model.contains("chain"),
+                "{model}"
+            );
             let mut tape = compiled(model, overrides).without_affine_form();
+            let size = amplitude(&mut tape);
             let (d, n) = (fast.dim(), fast.coordinates().len());
             let mut seed = 0x9e37_79b9_7f4a_7c15u64;
             let (mut a, mut b) = (vec![0.0; d], vec![0.0; d]);
@@ -245,18 +405,20 @@ mod tests {
             for _ in 0..10 {
                 let t = 5.0 * (random(&mut seed) + 1.0);
                 let y: Vec<f64> = (0..d).map(|_| 2.0 * random(&mut seed)).collect();
+                // The argument's rounding, scaled for the right-hand side by 1/m (m ≥ 1e-2).
+                let argument = f64::EPSILON * (1.0 + 100.0 * t) * size;
                 fast.rhs(t, &y, &mut a).unwrap();
                 tape.rhs(t, &y, &mut b).unwrap();
-                close(&a, &b, &format!("{model}: rhs"));
+                close_at(&a, &b, 100.0 * argument, &format!("{model}: rhs"));
                 let qva: Vec<f64> = (0..3 * n).map(|_| 2.0 * random(&mut seed)).collect();
                 let (q, va) = qva.split_at(n);
                 let (v, acc) = va.split_at(n);
                 fast.residual(t, q, v, acc, &mut ra).unwrap();
                 tape.residual(t, q, v, acc, &mut rb).unwrap();
-                close(&ra, &rb, &format!("{model}: residual"));
+                close_at(&ra, &rb, argument, &format!("{model}: residual"));
                 fast.forcing(t, &mut ra).unwrap();
                 tape.forcing(t, &mut rb).unwrap();
-                close(&ra, &rb, &format!("{model}: forcing"));
+                close_at(&ra, &rb, argument, &format!("{model}: forcing"));
             }
         }
     }

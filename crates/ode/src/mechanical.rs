@@ -383,6 +383,12 @@ impl Mechanical {
         self.affine.is_some()
     }
 
+    /// Whether the affine form evaluates its forcing as sinusoids, without its tape.
+    #[cfg(test)]
+    pub(crate) fn has_sinusoidal_forcing(&self) -> bool {
+        self.affine.as_ref().is_some_and(Affine::is_sinusoidal)
+    }
+
     /// Sets a parameter by name (for sweeps); the equations are not re-derived.
     pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
         self.set_parameters(&[(name, value)])
