@@ -214,6 +214,70 @@ struct Band {
     compact: Vec<f64>,
 }
 
+/// Gaussian elimination with partial pivoting in place on a row-major n×n matrix, with the
+/// pivot at step k sought among rows k..=k + lower and the updates reaching columns up to
+/// k + width (for a dense matrix both n − 1). A dense factorisation swaps whole rows, so that
+/// P·A = L·U with L permuted too; a banded one swaps only from column k to the band's end
+/// (LAPACK's `dgbtrf`), so that L's multipliers stay in their band.
+struct Elimination {
+    lower: usize,
+    width: usize,
+    whole_rows: bool,
+}
+
+impl Elimination {
+    /// Runs it; `pivoted(k, p)` is told the row p chosen at step k. A pivot at or below `tiny`
+    /// (or not finite) is singular.
+    fn run(
+        &self,
+        data: &mut [f64],
+        n: usize,
+        tiny: f64,
+        norm: f64,
+        mut pivoted: impl FnMut(usize, usize),
+    ) -> Result<(), Singular> {
+        for k in 0..n {
+            let last_row = (k + self.lower).min(n - 1);
+            let (mut p, mut best) = (k, data[k * n + k].abs());
+            for i in k + 1..=last_row {
+                let v = data[i * n + k].abs();
+                if v > best {
+                    (p, best) = (i, v);
+                }
+            }
+            if best <= tiny || best == 0.0 || !best.is_finite() {
+                return Err(Singular {
+                    column: k,
+                    pivot: best,
+                    norm,
+                });
+            }
+            let last_col = (k + self.width).min(n - 1);
+            if p != k {
+                let first = if self.whole_rows { 0 } else { k };
+                for j in first..=last_col {
+                    data.swap(k * n + j, p * n + j);
+                }
+            }
+            pivoted(k, p);
+            let pivot = data[k * n + k];
+            for i in k + 1..=last_row {
+                let l = data[i * n + k] / pivot;
+                data[i * n + k] = l;
+                if l == 0.0 {
+                    continue;
+                }
+                let (upper_rows, lower_rows) = data.split_at_mut(i * n);
+                let src = &upper_rows[k * n + k + 1..=k * n + last_col];
+                for (d, s) in lower_rows[k + 1..=last_col].iter_mut().zip(src) {
+                    *d -= l * s;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The smallest matrix factored as banded.
 const BAND_MIN: usize = 64;
 
@@ -265,43 +329,13 @@ impl Lu {
         for (i, p) in self.perm.iter_mut().enumerate() {
             *p = i;
         }
-        let data = &mut self.lu.data;
-        for k in 0..n {
-            let (mut p, mut best) = (k, data[k * n + k].abs());
-            for i in k + 1..n {
-                let v = data[i * n + k].abs();
-                if v > best {
-                    (p, best) = (i, v);
-                }
-            }
-            if best <= tiny || best == 0.0 || !best.is_finite() {
-                return Err(Singular {
-                    column: k,
-                    pivot: best,
-                    norm,
-                });
-            }
-            if p != k {
-                for j in 0..n {
-                    data.swap(k * n + j, p * n + j);
-                }
-                self.perm.swap(k, p);
-            }
-            let pivot = data[k * n + k];
-            for i in k + 1..n {
-                let l = data[i * n + k] / pivot;
-                data[i * n + k] = l;
-                if l == 0.0 {
-                    continue;
-                }
-                let (upper, lower) = data.split_at_mut(i * n);
-                let src = &upper[k * n + k + 1..k * n + n];
-                for (d, s) in lower[k + 1..n].iter_mut().zip(src) {
-                    *d -= l * s;
-                }
-            }
-        }
-        Ok(())
+        let perm = &mut self.perm;
+        let whole = Elimination {
+            lower: n.saturating_sub(1),
+            width: n.saturating_sub(1),
+            whole_rows: true,
+        };
+        whole.run(&mut self.lu.data, n, tiny, norm, |k, p| perm.swap(k, p))
     }
 
     /// Gaussian elimination within the band: at step k the pivot is sought among rows
@@ -317,44 +351,13 @@ impl Lu {
         let n = self.lu.n();
         let width = lower + upper;
         let mut pivots = Vec::with_capacity(n);
-        let data = &mut self.lu.data;
-        for k in 0..n {
-            let last_row = (k + lower).min(n - 1);
-            let (mut p, mut best) = (k, data[k * n + k].abs());
-            for i in k + 1..=last_row {
-                let v = data[i * n + k].abs();
-                if v > best {
-                    (p, best) = (i, v);
-                }
-            }
-            if best <= tiny || best == 0.0 || !best.is_finite() {
-                return Err(Singular {
-                    column: k,
-                    pivot: best,
-                    norm,
-                });
-            }
-            pivots.push(p);
-            let last_col = (k + width).min(n - 1);
-            if p != k {
-                for j in k..=last_col {
-                    data.swap(k * n + j, p * n + j);
-                }
-            }
-            let pivot = data[k * n + k];
-            for i in k + 1..=last_row {
-                let l = data[i * n + k] / pivot;
-                data[i * n + k] = l;
-                if l == 0.0 {
-                    continue;
-                }
-                let (upper_rows, lower_rows) = data.split_at_mut(i * n);
-                let src = &upper_rows[k * n + k + 1..=k * n + last_col];
-                for (d, s) in lower_rows[k + 1..=last_col].iter_mut().zip(src) {
-                    *d -= l * s;
-                }
-            }
-        }
+        let band = Elimination {
+            lower,
+            width,
+            whole_rows: false,
+        };
+        band.run(&mut self.lu.data, n, tiny, norm, |_, p| pivots.push(p))?;
+        let data = &self.lu.data;
         let w = lower + 1 + width;
         let mut compact = vec![0.0; n * w];
         for (i, row) in compact.chunks_exact_mut(w).enumerate() {
