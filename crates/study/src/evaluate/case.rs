@@ -1,0 +1,317 @@
+//! One case at a time, for what the batched paths do not cover: the general simulation with
+//! the metrics' tapes over its output, the steady state from a fit of the forcing on
+//! [1, t, sin ω_j t, cos ω_j t] and one complex solve per frequency, and the modal metrics.
+
+use super::*;
+
+impl Evaluator {
+    /// The metric values of one case through the general path.
+    pub(super) fn evaluate_one(&mut self, values: &[f64]) -> Result<Values, String> {
+        self.set_case(values)?;
+        let changed: Vec<(&str, f64)> = self
+            .swept
+            .iter()
+            .chain(self.derived.iter().map(|(k, _)| k))
+            .map(|&k| (self.parameters[k].0.as_str(), self.parameters[k].1))
+            .collect();
+        self.mech.set_parameters(&changed)?;
+        let parts = self.reductions.len();
+        let mut part_values = vec![0.0; parts];
+        let mut done = vec![false; parts];
+        if self.path == Path::Simulation {
+            let sim =
+                simulate(&mut self.mech, &self.settings, &mut |_| {}).map_err(|e| e.to_string())?;
+            let n = sim.coordinates.len();
+            let p0 = 2 * n + 1;
+            for (k, (_, v)) in self.parameters.iter().enumerate() {
+                self.slots[p0 + k] = *v;
+            }
+            let mut acc = vec![(f64::NEG_INFINITY, 0.0, 0usize); parts];
+            let mut out = [0.0];
+            for (row, &t) in sim.t.iter().enumerate() {
+                if t < self.settle {
+                    continue;
+                }
+                self.slots[..2 * n].copy_from_slice(&sim.states[row * 2 * n..(row + 1) * 2 * n]);
+                self.slots[2 * n] = t;
+                for (j, red) in self.reductions.iter_mut().enumerate() {
+                    if let Some(r) = red {
+                        r.tape.eval(&self.slots, &mut r.ws, &mut out);
+                        let a = &mut acc[j];
+                        a.0 = a.0.max(out[0]);
+                        a.1 += out[0] * out[0];
+                        a.2 += 1;
+                    }
+                }
+            }
+            for (j, red) in self.reductions.iter().enumerate() {
+                if let Some(r) = red {
+                    let (peak, sum, count) = acc[j];
+                    if count == 0 {
+                        return Err(format!(
+                            "no output point after --settle {} (the window ends at {})",
+                            self.settle, self.settings.t_end
+                        ));
+                    }
+                    part_values[j] = if r.rms {
+                        (sum / count as f64).sqrt()
+                    } else {
+                        peak
+                    };
+                    done[j] = true;
+                }
+            }
+        }
+        if self.amplitude_of.iter().any(Option::is_some) {
+            let amplitudes = self.steady_state_amplitudes()?;
+            for (j, a) in self.amplitude_of.iter().enumerate() {
+                if let Some(i) = a {
+                    part_values[j] = amplitudes[*i];
+                    done[j] = true;
+                }
+            }
+        }
+        if done.iter().any(|d| !d) {
+            let (max_re, min_zeta) = self.eigen_metrics()?;
+            let mut k = 0;
+            for m in &self.metrics {
+                for part in &m.parts {
+                    match part {
+                        Part::MaxReEigenvalue => part_values[k] = max_re,
+                        Part::MinDampingRatio => {
+                            part_values[k] = min_zeta.ok_or(
+                                "min_damping_ratio: no mode of this case oscillates (every eigenvalue is real, zero or infinite)",
+                            )?;
+                        }
+                        _ => {}
+                    }
+                    k += 1;
+                }
+            }
+        }
+        self.combine(&part_values)
+    }
+
+    /// The forcing's coefficients on [1, t, sin ω_j t, cos ω_j t] for the current parameters,
+    /// into `self.fit`: a full least-squares fit (checked at independent points) for the first
+    /// case and whenever the frequencies may have changed; otherwise (and for the first case
+    /// too) interpolation at the cached sample times, checked at one more time.
+    fn forcing_coefficients(&mut self, t_end: f64) -> Result<(), String> {
+        let n = self.mech.coordinates().len();
+        if let (Some(c), Some(fit)) = (self.interpolation.as_mut(), self.fit.as_mut()) {
+            let nb = c.times.len();
+            for (s, &t) in c.times.iter().enumerate() {
+                self.mech
+                    .forcing(t, &mut c.samples[s])
+                    .map_err(|e| e.to_string())?;
+            }
+            for i in 0..n {
+                for s in 0..nb {
+                    c.column[s] = c.samples[s][i];
+                }
+                c.lu.solve(&mut c.column, &mut c.scratch);
+                for b in 0..nb {
+                    fit.coefficients.set(i, b, c.column[b]);
+                }
+            }
+            self.mech
+                .forcing(c.check_time, &mut c.check)
+                .map_err(|e| e.to_string())?;
+            let scale = fit
+                .coefficients
+                .data
+                .iter()
+                .fold(0.0f64, |a, v| a.max(v.abs()));
+            let ok = (0..n).all(|i| {
+                let value: f64 = (0..nb)
+                    .map(|b| fit.coefficients.get(i, b) * c.check_basis[b])
+                    .sum();
+                (value - c.check[i]).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE)
+            });
+            return if ok { Ok(()) } else { Err(NOT_HARMONIC.into()) };
+        }
+        let h = self
+            .mech
+            .harmonic_forcing(0.0, t_end)
+            .map_err(|e| e.to_string())?
+            .ok_or(NOT_HARMONIC)?;
+        let w = h.frequencies.clone();
+        self.fit = Some(Fit {
+            frequencies: h.frequencies,
+            coefficients: h.coefficients,
+        });
+        if !self.frequencies_fixed {
+            return Ok(());
+        }
+        let nb = 2 + 2 * w.len();
+        let (times, check_time) = family::sample_times(nb, t_end);
+        let mut phi = sulky_ode::linalg::Dense::zeros(nb);
+        let mut row = vec![0.0; nb];
+        for (s, &t) in times.iter().enumerate() {
+            sulky_ode::harmonic::basis(&w, t, &mut row);
+            phi.row_mut(s).copy_from_slice(&row);
+        }
+        let mut lu = sulky_ode::linalg::Lu::new(nb);
+        if lu.factor(&phi).is_err() {
+            return Ok(());
+        }
+        let mut check_basis = vec![0.0; nb];
+        sulky_ode::harmonic::basis(&w, check_time, &mut check_basis);
+        self.interpolation = Some(Interpolation {
+            times,
+            lu,
+            check_time,
+            check_basis,
+            samples: vec![vec![0.0; n]; nb],
+            column: vec![0.0; nb],
+            scratch: vec![0.0; nb],
+            check: vec![0.0; n],
+        });
+        // This case too goes through the interpolation, so every case is computed the same
+        // way whichever thread (and so whichever first case) built the cache.
+        self.forcing_coefficients(t_end)
+    }
+
+    /// Σ_ω |X(ω)| per coordinate, X = (K − ω²M + iωC)⁻¹ F̂.
+    pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<f64>, String> {
+        let (m, c, k) = self.mech.matrices()?;
+        let n = m.n();
+        let t_end = self.settings.t_end.max(1.0);
+        self.forcing_coefficients(t_end)?;
+        let h = self.fit.as_ref().ok_or("no forcing fit")?;
+        let coefficient = |i: usize, b: usize| h.coefficients.get(i, b);
+        // A ramp that the fit's rounding cannot explain (relative to the forcing's size over
+        // the window) means there is no steady state.
+        let scale = h
+            .coefficients
+            .data
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        if (0..n).any(|i| coefficient(i, 1).abs() * t_end > 1e-9 * scale) {
+            return Err(
+                "amplitude(...): the forcing grows linearly in t, so there is no steady state"
+                    .into(),
+            );
+        }
+        let mut total = vec![0.0; n];
+        let mut a = vec![(0.0, 0.0); n * n];
+        let mut b = vec![(0.0, 0.0); n];
+        for (j, &w) in h.frequencies.iter().enumerate() {
+            for r in 0..n {
+                for s in 0..n {
+                    a[r * n + s] = (k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]);
+                }
+                // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
+                let (sa, cb) = (coefficient(r, 2 + 2 * j), coefficient(r, 3 + 2 * j));
+                b[r] = (cb, -sa);
+            }
+            // The size of the dynamic stiffness before its parts cancel.
+            let scale = (0..n * n)
+                .map(|e| {
+                    let (r, s) = (e / n, e % n);
+                    k[(r, s)].abs() + w * w * m[(r, s)].abs() + w * c[(r, s)].abs()
+                })
+                .fold(0.0, f64::max);
+            if !complex_solve(n, &mut a, &mut b, scale) {
+                return Err(format!(
+                    "amplitude(...): K − ω²M + iωC is singular at ω = {w} rad/s (undamped resonance, or a coordinate with no restoring force): the steady state is unbounded"
+                ));
+            }
+            for (t, x) in total.iter_mut().zip(&b) {
+                *t += family::magnitude(*x);
+            }
+        }
+        Ok(total)
+    }
+
+    /// The largest real part among the finite eigenvalues of the first-order system, and the
+    /// smallest damping ratio among its oscillating modes (sulky-modal).
+    fn eigen_metrics(&mut self) -> Result<(f64, Option<f64>), String> {
+        let (m, c, k) = self
+            .mech
+            .matrices()
+            .map_err(|e| format!("max_re_eigenvalue and min_damping_ratio: {e}"))?;
+        let rows = |d: &sulky_ode::linalg::Dense| -> Vec<Vec<f64>> {
+            (0..d.n()).map(|i| d.row(i).to_vec()).collect()
+        };
+        let names: Vec<&str> = self.mech.coordinates().iter().map(String::as_str).collect();
+        let system =
+            sulky_modal::System::from_dense("case", &names, &rows(&m), &rows(&c), &rows(&k))
+                .map_err(|e| e.to_string())?;
+        let analysis = sulky_modal::analyse(&system, &sulky_modal::Settings::default())
+            .map_err(|e| e.to_string())?;
+        let max_re = analysis
+            .eigenvalues
+            .iter()
+            .filter_map(|e| e.value.map(|z| z.re))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let min_zeta = analysis
+            .modes
+            .iter()
+            .filter_map(|m| m.damping_ratio)
+            .min_by(f64::total_cmp);
+        Ok((max_re, min_zeta))
+    }
+}
+
+/// Solves A x = b in place (complex, partial pivoting); false when A is singular: a pivot at
+/// or below 1e-14·n·`scale`, where `scale` is the size of A's entries before cancellation.
+pub(crate) fn complex_solve(
+    n: usize,
+    a: &mut [(f64, f64)],
+    b: &mut [(f64, f64)],
+    scale: f64,
+) -> bool {
+    let mul = |x: (f64, f64), y: (f64, f64)| (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0);
+    let div = |x: (f64, f64), y: (f64, f64)| {
+        let d = y.0 * y.0 + y.1 * y.1;
+        ((x.0 * y.0 + x.1 * y.1) / d, (x.1 * y.0 - x.0 * y.1) / d)
+    };
+    // Pivots are compared by squared magnitude (the same order as the magnitude, no square
+    // roots).
+    let square = |x: (f64, f64)| x.0 * x.0 + x.1 * x.1;
+    let norm = a.iter().fold(0.0f64, |m, &v| m.max(square(v))).sqrt();
+    let tiny = 1e-14 * norm.max(scale) * n as f64;
+    for col in 0..n {
+        let mut p = col;
+        for i in col + 1..n {
+            if square(a[i * n + col]) > square(a[p * n + col]) {
+                p = i;
+            }
+        }
+        let piv = a[p * n + col];
+        if norm == 0.0 || square(piv) <= tiny * tiny {
+            return false;
+        }
+        if p != col {
+            for s in 0..n {
+                a.swap(p * n + s, col * n + s);
+            }
+            b.swap(p, col);
+        }
+        for r in col + 1..n {
+            let f = div(a[r * n + col], a[col * n + col]);
+            if f == (0.0, 0.0) {
+                continue;
+            }
+            for s in col..n {
+                let v = mul(f, a[col * n + s]);
+                a[r * n + s].0 -= v.0;
+                a[r * n + s].1 -= v.1;
+            }
+            let v = mul(f, b[col]);
+            b[r].0 -= v.0;
+            b[r].1 -= v.1;
+        }
+    }
+    for r in (0..n).rev() {
+        let mut acc = b[r];
+        for s in r + 1..n {
+            let v = mul(a[r * n + s], b[s]);
+            acc.0 -= v.0;
+            acc.1 -= v.1;
+        }
+        b[r] = div(acc, a[r * n + r]);
+    }
+    true
+}
