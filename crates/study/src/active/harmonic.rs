@@ -254,39 +254,10 @@ fn dynamic_stiffness(
     a
 }
 
-/// Solves A x = b (complex, partial pivoting); None when A is singular.
-fn complex_solve(n: usize, mut a: Vec<C>, mut b: Vec<C>) -> Option<Vec<C>> {
-    let norm = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if norm == 0.0 {
-        return None;
-    }
-    for col in 0..n {
-        let p = (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
-        if a[p * n + col].abs() <= 1e-14 * norm * n as f64 {
-            return None;
-        }
-        if p != col {
-            for s in 0..n {
-                a.swap(p * n + s, col * n + s);
-            }
-            b.swap(p, col);
-        }
-        for r in col + 1..n {
-            let f = a[r * n + col].div(a[col * n + col]);
-            for s in col..n {
-                let v = f.mul(a[col * n + s]);
-                a[r * n + s] = a[r * n + s].sub(v);
-            }
-            let v = f.mul(b[col]);
-            b[r] = b[r].sub(v);
-        }
-    }
-    for r in (0..n).rev() {
-        let mut acc = b[r];
-        for s in r + 1..n {
-            acc = acc.sub(a[r * n + s].mul(b[s]));
-        }
-        b[r] = acc.div(a[r * n + r]);
-    }
-    Some(b)
+/// Solves A x = b (complex, partial pivoting; the sweep's solver); None when A is singular.
+fn complex_solve(n: usize, a: Vec<C>, b: Vec<C>) -> Option<Vec<C>> {
+    let mut a: Vec<(f64, f64)> = a.into_iter().map(|z| (z.0, z.1)).collect();
+    let mut b: Vec<(f64, f64)> = b.into_iter().map(|z| (z.0, z.1)).collect();
+    crate::evaluate::complex_solve(n, &mut a, &mut b, 0.0)
+        .then(|| b.into_iter().map(|(re, im)| C(re, im)).collect())
 }
