@@ -1,25 +1,9 @@
 //! End-to-end tests of the `sulky` binary: outputs, JSON fields and exit codes.
 
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn sulky(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sulky"))
-        .args(args)
-        .output()
-        .expect("the sulky binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", stdout(o)))
-}
+mod common;
+use common::*;
 
 #[test]
 fn eval_converts_quantities_to_si() {
@@ -160,14 +144,6 @@ fn run_derives_the_embedded_model() {
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png}");
         assert!(report.contains(&format!("![{png}]({png})")), "{report}");
     }
-}
-
-/// A fresh scratch folder for one test.
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("sulky-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 fn model(path: &str) -> String {

@@ -1,25 +1,7 @@
 //! End-to-end tests of `sulky modes`, `sulky frf` and the stability verdict of `sulky check`.
 
-use std::process::{Command, Output};
-
-fn sulky(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sulky"))
-        .args(args)
-        .output()
-        .expect("the sulky binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", stdout(o)))
-}
+mod common;
+use common::*;
 
 #[test]
 fn modes_explains_why_appendix_b_diverges() {

@@ -2,20 +2,12 @@
 //! harmonic actuator against its closed form, the piecewise-linear one against a simulation,
 //! thread-count independence, and every diagnostic.
 
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+use common::*;
 
 use serde_json::Value;
-
-fn sulky(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sulky"))
-        .args(args)
-        .output()
-        .expect("the sulky binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn json(o: &Output) -> Value {
     assert!(o.status.success(), "{}", stderr(o));

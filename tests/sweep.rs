@@ -2,25 +2,10 @@
 //! into the unsharded result, and merges that refuse incomplete or foreign shards.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn sulky(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sulky"))
-        .args(args)
-        .output()
-        .expect("the sulky binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sulky-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod common;
+use common::*;
 
 fn disk() -> String {
     format!(
