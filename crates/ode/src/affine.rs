@@ -24,6 +24,7 @@ use std::collections::HashMap;
 use sulky_expr::{Expr, Leaf, Pool, Sinusoidal, Tape, TapeWorkspace};
 
 use crate::linalg::copy;
+use crate::linear_rhs::Wave;
 use crate::rows::Rows;
 
 /// f(t) compiled, and the entries of K, C and M row by row.
@@ -196,6 +197,38 @@ impl Affine {
         self.c.add_product(v, r);
         if let Some(a) = a {
             self.m.add_product(a, r);
+        }
+    }
+
+    /// f's coefficients for the current parameters, row by row: (c, d, the sinusoids) of
+    /// f(t) = c + d·t + Σ_r (s_r·sin(ω_r·t) + k_r·cos(ω_r·t)); None when f is evaluated by its
+    /// tape (it does not split so).
+    pub(crate) fn forcing_split(&self) -> Option<(Vec<f64>, Vec<f64>, Vec<Wave>)> {
+        let n = self.n;
+        match (&self.kept, &self.sinusoidal) {
+            (Kept::Constant(f), _) => Some((f.clone(), vec![0.0; n], Vec::new())),
+            (Kept::At(..), Some(s)) => {
+                let mut waves: Vec<Wave> = s
+                    .rates
+                    .iter()
+                    .map(|&rate| Wave {
+                        rate,
+                        on_sin: vec![0.0; n],
+                        on_cos: vec![0.0; n],
+                    })
+                    .collect();
+                for &(i, j, on_sin, on_cos) in &s.terms {
+                    waves[j].on_sin[i] += on_sin;
+                    waves[j].on_cos[i] += on_cos;
+                }
+                let slope = if s.ramp {
+                    s.slope.clone()
+                } else {
+                    vec![0.0; n]
+                };
+                Some((s.constant.clone(), slope, waves))
+            }
+            (Kept::At(..), None) => None,
         }
     }
 

@@ -31,6 +31,7 @@ pub mod generalized_alpha;
 pub mod harmonic;
 pub mod hht;
 pub mod linalg;
+mod linear_rhs;
 mod mechanical;
 pub mod newmark;
 mod plan;
@@ -42,6 +43,7 @@ mod stats;
 mod system;
 
 pub use error::{EvalError, SolveError};
+pub use linear_rhs::{LinearRhs, MAX_FIXED, Wave};
 pub use mechanical::{Lti, Mechanical};
 pub use plan::{EXACT_AUTO_LIMIT, Method, Settings, Simulation, simulate};
 pub use solve::{Options, Output, Solution, Stepper, solve};

@@ -36,6 +36,7 @@ use sulky_mech::Equations;
 use crate::affine::Affine;
 use crate::error::EvalError;
 use crate::linalg::{Dense, Lu, Rect};
+use crate::linear_rhs::{LinearRhs, Wave};
 use crate::rows::Rows;
 use crate::system::{JacobianWork, SecondOrder, System};
 
@@ -1302,6 +1303,36 @@ impl System for Mechanical {
 
     fn jacobian_rhs_cost(&self) -> u64 {
         0
+    }
+
+    fn linear_rhs(&mut self, max_dim: usize) -> Option<LinearRhs> {
+        if self.dim() > max_dim {
+            return None;
+        }
+        let (constant, slope, waves) = self.affine.as_ref()?.forcing_split()?;
+        let Lti { a, b, .. } = self.linear_form()?;
+        // The forcing F = −f enters through B.
+        let to_state = |f: &[f64]| {
+            let mut out = vec![0.0; a.n()];
+            b.mul_vec(f, &mut out);
+            for x in &mut out {
+                *x = -*x;
+            }
+            out
+        };
+        Some(LinearRhs {
+            constant: to_state(&constant),
+            slope: to_state(&slope),
+            waves: waves
+                .iter()
+                .map(|w| Wave {
+                    rate: w.rate,
+                    on_sin: to_state(&w.on_sin),
+                    on_cos: to_state(&w.on_cos),
+                })
+                .collect(),
+            a,
+        })
     }
 
     fn lti(&mut self) -> Option<Lti> {

@@ -8,6 +8,7 @@
 
 use crate::error::EvalError;
 use crate::linalg::Dense;
+use crate::linear_rhs::LinearRhs;
 
 /// A first-order system `E·y' = f(t, y)`.
 pub trait System {
@@ -76,6 +77,15 @@ pub trait System {
         Err(EvalError(
             "this system has no linear time-invariant form".into(),
         ))
+    }
+
+    /// f as a [`LinearRhs`] (A·y plus a constant, a ramp and sinusoids in t), when it is one
+    /// and has at most `max_dim` states; it must equal [`System::rhs`] up to rounding. Methods
+    /// that specialise small linear systems ask for it once per solve. The default, `None`, is
+    /// always safe.
+    fn linear_rhs(&mut self, max_dim: usize) -> Option<LinearRhs> {
+        let _ = max_dim;
+        None
     }
 
     /// The second-order form, when this system has one.

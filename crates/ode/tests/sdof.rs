@@ -193,11 +193,16 @@ fn dopri5_meets_its_tolerance_at_steps_and_in_dense_output() {
     // global error, which grows with the number of oscillations: over these 4 forced periods
     // (25 of the free vibration) it reaches 6–8 at every tolerance, as Hairer's DOPRI5 does.
     // scipy's own criterion (< 5) on scipy's own test problem is in `dopri5_rational`.
+    // Both ways of evaluating the model: its fixed-size linear form (2 states) and, through
+    // `General`, its right-hand side.
     let (mut mech, eqs) = common::mechanical("examples/sdof.yaml");
     let exact = Closed::new(&eqs);
     let mut work = Vec::new();
     let mut worsts = Vec::new();
-    for tol in [1e-4, 1e-6, 1e-8, 1e-10] {
+    for (tol, fixed_form) in [1e-4, 1e-6, 1e-8, 1e-10]
+        .into_iter()
+        .flat_map(|tol| [(tol, true), (tol, false)])
+    {
         for output in [Output::Steps, Output::Every(1e-3)] {
             let o = Options {
                 t_end: 0.5,
@@ -206,7 +211,15 @@ fn dopri5_meets_its_tolerance_at_steps_and_in_dense_output() {
                 output,
                 ..Options::default()
             };
-            let sol = run(&mut sulky_ode::dopri5::Dopri5::new(), &mut mech, o);
+            let mut dopri5 = sulky_ode::dopri5::Dopri5::new();
+            let sol = if fixed_form {
+                run(&mut dopri5, &mut mech, o)
+            } else {
+                let y0 = mech.initial_state();
+                let mut general = common::General(&mut mech);
+                solve(&mut dopri5, &mut general, &y0, &o, &mut |_| {}).unwrap()
+            };
+            assert_eq!(dopri5.fixed_size(), fixed_form.then_some(2));
             let mut worst: f64 = 0.0;
             for k in 0..sol.t.len() {
                 let (x, v) = exact.x(sol.t[k]);
@@ -217,7 +230,7 @@ fn dopri5_meets_its_tolerance_at_steps_and_in_dense_output() {
                 }
             }
             worsts.push(worst);
-            if output == Output::Steps {
+            if output == Output::Steps && fixed_form {
                 work.push(sol.stats.rhs_evaluations);
             }
         }

@@ -3,7 +3,7 @@
 #![allow(dead_code, reason = "each test file uses part of it")]
 
 use sulky_mech::Equations;
-use sulky_ode::Mechanical;
+use sulky_ode::{EvalError, Mechanical, System};
 
 /// The derived equations of `models/<path>`.
 pub fn equations(path: &str) -> Equations {
@@ -24,4 +24,22 @@ pub fn mechanical(path: &str) -> (Mechanical, Equations) {
     let mut eqs = equations(path);
     let mech = Mechanical::new(&mut eqs).expect("compiles");
     (mech, eqs)
+}
+
+/// A system seen through `rhs` alone, so that Dormand–Prince takes its general path rather
+/// than the fixed-size linear form (`System::linear_rhs`).
+pub struct General<'a>(pub &'a mut Mechanical);
+
+impl System for General<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), EvalError> {
+        self.0.rhs(t, y, dy)
+    }
+
+    fn label(&self, i: usize) -> String {
+        self.0.label(i)
+    }
 }
