@@ -1,20 +1,27 @@
 //! Exact discretisation of a linear time-invariant system x' = A x + B g(t) by the matrix
 //! exponential, so the step only sets the output grid.
 //!
-//! When g(t) is a combination of 1, t and sin/cos of the frequencies found in the model's
-//! input definitions (checked by a least-squares fit that must reproduce g at independent
-//! sample points to 1e-10 relative), those basis functions φ(t) become states with their own
-//! generator Ω (φ' = Ω φ), and one exponential of the augmented generator
+//! When g(t) is a combination of 1, t and sin/cos of fixed frequencies, those basis functions
+//! φ(t) become states with their own generator Ω (φ' = Ω φ), and one exponential of the
+//! augmented generator
 //!
 //! ```text
-//! 𝒜 = [A  B·P]    (P: the fitted coefficients, g = P φ)
+//! 𝒜 = [A  B·P]    (B·P: the basis functions' coefficients in the state equation)
 //!     [0   Ω ]
 //! ```
 //!
 //! advances x exactly: x_{k+1} = Φ_xx x_k + Φ_xφ φ(t_k), with φ(t_k) set from t_k each step so
-//! the basis never drifts. Otherwise a first-order hold is used (exact when g is piecewise
-//! linear between output points), from the exponential of [[A, B, 0], [0, 0, I], [0, 0, 0]]·h.
-//! Dense output between steps is cubic Hermite with x' = A x + B g.
+//! the basis never drifts. B·P comes from the system's symbolic split of its forcing
+//! ([`System::linear_rhs`]: exact by construction, nothing is sampled), or else from a
+//! least-squares fit of g over the frequencies found in the model's input definitions, accepted
+//! only if it reproduces g at independent points to 1e-10 relative and at every grid time (a
+//! short pulse between sample points must not vanish). Otherwise a first-order hold is used
+//! (exact when g is piecewise linear between output points), from the exponential of
+//! [[A, B, 0], [0, 0, I], [0, 0, 0]]·h.
+//!
+//! Dense output between steps is cubic Hermite with x' = A x + B g; with the exact basis that
+//! derivative is A x + B·P φ(t), so a step evaluates nothing of the system, and φ at a step's end
+//! is the next step's start.
 
 use crate::error::SolveError;
 use crate::expm::expm;
@@ -44,8 +51,10 @@ pub struct Exact {
     t_prev: f64,
     lti: Option<Lti>,
     hold: Option<Hold>,
-    /// The fitted coefficients P (inputs × basis) in the exact case.
-    p: Rect,
+    /// B·P (states × basis functions) in the exact case.
+    bp: Rect,
+    /// φ at the current time t, in the exact case.
+    basis: Vec<f64>,
     /// Φ for the full step and for the last, shorter one.
     phi: Dense,
     phi_h: f64,
@@ -79,7 +88,7 @@ impl Exact {
         let generator = match &self.hold {
             Some(Hold::Exact(w)) => {
                 let nb = 2 + 2 * w.len();
-                let bp = lti.b.mul(&self.p);
+                let bp = &self.bp;
                 let mut g = Dense::zeros(d + nb);
                 for i in 0..d {
                     for j in 0..d {
@@ -124,18 +133,46 @@ impl Exact {
         Ok(())
     }
 
-    /// g(t) into `self.g` and x' = A x + B g into `self.dx`, for the dense output (and, with a
-    /// first-order hold, for the next step's start).
+    /// x' = A x + B g(t) into `self.dx`, for the dense output: with the exact basis from φ(t)
+    /// (then in `self.basis`, for the next step's start); with a first-order hold from g(t),
+    /// read into `self.g` (the next step's start).
     fn derivative(&mut self, sys: &mut dyn System, t: f64) -> Result<(), SolveError> {
         let lti = self.lti.as_ref().expect("started");
-        sys.lti_input(t, &mut self.g)
-            .map_err(|e| SolveError::evaluation(t, e))?;
         lti.a.mul_vec(&self.x, &mut self.dx);
-        for (i, d) in self.dx.iter_mut().enumerate() {
-            *d += dot(lti.b.row(i), &self.g);
+        match &self.hold {
+            Some(Hold::Exact(w)) => {
+                crate::harmonic::basis(w, t, &mut self.basis);
+                for (i, d) in self.dx.iter_mut().enumerate() {
+                    *d += dot(self.bp.row(i), &self.basis);
+                }
+            }
+            _ => {
+                sys.lti_input(t, &mut self.g)
+                    .map_err(|e| SolveError::evaluation(t, e))?;
+                for (i, d) in self.dx.iter_mut().enumerate() {
+                    *d += dot(lti.b.row(i), &self.g);
+                }
+            }
         }
         self.stats.rhs_evaluations += 1;
         Ok(())
+    }
+
+    /// B·P and the frequencies from the system's symbolic split of its forcing, when it has
+    /// one: the columns are the state equation's coefficients of 1, t, sin ω_j t, cos ω_j t.
+    fn split_basis(sys: &mut dyn System, d: usize) -> Option<(Vec<f64>, Rect)> {
+        let rhs = sys.linear_rhs(d).filter(|r| r.dim() == d)?;
+        let w: Vec<f64> = rhs.waves.iter().map(|w| w.rate).collect();
+        let mut bp = Rect::zeros(d, 2 + 2 * w.len());
+        for i in 0..d {
+            bp.set(i, 0, rhs.constant[i]);
+            bp.set(i, 1, rhs.slope[i]);
+            for (j, wave) in rhs.waves.iter().enumerate() {
+                bp.set(i, 2 + 2 * j, wave.on_sin[i]);
+                bp.set(i, 3 + 2 * j, wave.on_cos[i]);
+            }
+        }
+        Some((w, bp))
     }
 }
 
@@ -163,15 +200,24 @@ impl Stepper for Exact {
         let d = lti.a.n();
         let m = lti.b.cols;
         self.stats = Stats::default();
+        self.hold = None;
+        if let Some((w, bp)) = Self::split_basis(sys, d) {
+            self.bp = bp;
+            self.hold = Some(Hold::Exact(w));
+        }
         let w = lti.frequencies.clone();
-        let fitted = crate::harmonic::fit(
-            sys,
-            &w,
-            m,
-            options.t0,
-            options.t_end,
-            &mut self.stats.rhs_evaluations,
-        )?;
+        let fitted = if self.hold.is_some() {
+            None
+        } else {
+            crate::harmonic::fit(
+                sys,
+                &w,
+                m,
+                options.t0,
+                options.t_end,
+                &mut self.stats.rhs_evaluations,
+            )?
+        };
         // The fit must also hold at every time the first-order hold would sample, or a short
         // pulse between its sample times would vanish.
         let fitted = match fitted {
@@ -189,13 +235,15 @@ impl Stepper for Exact {
             }
             _ => None,
         };
-        self.hold = Some(match fitted {
-            Some(h) => {
-                self.p = h.coefficients;
-                Hold::Exact(w)
-            }
-            None => Hold::FirstOrder,
-        });
+        if self.hold.is_none() {
+            self.hold = Some(match fitted {
+                Some(h) => {
+                    self.bp = lti.b.mul(&h.coefficients);
+                    Hold::Exact(w)
+                }
+                None => Hold::FirstOrder,
+            });
+        }
         self.lti = Some(lti);
         self.t0 = options.t0;
         self.k = 0;
@@ -207,6 +255,7 @@ impl Stepper for Exact {
         self.dx_prev = vec![0.0; d];
         self.g = vec![0.0; m];
         self.g_next = vec![0.0; m];
+        self.basis = vec![0.0; self.bp.cols];
         self.discretise(self.h)?;
         self.s = vec![0.0; self.phi.n()];
         self.s_next = vec![0.0; self.phi.n()];
@@ -225,7 +274,8 @@ impl Stepper for Exact {
         let d = self.x.len();
         self.s[..d].copy_from_slice(&self.x);
         match &self.hold {
-            Some(Hold::Exact(w)) => crate::harmonic::basis(w, t, &mut self.s[d..]),
+            // φ(t), from the last derivative.
+            Some(Hold::Exact(_)) => self.s[d..].copy_from_slice(&self.basis),
             _ => {
                 let m = self.g.len();
                 sys.lti_input(t_new, &mut self.g_next)
@@ -262,6 +312,11 @@ impl Stepper for Exact {
     }
 
     fn interpolate(&self, t: f64, out: &mut [f64]) {
+        if t.to_bits() == self.t.to_bits() {
+            // A grid time at the step's end (the usual output): the state itself.
+            out.copy_from_slice(&self.x);
+            return;
+        }
         hermite(
             self.t_prev,
             self.t,

@@ -42,8 +42,7 @@ pub fn basis(w: &[f64], t: f64, out: &mut [f64]) {
     out[0] = 1.0;
     out[1] = t;
     for (j, &wj) in w.iter().enumerate() {
-        out[2 + 2 * j] = (wj * t).sin();
-        out[3 + 2 * j] = (wj * t).cos();
+        (out[2 + 2 * j], out[3 + 2 * j]) = (wj * t).sin_cos();
     }
 }
 

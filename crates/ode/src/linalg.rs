@@ -65,9 +65,7 @@ impl Dense {
 
     /// out = self · x.
     pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = dot(self.row(i), x);
-        }
+        rows_times(&self.data, self.n, x, out);
     }
 
     /// out = self · other (out must not alias either operand).
@@ -170,6 +168,34 @@ pub(crate) fn copy(dst: &mut [f64], src: &[f64]) {
 #[inline]
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// out_i = Σ_j a_ij x_j for the row-major `a` with `cols` columns and out.len() rows. Each row
+/// is summed as [`dot`] sums it (in column order from −0, the neutral element `Iterator::sum`
+/// starts from), so the values are the same; four rows run side by side, so that four sums are
+/// in flight instead of one chain of dependent additions.
+fn rows_times(a: &[f64], cols: usize, x: &[f64], out: &mut [f64]) {
+    let x = &x[..cols];
+    let rows = out.len();
+    let a = &a[..rows * cols];
+    let mut blocks = out.chunks_exact_mut(4);
+    for (o, block) in (&mut blocks).zip(a.chunks_exact(4 * cols)) {
+        let (r0, rest) = block.split_at(cols);
+        let (r1, rest) = rest.split_at(cols);
+        let (r2, r3) = rest.split_at(cols);
+        let mut acc = [-0.0f64; 4];
+        for j in 0..cols {
+            acc[0] += r0[j] * x[j];
+            acc[1] += r1[j] * x[j];
+            acc[2] += r2[j] * x[j];
+            acc[3] += r3[j] * x[j];
+        }
+        o.copy_from_slice(&acc);
+    }
+    let done = rows - blocks.into_remainder().len();
+    for (i, o) in out.iter_mut().enumerate().skip(done) {
+        *o = dot(&a[i * cols..(i + 1) * cols], x);
+    }
 }
 
 /// The matrix was singular to working precision at this pivot.
@@ -467,9 +493,7 @@ impl Rect {
 
     /// out = self · x.
     pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = dot(self.row(i), x);
-        }
+        rows_times(&self.data, self.cols, x, out);
     }
 
     /// self · other.
@@ -539,6 +563,33 @@ impl Lu {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn products_by_rows_give_the_values_of_the_dot_products() {
+        // Bit for bit, for every row count around the blocks of four, and the sign of a zero
+        // sum as `dot` gives it.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (rows, cols) in [(1, 3), (4, 4), (5, 2), (7, 9), (8, 1), (20, 20)] {
+            let data: Vec<f64> = (0..rows * cols).map(|_| next()).collect();
+            let x: Vec<f64> = (0..cols).map(|_| next()).collect();
+            let mut out = vec![f64::NAN; rows];
+            rows_times(&data, cols, &x, &mut out);
+            for i in 0..rows {
+                let want = dot(&data[i * cols..(i + 1) * cols], &x);
+                assert_eq!(out[i].to_bits(), want.to_bits(), "{rows}×{cols}, row {i}");
+            }
+        }
+        let negative_zeros = [-0.0; 8];
+        let mut out = [1.0; 2];
+        rows_times(&negative_zeros, 4, &[1.0; 4], &mut out);
+        assert_eq!(out[0].to_bits(), dot(&[-0.0; 4], &[1.0; 4]).to_bits());
+    }
 
     #[test]
     fn lu_solves_a_pivoting_system() {

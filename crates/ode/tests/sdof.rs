@@ -142,9 +142,14 @@ fn newmark_family_is_second_order() {
 
 #[test]
 fn exact_discretisation_matches_at_any_step() {
+    // Both ways to the exact basis: the model's symbolic split of its forcing, and (through
+    // `Fitted`, which hides the split) the least-squares fit with its checks.
     let (mut mech, eqs) = common::mechanical("examples/sdof.yaml");
     let exact = Closed::new(&eqs);
-    for dt in [0.1, 0.0137, 1e-3] {
+    for (dt, split) in [0.1, 0.0137, 1e-3]
+        .into_iter()
+        .flat_map(|dt| [(dt, true), (dt, false)])
+    {
         let o = Options {
             t_end: 2.0,
             dt: Some(dt),
@@ -152,15 +157,54 @@ fn exact_discretisation_matches_at_any_step() {
             ..Options::default()
         };
         let mut m = sulky_ode::exact::Exact::new();
-        let sol = run(&mut m, &mut mech, o);
+        let y0 = mech.initial_state();
+        let sol = if split {
+            solve(&mut m, &mut mech, &y0, &o, &mut |_| {}).unwrap()
+        } else {
+            solve(&mut m, &mut Fitted(&mut mech), &y0, &o, &mut |_| {}).unwrap()
+        };
         assert!(
             matches!(m.hold(), Some(sulky_ode::exact::Hold::Exact(w)) if w.len() == 1),
             "{:?}",
             m.hold()
         );
         let err = error(&sol, &exact);
-        assert!(err < 1e-12, "dt {dt}: error {err:e}");
+        assert!(err < 1e-12, "dt {dt}, split {split}: error {err:e}");
         assert_eq!(sol.t.last().unwrap().to_bits(), 2f64.to_bits());
+        // From the split, a step reads nothing of the system: one derivative per step (for
+        // the dense output) and one at the start; the fit samples the forcing, and checks it
+        // at every grid time.
+        let (steps, evaluations) = (sol.stats.steps, sol.stats.rhs_evaluations);
+        if split {
+            assert_eq!(evaluations, steps + 1, "dt {dt}");
+        } else {
+            assert!(
+                evaluations > 2 * steps,
+                "dt {dt}: {evaluations} for {steps} steps"
+            );
+        }
+    }
+}
+
+/// A linear model without its symbolic forcing split (`System::linear_rhs`), so that `exact`
+/// fits its forcing instead.
+struct Fitted<'a>(&'a mut Mechanical);
+
+impl System for Fitted<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), sulky_ode::EvalError> {
+        self.0.rhs(t, y, dy)
+    }
+
+    fn lti(&mut self) -> Option<sulky_ode::Lti> {
+        self.0.lti()
+    }
+
+    fn lti_input(&mut self, t: f64, g: &mut [f64]) -> Result<(), sulky_ode::EvalError> {
+        self.0.lti_input(t, g)
     }
 }
 
