@@ -15,11 +15,13 @@
 //! 1000th accepted step, then at every step while one looks stiff.
 //!
 //! A linear system of up to [`MAX_FIXED`] states with a constant, ramp or sinusoidal forcing
-//! ([`System::linear_rhs`]) is stepped over fixed-size arrays ([`crate::linear_rhs`]): the
+//! ([`System::linear_rhs`]) is stepped over fixed-size arrays (`crate::linear_rhs`): the
 //! stages and the right-hand side then run as loops of compile-time length, inlined into one
-//! another, as they would for a right-hand side written by hand over stack vectors. Every
-//! other system is evaluated through [`System::rhs`]. Both run the same step ([`Dopri5::advance`],
-//! generic over [`Stages`]).
+//! another, as they would for a right-hand side written by hand over stack vectors, and the
+//! forcing's sines and cosines are rotated from stage to stage and step to step instead of
+//! evaluated at every stage (`Anchor`). Every other system is evaluated through
+//! [`System::rhs`]. Both run one step, `Dopri5::advance`, generic over what the stages evaluate
+//! (`Stages`).
 
 use std::cell::{Cell, RefCell};
 

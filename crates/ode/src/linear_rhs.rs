@@ -27,7 +27,7 @@
 
 use crate::linalg::Dense;
 
-/// The most states [`Fixed`] takes.
+/// The most states the fixed-size form (`Fixed`) takes.
 pub const MAX_FIXED: usize = 16;
 
 /// f(t, y) = A·y + c + d·t + Σ_r (s_r·sin(ω_r·t) + k_r·cos(ω_r·t)), every coefficient a number.
@@ -60,7 +60,7 @@ impl LinearRhs {
         self.a.n()
     }
 
-    /// f(t, y), summed as [`Fixed`] sums it (for systems of any size, and for tests).
+    /// f(t, y), summed as the fixed-size form sums it (for systems of any size, and for tests).
     pub fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.dim();
         dy.copy_from_slice(&self.constant);
