@@ -238,6 +238,9 @@ struct Band {
     /// `i·w + j − i + lower`), so that a solve reads a few contiguous kilobytes rather than a
     /// few entries of every row of the dense n×n storage.
     compact: Vec<f64>,
+    /// 1/U_ii: the back substitution multiplies by it, so that its chain of dependent
+    /// operations per row has no division (about a third of the latency).
+    inv_diagonal: Vec<f64>,
 }
 
 /// Gaussian elimination with partial pivoting in place on a row-major n×n matrix, with the
@@ -344,7 +347,6 @@ impl Lu {
         let n = a.n();
         let norm = a.norm_inf();
         let tiny = (n as f64) * f64::EPSILON * norm;
-        self.band = None;
         if n >= BAND_MIN {
             let (lower, upper) = bandwidths(a);
             // Worth it when the band's work, n·p·(p + q), is well below the dense n³/3.
@@ -352,6 +354,7 @@ impl Lu {
                 return self.factor_banded(lower, upper, tiny, norm);
             }
         }
+        self.band = None;
         for (i, p) in self.perm.iter_mut().enumerate() {
             *p = i;
         }
@@ -376,7 +379,13 @@ impl Lu {
     ) -> Result<(), Singular> {
         let n = self.lu.n();
         let width = lower + upper;
-        let mut pivots = Vec::with_capacity(n);
+        // The last factorisation's buffers are reused: a Newton iteration refactors within a
+        // step, where nothing allocates once they have their size.
+        let (mut pivots, mut compact, mut inv_diagonal) = match self.band.take() {
+            Some(b) => (b.pivots, b.compact, b.inv_diagonal),
+            None => Default::default(),
+        };
+        pivots.clear();
         let band = Elimination {
             lower,
             width,
@@ -385,18 +394,22 @@ impl Lu {
         band.run(&mut self.lu.data, n, tiny, norm, |_, p| pivots.push(p))?;
         let data = &self.lu.data;
         let w = lower + 1 + width;
-        let mut compact = vec![0.0; n * w];
+        compact.clear();
+        compact.resize(n * w, 0.0);
         for (i, row) in compact.chunks_exact_mut(w).enumerate() {
             let first = i.saturating_sub(lower);
             let last = (i + width).min(n - 1);
             let at = first + lower - i;
             row[at..at + last + 1 - first].copy_from_slice(&data[i * n + first..=i * n + last]);
         }
+        inv_diagonal.clear();
+        inv_diagonal.extend((0..n).map(|i| 1.0 / data[i * n + i]));
         self.band = Some(Band {
             lower,
             upper: width,
             pivots,
             compact,
+            inv_diagonal,
         });
         Ok(())
     }
@@ -419,7 +432,7 @@ impl Lu {
             for i in (0..n).rev() {
                 let last = (i + band.upper).min(n - 1);
                 let row = &band.compact[i * w + lower + 1..i * w + lower + 1 + last - i];
-                b[i] = (b[i] - dot(row, &b[i + 1..=last])) / at(i, i);
+                b[i] = (b[i] - dot(row, &b[i + 1..=last])) * band.inv_diagonal[i];
             }
             return;
         }

@@ -71,3 +71,33 @@ fn no_method_allocates_inside_a_step() {
         }
     }
 }
+
+#[test]
+fn refactoring_a_banded_matrix_allocates_nothing() {
+    // A Newton iteration on a large nonlinear model refactors its banded iteration matrix
+    // inside a step: the factorisation reuses its buffers.
+    use sulky_ode::linalg::{Dense, Lu};
+    let n = 200;
+    let mut a = Dense::zeros(n);
+    for i in 0..n {
+        a[(i, i)] = 4.0;
+        if i > 0 {
+            a[(i, i - 1)] = -1.0;
+            a[(i - 1, i)] = -1.5;
+        }
+    }
+    let mut lu = Lu::new(n);
+    lu.factor(&a).unwrap();
+    assert!(lu.is_banded());
+    let (mut b, mut scratch) = (vec![1.0; n], vec![0.0; n]);
+    let info = allocation_counter::measure(|| {
+        a[(0, 0)] = 5.0;
+        lu.factor(&a).unwrap();
+        lu.solve(&mut b, &mut scratch);
+    });
+    assert_eq!(info.count_total, 0, "{} allocations", info.count_total);
+    // And the solve is the solution: A·x = 1.
+    let mut ax = vec![0.0; n];
+    a.mul_vec(&b, &mut ax);
+    assert!(ax.iter().all(|v| (v - 1.0).abs() < 1e-12), "{ax:?}");
+}
