@@ -138,6 +138,67 @@ fn stepping_the_fixed_form_follows_the_general_right_hand_side() {
 }
 
 #[test]
+fn an_unforced_model_takes_the_fixed_form_and_meets_its_closed_form() {
+    // No forcing at all (a constant zero): x'' = −4x from x = 1 is cos 2t.
+    let yaml = "sulky: 1\nname: free\nunits: none\nparameters:\n  k: 4\n\
+        coordinates:\n  x: {initial: 1, rate: 0}\nequations:\n  x: x'' = -k*x\n";
+    let mut eqs = common::equations_text(yaml);
+    let mut mech = Mechanical::new(&mut eqs).unwrap();
+    let y0 = mech.initial_state();
+    let o = Options {
+        t_end: 3.0,
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..Options::default()
+    };
+    let mut dopri5 = Dopri5::new();
+    let sol = solve(&mut dopri5, &mut mech, &y0, &o, &mut |_| {}).unwrap();
+    assert_eq!(dopri5.fixed_size(), Some(2));
+    let (x, v) = (sol.last()[0], sol.last()[1]);
+    assert!((x - 6f64.cos()).abs() < 1e-9, "{x}");
+    assert!((v + 2.0 * 6f64.sin()).abs() < 1e-9, "{v}");
+}
+
+#[test]
+fn the_ode45_preset_takes_the_fixed_form_too() {
+    // MATLAB's error test (max norm against max(|y|, |y_new|, atol/rtol)) over the fixed
+    // form's vectors, against the same preset through System::rhs.
+    for model in [
+        "examples/quarter-car.yaml",
+        "examples/tuned-mass-damper.yaml",
+        "thesis/disk-newton.yaml",
+    ] {
+        let mut mech = compiled(model, &[]);
+        let y0 = mech.initial_state();
+        let o = Options {
+            t_end: 5.0,
+            rtol: 1e-3,
+            atol: 1e-6,
+            ..Options::default()
+        };
+        let mut fast = Dopri5::ode45();
+        let a = solve(&mut fast, &mut mech, &y0, &o, &mut |_| {}).unwrap();
+        assert!(fast.fixed_size().is_some(), "{model}");
+        let mut slow = Dopri5::ode45();
+        let b = solve(&mut slow, &mut General(&mut mech), &y0, &o, &mut |_| {}).unwrap();
+        assert!(
+            a.stats.steps.abs_diff(b.stats.steps) <= 1,
+            "{model}: {} against {} steps",
+            a.stats.steps,
+            b.stats.steps
+        );
+        for (i, (x, y)) in a.last().iter().zip(b.last()).enumerate() {
+            let unit = o.atol + o.rtol * y.abs();
+            assert!(
+                (x - y).abs() <= 0.1 * unit,
+                "{model}: {} ends at {x} against {y}",
+                mech.label(i)
+            );
+        }
+    }
+}
+
+#[test]
 fn an_overflow_in_the_fixed_form_is_explained_as_the_general_path_explains_it() {
     // x'' = 1e4·x grows like e^(100 t), past the largest double before t = 7.2.
     let yaml = "sulky: 1\nname: runaway\nunits: none\nparameters:\n  k: 1e4\n\
