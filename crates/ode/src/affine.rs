@@ -457,6 +457,41 @@ mod tests {
     }
 
     #[test]
+    fn expanding_from_the_split_forcing_gives_the_tapes_values() {
+        // Massless coordinates' values from P·F(t) in closed form, against the forcing's tape
+        // (whose rates of a condensed coordinate are central differences, good to about 1e-8).
+        let condensed = "sulky: 1\nunits: none\nparameters: {m: 2, k1: 300, k2: 600, X: 0.01, w: 7}\n\
+            coordinates:\n  x: {initial: 0.02, rate: 0}\n  p: {initial: 0, rate: 0}\n\
+            inputs:\n  y: X*sin(w*t)\ncomponents:\n  - {type: mass, coordinate: x, value: m}\n\
+            \x20 - {type: spring, between: [x, p], stiffness: k1}\n\
+            \x20 - {type: spring, between: [p, y], stiffness: k2}\n";
+        for (model, rate_tolerance) in [("thesis/eight-dof.yaml", 0.0), (condensed, 1e-8)] {
+            let mut fast = compiled(model, &[]);
+            let mut tape = compiled(model, &[]).without_affine_form();
+            assert!(fast.expands_from_the_split() && !tape.expands_from_the_split());
+            let (d, n) = (fast.dim(), fast.coordinates().len());
+            let size = amplitude(&mut tape);
+            let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+            let (mut a, mut b) = (vec![0.0; 2 * n], vec![0.0; 2 * n]);
+            for _ in 0..10 {
+                let t = 5.0 * (random(&mut seed) + 1.0);
+                let x: Vec<f64> = (0..d).map(|_| 2.0 * random(&mut seed)).collect();
+                fast.expand(t, &x, &mut a).unwrap();
+                tape.expand(t, &x, &mut b).unwrap();
+                let argument = f64::EPSILON * (1.0 + 100.0 * t) * size;
+                close_at(&a[..n], &b[..n], argument, "positions");
+                let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                close_at(
+                    &a[n..],
+                    &b[n..],
+                    100.0 * argument + rate_tolerance * scale,
+                    "rates",
+                );
+            }
+        }
+    }
+
+    #[test]
     fn a_parameter_change_reaches_the_affine_form() {
         // The forcing's parameters are the tape's fixed inputs and K, C, M numbers: both must
         // follow set_parameters (checked against the model loaded with the new value).

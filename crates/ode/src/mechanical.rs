@@ -76,6 +76,69 @@ struct Reduction {
     /// Condensed: q_b = S·q_a + P·F. First-order: v_b = S·[q_a, v_a, q_b] + P·F.
     s: Rect,
     p: Rect,
+    /// P·F(t) from the forcing's split, when it has one (set with the parameters).
+    pf: Option<SplitTerm>,
+}
+
+/// A term c + d·t + Σ_r (s_r·sin(ω_r·t) + k_r·cos(ω_r·t)) with vector coefficients: P·F(t) of a
+/// reduction, for [`Mechanical::expand`], from the forcing's split (F = −f), evaluated and
+/// differentiated in closed form instead of through the forcing (and, for the rate of a
+/// condensed coordinate, instead of central differences).
+#[derive(Clone, Debug, PartialEq)]
+struct SplitTerm {
+    constant: Vec<f64>,
+    slope: Vec<f64>,
+    waves: Vec<Wave>,
+}
+
+impl SplitTerm {
+    /// P·F for F = −f, f = c + d·t + Σ (s sin + k cos) by the residual's rows.
+    fn new(p: &Rect, (c, d, waves): (Vec<f64>, Vec<f64>, Vec<Wave>)) -> SplitTerm {
+        let map = |v: &[f64]| {
+            let mut out = vec![0.0; p.rows];
+            p.mul_vec(v, &mut out);
+            for x in &mut out {
+                *x = -*x;
+            }
+            out
+        };
+        SplitTerm {
+            constant: map(&c),
+            slope: map(&d),
+            waves: waves
+                .iter()
+                .map(|w| Wave {
+                    rate: w.rate,
+                    on_sin: map(&w.on_sin),
+                    on_cos: map(&w.on_cos),
+                })
+                .collect(),
+        }
+    }
+
+    /// The term at t.
+    fn value(&self, t: f64, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.constant[i] + self.slope[i] * t;
+        }
+        for w in &self.waves {
+            let (sin, cos) = (w.rate * t).sin_cos();
+            for (i, o) in out.iter_mut().enumerate() {
+                *o += w.on_sin[i] * sin + w.on_cos[i] * cos;
+            }
+        }
+    }
+
+    /// Its derivative in t.
+    fn rate(&self, t: f64, out: &mut [f64]) {
+        out.copy_from_slice(&self.slope);
+        for w in &self.waves {
+            let (sin, cos) = (w.rate * t).sin_cos();
+            for (i, o) in out.iter_mut().enumerate() {
+                *o += w.rate * (w.on_sin[i] * cos - w.on_cos[i] * sin);
+            }
+        }
+    }
 }
 
 /// Buffers of [`Mechanical::expand`]: the forcing (at t and t ± dt) and the two parts of the
@@ -367,6 +430,11 @@ impl Mechanical {
             Ok(()) => self.factored = true,
             Err(_) => self.mode = self.singular_mode()?,
         }
+        if let (Mode::Reduced(red), Some(affine)) = (&mut self.mode, &self.affine) {
+            red.pf = affine
+                .forcing_split()
+                .map(|split| SplitTerm::new(&red.p, split));
+        }
         Ok(())
     }
 
@@ -375,7 +443,16 @@ impl Mechanical {
     #[cfg(test)]
     pub(crate) fn without_affine_form(mut self) -> Self {
         self.affine = None;
+        if let Mode::Reduced(red) = &mut self.mode {
+            red.pf = None;
+        }
         self
+    }
+
+    /// Whether `expand` takes P·F(t) from the forcing's split.
+    #[cfg(test)]
+    pub(crate) fn expands_from_the_split(&self) -> bool {
+        matches!(&self.mode, Mode::Reduced(red) if red.pf.is_some())
     }
 
     /// Whether the affine form is in use.
@@ -539,37 +616,48 @@ impl Mechanical {
     ) -> Result<(), EvalError> {
         let n = self.n;
         let ExpandWork { f, fp, fm, b, pf } = work;
-        self.forcing(t, f)?;
         let na = red.massive.len();
         for (k, &i) in red.massive.iter().enumerate() {
             out[i] = x[k];
             out[n + i] = x[na + k];
         }
+        // P·F(t): in closed form from the forcing's split, else from the forcing itself.
+        match &red.pf {
+            Some(split) => split.value(t, pf),
+            None => {
+                self.forcing(t, f)?;
+                red.p.mul_vec(f, pf);
+            }
+        }
         if red.first_order {
             red.s.mul_vec(x, b);
-            red.p.mul_vec(f, pf);
             for (k, &i) in red.massless.iter().enumerate() {
                 out[i] = x[2 * na + k];
                 out[n + i] = b[k] + pf[k];
             }
-        } else {
-            red.s.mul_vec(&x[..na], b);
-            red.p.mul_vec(f, pf);
-            for (k, &i) in red.massless.iter().enumerate() {
-                out[i] = b[k] + pf[k];
+            return Ok(());
+        }
+        red.s.mul_vec(&x[..na], b);
+        for (k, &i) in red.massless.iter().enumerate() {
+            out[i] = b[k] + pf[k];
+        }
+        // q_b' = S q_a' + P F'(t), F' in closed form from the split, else by central
+        // differences.
+        match &red.pf {
+            Some(split) => split.rate(t, pf),
+            None => {
+                let dt = 1e-6 * t.abs().max(1.0);
+                self.forcing(t + dt, fp)?;
+                self.forcing(t - dt, fm)?;
+                for (d, (p, m)) in f.iter_mut().zip(fp.iter().zip(fm.iter())) {
+                    *d = (p - m) / (2.0 * dt);
+                }
+                red.p.mul_vec(f, pf);
             }
-            // q_b' = S q_a' + P F'(t), with F' by central differences.
-            let dt = 1e-6 * t.abs().max(1.0);
-            self.forcing(t + dt, fp)?;
-            self.forcing(t - dt, fm)?;
-            for (d, (p, m)) in f.iter_mut().zip(fp.iter().zip(fm.iter())) {
-                *d = (p - m) / (2.0 * dt);
-            }
-            red.s.mul_vec(&x[na..2 * na], b);
-            red.p.mul_vec(f, pf);
-            for (k, &i) in red.massless.iter().enumerate() {
-                out[n + i] = b[k] + pf[k];
-            }
+        }
+        red.s.mul_vec(&x[na..2 * na], b);
+        for (k, &i) in red.massless.iter().enumerate() {
+            out[n + i] = b[k] + pf[k];
         }
         Ok(())
     }
@@ -1066,6 +1154,7 @@ impl Mechanical {
                 lti: Lti { a, b, frequencies },
                 s,
                 p,
+                pf: None,
             })));
         }
         let mut cbb_lu = Lu::new(nb);
@@ -1149,6 +1238,7 @@ impl Mechanical {
             lti: Lti { a, b, frequencies },
             s,
             p,
+            pf: None,
         })))
     }
 }

@@ -142,10 +142,16 @@ fn massless_node_between_springs_matches_its_hand_condensed_twin() {
                 "{method:?} t {}: {xa} vs {xb}",
                 sa.t[k]
             );
-            // The node sits where the two springs balance: k1 (x − p) = k2 (p − y).
-            let (t, p) = (sa.t[k], sa.states[4 * k + 1]);
-            let y = 0.01 * (7.0 * t).sin();
+            // The node sits where the two springs balance: k1 (x − p) = k2 (p − y), and moves
+            // with the balance: k1 (x' − p') = k2 (p' − y').
+            let (t, p, dp) = (sa.t[k], sa.states[4 * k + 1], sa.states[4 * k + 3]);
+            let (y, dy) = (0.01 * (7.0 * t).sin(), 0.07 * (7.0 * t).cos());
             assert!((300.0 * (xa - p) - 600.0 * (p - y)).abs() < 1e-9);
+            let dx = sa.states[4 * k + 2];
+            assert!(
+                (300.0 * (dx - dp) - 600.0 * (dp - dy)).abs() < 1e-9,
+                "t {t}"
+            );
         }
     }
 }
