@@ -36,7 +36,7 @@ use sulky_mech::Equations;
 use crate::affine::Affine;
 use crate::error::EvalError;
 use crate::linalg::{Dense, Lu, Rect};
-use crate::linear_rhs::{LinearRhs, Wave};
+use crate::linear_rhs::LinearRhs;
 use crate::system::{JacobianWork, SecondOrder, System};
 
 mod reduction;
@@ -1009,26 +1009,12 @@ impl System for Mechanical {
         let (constant, slope, waves) = self.affine.as_ref()?.forcing_split()?;
         let Lti { a, b, .. } = self.linear_form()?;
         // The forcing F = −f enters through B.
-        let to_state = |f: &[f64]| {
-            let mut out = vec![0.0; a.n()];
-            b.mul_vec(f, &mut out);
-            for x in &mut out {
-                *x = -*x;
-            }
-            out
-        };
+        let forcing = SplitTerm::new(&b, (constant, slope, waves));
         Some(LinearRhs {
-            constant: to_state(&constant),
-            slope: to_state(&slope),
-            waves: waves
-                .iter()
-                .map(|w| Wave {
-                    rate: w.rate,
-                    on_sin: to_state(&w.on_sin),
-                    on_cos: to_state(&w.on_cos),
-                })
-                .collect(),
             a,
+            constant: forcing.constant,
+            slope: forcing.slope,
+            waves: forcing.waves,
         })
     }
 

@@ -8,7 +8,7 @@ mod common;
 
 use common::General;
 use sulky_ode::dopri5::Dopri5;
-use sulky_ode::{MAX_FIXED, Mechanical, Options, System, solve};
+use sulky_ode::{MAX_FIXED, Mechanical, Options, Solution, System, solve};
 
 fn compiled(path: &str, overrides: &[(&str, &str)]) -> Mechanical {
     let file = format!("{}/../../models/{path}", env!("CARGO_MANIFEST_DIR"));
@@ -28,6 +28,24 @@ fn random(seed: &mut u64) -> f64 {
     *seed ^= *seed >> 7;
     *seed ^= *seed << 17;
     (*seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+}
+
+/// The same steps (±1) and final states within a tenth of a tolerance unit.
+fn same_trajectory(model: &str, mech: &Mechanical, o: &Options, a: &Solution, b: &Solution) {
+    assert!(
+        a.stats.steps.abs_diff(b.stats.steps) <= 1,
+        "{model}: {} against {} steps",
+        a.stats.steps,
+        b.stats.steps
+    );
+    for (i, (x, y)) in a.last().iter().zip(b.last()).enumerate() {
+        let unit = o.atol + o.rtol * y.abs();
+        assert!(
+            (x - y).abs() <= 0.1 * unit,
+            "{model}: {} ends at {x} against {y}",
+            mech.label(i)
+        );
+    }
 }
 
 fn options(t_end: f64) -> Options {
@@ -120,20 +138,7 @@ fn stepping_the_fixed_form_follows_the_general_right_hand_side() {
         let mut slow = Dopri5::new();
         let b = solve(&mut slow, &mut General(&mut mech), &y0, &o, &mut |_| {}).unwrap();
         assert_eq!(slow.fixed_size(), None);
-        assert!(
-            a.stats.steps.abs_diff(b.stats.steps) <= 1,
-            "{model}: {} against {} steps",
-            a.stats.steps,
-            b.stats.steps
-        );
-        for (i, (x, y)) in a.last().iter().zip(b.last()).enumerate() {
-            let unit = o.atol + o.rtol * y.abs();
-            assert!(
-                (x - y).abs() <= 0.1 * unit,
-                "{model}: {} ends at {x} against {y}",
-                mech.label(i)
-            );
-        }
+        same_trajectory(model, &mech, &o, &a, &b);
     }
 }
 
@@ -181,20 +186,7 @@ fn the_ode45_preset_takes_the_fixed_form_too() {
         assert!(fast.fixed_size().is_some(), "{model}");
         let mut slow = Dopri5::ode45();
         let b = solve(&mut slow, &mut General(&mut mech), &y0, &o, &mut |_| {}).unwrap();
-        assert!(
-            a.stats.steps.abs_diff(b.stats.steps) <= 1,
-            "{model}: {} against {} steps",
-            a.stats.steps,
-            b.stats.steps
-        );
-        for (i, (x, y)) in a.last().iter().zip(b.last()).enumerate() {
-            let unit = o.atol + o.rtol * y.abs();
-            assert!(
-                (x - y).abs() <= 0.1 * unit,
-                "{model}: {} ends at {x} against {y}",
-                mech.label(i)
-            );
-        }
+        same_trajectory(model, &mech, &o, &a, &b);
     }
 }
 

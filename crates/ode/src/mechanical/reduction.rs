@@ -45,23 +45,24 @@ pub(super) struct Reduction {
     pub(super) pf: Option<SplitTerm>,
 }
 
-/// A term c + d·t + Σ_r (s_r·sin(ω_r·t) + k_r·cos(ω_r·t)) with vector coefficients: P·F(t) of a
-/// reduction, for [`Mechanical::expand`], from the forcing's split (F = −f), evaluated and
-/// differentiated in closed form instead of through the forcing (and, for the rate of a
+/// A term c + d·t + Σ_r (s_r·sin(ω_r·t) + k_r·cos(ω_r·t)) with vector coefficients, a matrix
+/// times the forcing F = −f from its split: B·F(t) for the fixed-size linear form
+/// (`System::linear_rhs`), and P·F(t) of a reduction for [`Mechanical::expand`], evaluated and
+/// differentiated there in closed form instead of through the forcing (and, for the rate of a
 /// condensed coordinate, instead of central differences).
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct SplitTerm {
-    constant: Vec<f64>,
-    slope: Vec<f64>,
-    waves: Vec<Wave>,
+    pub(super) constant: Vec<f64>,
+    pub(super) slope: Vec<f64>,
+    pub(super) waves: Vec<Wave>,
 }
 
 impl SplitTerm {
-    /// P·F for F = −f, f = c + d·t + Σ (s sin + k cos) by the residual's rows.
-    pub(super) fn new(p: &Rect, (c, d, waves): (Vec<f64>, Vec<f64>, Vec<Wave>)) -> SplitTerm {
+    /// m·F for F = −f, f = c + d·t + Σ (s sin + k cos) by the residual's rows.
+    pub(super) fn new(m: &Rect, (c, d, waves): (Vec<f64>, Vec<f64>, Vec<Wave>)) -> SplitTerm {
         let map = |v: &[f64]| {
-            let mut out = vec![0.0; p.rows];
-            p.mul_vec(v, &mut out);
+            let mut out = vec![0.0; m.rows];
+            m.mul_vec(v, &mut out);
             for x in &mut out {
                 *x = -*x;
             }
