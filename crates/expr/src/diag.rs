@@ -115,12 +115,22 @@ impl Diagnostic {
     ///   |     ^ expected an operand
     ///   = help: ...
     /// ```
+    ///
+    /// With no source text (a file that could not be read, or an empty one), there is nothing
+    /// to point into: the message, the origin and the help.
     pub fn render(&self, source: &str, origin: &str) -> String {
         let (line, col) = line_col(source, self.span.start);
         let kind = match self.severity {
             Severity::Error => "error",
             Severity::Warning => "warning",
         };
+        if source.is_empty() {
+            let mut out = format!("{kind}: {}\n --> {origin}\n", self.message);
+            if let Some(help) = &self.help {
+                out += &format!("  = help: {help}\n");
+            }
+            return out;
+        }
         let line_text: Vec<char> = source.lines().nth(line - 1).unwrap_or("").chars().collect();
         let number = line.to_string();
         let pad = " ".repeat(number.len());

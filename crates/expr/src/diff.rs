@@ -21,6 +21,29 @@ enum Wrt<'a> {
     Time(&'a dyn Fn(&str) -> bool),
 }
 
+/// The operands the sum and product constructors may flatten per node that
+/// [`Pool::dt_bounded`] allows.
+const WORK_PER_NODE: u64 = 64;
+
+/// What a derivative may cost: the pool's size, and the constructors' work ([`Pool::work`]).
+struct Budget {
+    max_nodes: usize,
+    max_work: u64,
+}
+
+impl Budget {
+    fn unlimited() -> Self {
+        Budget {
+            max_nodes: usize::MAX,
+            max_work: u64::MAX,
+        }
+    }
+
+    fn exhausted(&self, pool: &Pool) -> bool {
+        pool.len() > self.max_nodes || pool.work() > self.max_work
+    }
+}
+
 impl Pool {
     /// ∂e/∂leaf, simplified.
     ///
@@ -33,7 +56,12 @@ impl Pool {
     /// assert_eq!(pool.to_text(d), "3*x^2 + cos(x)");
     /// ```
     pub fn diff(&mut self, e: Expr, leaf: Leaf) -> Expr {
-        self.derive(e, &Wrt::Partial(leaf), &mut FastMap::default(), usize::MAX)
+        self.derive(
+            e,
+            &Wrt::Partial(leaf),
+            &mut FastMap::default(),
+            &Budget::unlimited(),
+        )
     }
 
     /// The total time derivative of `e`. Symbols for which `time_varying` is false are
@@ -43,26 +71,35 @@ impl Pool {
             e,
             &Wrt::Time(time_varying),
             &mut FastMap::default(),
-            usize::MAX,
+            &Budget::unlimited(),
         )
     }
 
     /// [`Pool::dt`], giving up with `None` once the pool would hold more than `max_nodes`
-    /// nodes: repeated derivatives of nested functions grow combinatorially, and text from a
-    /// user must not run for minutes.
+    /// nodes, or once the sum and product constructors have flattened more than 64 operands
+    /// per node allowed (each is hashed, merged and sorted): repeated derivatives of nested
+    /// functions grow combinatorially (a product of k factors gives k products of k factors,
+    /// each sorted), and text from a user must not run for minutes.
     pub fn dt_bounded(
         &mut self,
         e: Expr,
         time_varying: &dyn Fn(&str) -> bool,
         max_nodes: usize,
     ) -> Option<Expr> {
+        let allowed = max_nodes.saturating_sub(self.len()) as u64;
+        let budget = Budget {
+            max_nodes,
+            max_work: self
+                .work()
+                .saturating_add(allowed.saturating_mul(WORK_PER_NODE)),
+        };
         let d = self.derive(
             e,
             &Wrt::Time(time_varying),
             &mut FastMap::default(),
-            max_nodes,
+            &budget,
         );
-        (self.len() <= max_nodes).then_some(d)
+        (!budget.exhausted(self)).then_some(d)
     }
 
     fn derive(
@@ -70,12 +107,12 @@ impl Pool {
         e: Expr,
         wrt: &Wrt,
         memo: &mut FastMap<Expr, Expr>,
-        max_nodes: usize,
+        budget: &Budget,
     ) -> Expr {
         if let Some(&d) = memo.get(&e) {
             return d;
         }
-        if self.len() > max_nodes {
+        if budget.exhausted(self) {
             // Over budget: finish fast; the caller discards the result.
             return self.num(0.0);
         }
@@ -101,7 +138,7 @@ impl Pool {
             Node::Add(terms) => {
                 let d: Vec<Expr> = terms
                     .iter()
-                    .map(|&t| self.derive(t, wrt, memo, max_nodes))
+                    .map(|&t| self.derive(t, wrt, memo, budget))
                     .collect();
                 self.add(d)
             }
@@ -109,7 +146,7 @@ impl Pool {
                 // Product rule: Σ_i f_i' Π_{j≠i} f_j, skipping factors whose derivative is 0.
                 let mut terms = Vec::new();
                 for i in 0..factors.len() {
-                    let di = self.derive(factors[i], wrt, memo, max_nodes);
+                    let di = self.derive(factors[i], wrt, memo, budget);
                     if self.is_num(di, 0.0) {
                         continue;
                     }
@@ -127,8 +164,8 @@ impl Pool {
                 self.add(terms)
             }
             Node::Pow(b, x) => {
-                let db = self.derive(b, wrt, memo, max_nodes);
-                let dx = self.derive(x, wrt, memo, max_nodes);
+                let db = self.derive(b, wrt, memo, budget);
+                let dx = self.derive(x, wrt, memo, budget);
                 if self.is_num(b, 0.0) {
                     // 0^x is 0 wherever it is defined (x > 0).
                     self.num(0.0)
@@ -155,14 +192,14 @@ impl Pool {
             {
                 // d log|u| = u'/u (the chain rule through |u| would give sign(u) u'/|u|).
                 let u = self.children(args[0])[0];
-                let du = self.derive(u, wrt, memo, max_nodes);
+                let du = self.derive(u, wrt, memo, budget);
                 let inv = self.powf(u, -1.0);
                 self.mul([du, inv])
             }
             Node::Call(f, args) => {
                 let da: Vec<Expr> = args
                     .iter()
-                    .map(|&a| self.derive(a, wrt, memo, max_nodes))
+                    .map(|&a| self.derive(a, wrt, memo, budget))
                     .collect();
                 self.chain(f, &args, &da)
             }

@@ -66,8 +66,13 @@ impl Hasher for FastHasher {
         self.add(i as u64);
     }
 
+    /// The hash, rotated: a product's low bits depend only on the low bits of its factors, so
+    /// keys that differ only in their high bytes (the names `x[10001]`, `x[10002]`, ... in one
+    /// word) would share the low bits hashbrown picks buckets with, and every lookup would
+    /// probe through all of them. The rotation brings the well-mixed high bits down (as
+    /// rustc-hash 2 does).
     #[inline]
     fn finish(&self) -> u64 {
-        self.hash
+        self.hash.rotate_left(26)
     }
 }

@@ -47,5 +47,6 @@ pub use eval::EvalError;
 pub use lower::Scope;
 pub use poly::{Linear, NotPolynomial, Quadratic};
 pub use pool::{Expr, Leaf, Name, Node, Pool};
+pub use print::{shortest, write_shortest};
 pub use sinusoid::{Sinusoid, Sinusoidal};
 pub use tape::{BatchWorkspace, MissingInput, Tape, TapeError, TapeWorkspace};

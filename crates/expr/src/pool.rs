@@ -31,6 +31,8 @@
 
 use std::collections::HashMap;
 
+use smallvec::SmallVec;
+
 use crate::hash::{FastMap, FastSet};
 
 use crate::func::Func;
@@ -90,19 +92,37 @@ pub enum Node {
     Call(Func, Box<[Expr]>),
 }
 
+/// A node's hash for the interning table.
+fn hash_node(node: &Node) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = crate::hash::FastHasher::default();
+    node.hash(&mut h);
+    h.finish()
+}
+
 /// The store of interned expression nodes and symbol names.
 #[derive(Clone, Debug, Default)]
 pub struct Pool {
     nodes: Vec<Node>,
-    index: FastMap<Node, Expr>,
+    /// Handles by their node's hash; the nodes themselves live in `nodes` only.
+    index: hashbrown::HashTable<Expr>,
     names: Vec<String>,
     name_index: FastMap<String, Name>,
+    /// Operands the sum and product constructors have flattened so far (each is hashed,
+    /// merged and sorted): the cost of building, which bounded derivatives limit.
+    work: u64,
 }
 
 impl Pool {
     /// An empty pool.
     pub fn new() -> Self {
         Pool::default()
+    }
+
+    /// The operands the sum and product constructors have flattened so far (the cost of
+    /// building, which [`Pool::dt_bounded`] limits).
+    pub fn work(&self) -> u64 {
+        self.work
     }
 
     /// How many distinct nodes the pool holds.
@@ -142,12 +162,16 @@ impl Pool {
     }
 
     fn intern(&mut self, node: Node) -> Expr {
-        if let Some(&e) = self.index.get(&node) {
+        let hash = hash_node(&node);
+        let nodes = &self.nodes;
+        if let Some(&e) = self.index.find(hash, |&e| nodes[e.0 as usize] == node) {
             return e;
         }
         let e = Expr(self.nodes.len() as u32);
-        self.nodes.push(node.clone());
-        self.index.insert(node, e);
+        self.nodes.push(node);
+        let nodes = &self.nodes;
+        self.index
+            .insert_unique(hash, e, |&e| hash_node(&nodes[e.0 as usize]));
         e
     }
 
@@ -234,56 +258,55 @@ impl Pool {
     }
 
     /// The sum of `terms`, in canonical form.
+    ///
+    /// Terms are collected by their part without a number (`3*x*y` and `-x*y` by `x*y`),
+    /// in small buffers on the stack: the usual sum has a handful of terms, and a model's
+    /// derivation builds millions of them.
     pub fn add(&mut self, terms: impl IntoIterator<Item = Expr>) -> Expr {
-        let mut constants: Vec<f64> = Vec::new();
-        let mut coefficients: FastMap<Expr, Vec<f64>> = FastMap::default();
-        let mut order: Vec<Expr> = Vec::new();
-        let mut pending: Vec<Expr> = terms.into_iter().collect();
+        let mut constants: SmallVec<[f64; 4]> = SmallVec::new();
+        let mut coefficients: Groups<f64> = Groups::default();
+        let mut pending: SmallVec<[Expr; 8]> = terms.into_iter().collect();
         while let Some(t) = pending.pop() {
+            self.work += 1;
             match self.node(t) {
                 Node::Num(n) => constants.push(n.value()),
                 Node::Add(children) => pending.extend(children.iter().copied()),
                 _ => {
                     let (c, rest) = self.split_coefficient(t);
-                    coefficients
-                        .entry(rest)
-                        .or_insert_with(|| {
-                            order.push(rest);
-                            Vec::new()
-                        })
-                        .push(c);
+                    coefficients.push(rest, c);
                 }
             }
         }
-        let mut out: Vec<Expr> = Vec::with_capacity(order.len() + 1);
-        for rest in order {
-            let list = coefficients.remove(&rest).unwrap_or_default();
+        // (the term without its number, the term) for sorting.
+        let mut out: SmallVec<[(Expr, Expr); 8]> = SmallVec::new();
+        for (rest, list) in coefficients.into_iter() {
             // Numbers are folded only when the result is finite: `1e308*x + 1e308*x` keeps
             // both terms, so it prints, reads back and evaluates (to an overflow error) as
             // written instead of becoming `inf*x`.
             for c in folded(&list) {
                 if c != 0.0 {
-                    out.push(self.scale(c, rest));
+                    out.push((rest, self.scale(c, rest)));
                 }
             }
         }
-        out.sort_by(|&a, &b| {
-            let (ra, rb) = (self.split_coefficient(a).1, self.split_coefficient(b).1);
+        out.sort_by(|&(ra, a), &(rb, b)| {
             compare_terms(self, ra, rb).then_with(|| compare(self, a, b))
         });
         let mut constants = folded(&constants);
-        constants.retain(|&c| c != 0.0);
+        constants.retain(|c| *c != 0.0);
         if out.is_empty() && constants.len() <= 1 {
             return self.num(constants.first().copied().unwrap_or(0.0));
         }
         constants.sort_by(f64::total_cmp);
+        let mut terms: Vec<Expr> = Vec::with_capacity(out.len() + constants.len());
+        terms.extend(out.iter().map(|&(_, t)| t));
         for c in constants {
-            out.push(self.num(c));
+            terms.push(self.num(c));
         }
-        if out.len() == 1 {
-            return out[0];
+        if terms.len() == 1 {
+            return terms[0];
         }
-        self.intern(Node::Add(out.into_boxed_slice()))
+        self.intern(Node::Add(terms.into_boxed_slice()))
     }
 
     /// Splits a term into its numeric coefficient and the rest: `3*x*y` → `(3, x*y)`.
@@ -329,14 +352,15 @@ impl Pool {
         self.mul([c, e])
     }
 
-    /// The product of `factors`, in canonical form.
+    /// The product of `factors`, in canonical form (factors collected by base, in small
+    /// buffers on the stack as [`Pool::add`] does).
     pub fn mul(&mut self, factors: impl IntoIterator<Item = Expr>) -> Expr {
-        let mut numbers: Vec<Expr> = Vec::new();
-        let mut exponents: FastMap<Expr, Vec<Expr>> = FastMap::default();
-        let mut order: Vec<Expr> = Vec::new();
-        let mut pending: Vec<Expr> = factors.into_iter().collect();
+        let mut numbers: SmallVec<[Expr; 4]> = SmallVec::new();
+        let mut exponents: Groups<Expr> = Groups::default();
+        let mut pending: SmallVec<[Expr; 8]> = factors.into_iter().collect();
         pending.reverse();
         while let Some(f) = pending.pop() {
+            self.work += 1;
             let (base, exponent) = match self.node(f) {
                 Node::Num(_) => {
                     numbers.push(f);
@@ -349,15 +373,9 @@ impl Pool {
                 Node::Pow(b, e) => (*b, *e),
                 _ => (f, self.num(1.0)),
             };
-            exponents
-                .entry(base)
-                .or_insert_with(|| {
-                    order.push(base);
-                    Vec::new()
-                })
-                .push(exponent);
+            exponents.push(base, exponent);
         }
-        let values: Vec<f64> = numbers.iter().filter_map(|&n| self.as_num(n)).collect();
+        let values: SmallVec<[f64; 4]> = numbers.iter().filter_map(|&n| self.as_num(n)).collect();
         let mut coefficient: f64 = values.iter().product();
         if coefficient == 0.0 {
             return self.num(0.0);
@@ -367,19 +385,12 @@ impl Pool {
             coefficient = 1.0;
             let one = self.num(1.0);
             for n in numbers {
-                exponents
-                    .entry(n)
-                    .or_insert_with(|| {
-                        order.push(n);
-                        Vec::new()
-                    })
-                    .push(one);
+                exponents.push(n, one);
             }
         }
-        let mut out: Vec<Expr> = Vec::with_capacity(order.len());
+        let mut out: Vec<Expr> = Vec::with_capacity(exponents.len());
         let mut regroup = false;
-        for base in order {
-            let list = exponents.remove(&base).unwrap_or_default();
+        for (base, list) in exponents.into_iter() {
             let exponent = if list.len() == 1 {
                 list[0]
             } else {
@@ -653,12 +664,69 @@ impl Pool {
 }
 
 /// The sum of `values` as one number when it is finite, else the values as they are.
-fn folded(values: &[f64]) -> Vec<f64> {
+fn folded(values: &[f64]) -> SmallVec<[f64; 2]> {
     let sum: f64 = values.iter().sum();
     if sum.is_finite() || values.len() <= 1 {
-        vec![sum]
+        smallvec::smallvec![sum]
     } else {
-        values.to_vec()
+        values.iter().copied().collect()
+    }
+}
+
+/// Values grouped by a key, the groups in order of their key's first appearance: a linear
+/// scan while they are few (the usual sum or product has two or three), a hash index beyond.
+struct Groups<V> {
+    keys: SmallVec<[Expr; 8]>,
+    values: SmallVec<[SmallVec<[V; 2]>; 8]>,
+    index: Option<FastMap<Expr, usize>>,
+}
+
+impl<V> Default for Groups<V> {
+    fn default() -> Self {
+        Groups {
+            keys: SmallVec::new(),
+            values: SmallVec::new(),
+            index: None,
+        }
+    }
+}
+
+/// The most groups found by scanning before [`Groups`] builds its index.
+const SCAN_GROUPS: usize = 16;
+
+impl<V> Groups<V> {
+    fn push(&mut self, key: Expr, value: V) {
+        let found = match &self.index {
+            Some(index) => index.get(&key).copied(),
+            None => self.keys.iter().position(|&k| k == key),
+        };
+        match found {
+            Some(i) => self.values[i].push(value),
+            None => {
+                let i = self.keys.len();
+                self.keys.push(key);
+                self.values.push(smallvec::smallvec![value]);
+                match &mut self.index {
+                    Some(index) => {
+                        index.insert(key, i);
+                    }
+                    None if i >= SCAN_GROUPS => {
+                        self.index =
+                            Some(self.keys.iter().enumerate().map(|(i, &k)| (k, i)).collect());
+                    }
+                    None => {}
+                }
+            }
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.keys.len()
+    }
+
+    /// The groups in order: (key, its values).
+    fn into_iter(self) -> impl Iterator<Item = (Expr, SmallVec<[V; 2]>)> {
+        self.keys.into_iter().zip(self.values)
     }
 }
 

@@ -33,6 +33,73 @@ pub fn format_number(v: f64) -> String {
     }
 }
 
+/// `v` as data (CSV cells, values in messages): the shortest decimal text that reads back to
+/// the same double, with an exponent where that is shorter (`1e-200`, `2.5e-7`, `6.1e22`;
+/// integers below 10¹⁵ stay plain: `1000`, `-3`); `NaN`, `inf`, `-inf` otherwise.
+pub fn shortest(v: f64) -> String {
+    let mut s = String::new();
+    let _ = write_shortest(&mut s, v);
+    s
+}
+
+/// [`shortest`] written into `out`, without allocating (for large CSV files).
+pub fn write_shortest<W: std::fmt::Write>(out: &mut W, v: f64) -> std::fmt::Result {
+    if !v.is_finite() || (v.fract() == 0.0 && v.abs() < 1e15) {
+        return write!(out, "{v}");
+    }
+    // The exponent form has the same shortest digits as the plain one, so the plain form's
+    // length follows from it: `d.ddde±x` against `ddd.d`, `ddd000` or `0.000ddd`.
+    let mut buf = Short::default();
+    write!(buf, "{v:e}")?;
+    let text = buf.as_str();
+    let Some((mantissa, exponent)) = text.split_once('e') else {
+        return write!(out, "{v}");
+    };
+    let exponent: i64 = exponent.parse().unwrap_or(0);
+    let sign = i64::from(mantissa.starts_with('-'));
+    let digits = mantissa.bytes().filter(u8::is_ascii_digit).count() as i64;
+    let plain = sign
+        + if exponent >= 0 {
+            if digits > exponent + 1 {
+                digits + 1
+            } else {
+                exponent + 1
+            }
+        } else {
+            digits + 1 - exponent
+        };
+    if (text.len() as i64) < plain {
+        out.write_str(text)
+    } else {
+        write!(out, "{v}")
+    }
+}
+
+/// A stack buffer for one number in exponent form (at most 24 bytes: `-2.2250738585072014e-308`).
+#[derive(Default)]
+struct Short {
+    bytes: [u8; 32],
+    len: usize,
+}
+
+impl Short {
+    fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
+    }
+}
+
+impl std::fmt::Write for Short {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let end = self.len + s.len();
+        if end > self.bytes.len() {
+            return Err(std::fmt::Error);
+        }
+        self.bytes[self.len..end].copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
+
 /// `v` as `p/q` when a small `q` makes the quotient exact in floating point and the fraction
 /// reads better than the decimal: `1/2`, `1/3`, `2/3`, but `0.1` and `1.5` stay decimals.
 pub fn as_fraction(v: f64) -> Option<(i64, i64)> {
@@ -597,6 +664,45 @@ mod tests {
         assert_eq!(show("x^(a+1)"), "x^(a + 1)");
         assert_eq!(show("-X*sin(w*t)"), "-X*sin(w*t)");
         assert_eq!(show("0.1*x + 1e-20"), "0.1*x + 1e-20");
+    }
+
+    #[test]
+    fn data_is_written_in_its_shortest_round_trip_form() {
+        for (v, text) in [
+            (1e-200, "1e-200"),
+            (2.5e-7, "2.5e-7"),
+            (6.1e22, "6.1e22"),
+            (0.5, "0.5"),
+            (0.01, "0.01"),
+            (1000.0, "1000"),
+            (-3.0, "-3"),
+            (123.456, "123.456"),
+            (1e300, "1e300"),
+            (f64::MIN_POSITIVE, "2.2250738585072014e-308"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-inf"),
+        ] {
+            assert_eq!(shortest(v), text);
+        }
+        // Every form reads back to the same bits, as Rust's and Python's parsers read it.
+        let mut x = 1.0f64;
+        for _ in 0..2000 {
+            x = (x * 1.618_033_988_749_895).rem_euclid(1.0)
+                * 10f64.powi(((x * 1e3) as i32 % 600) - 300);
+            for v in [x, -x, x.recip()] {
+                let back: f64 = shortest(v).parse().unwrap();
+                assert_eq!(back.to_bits(), v.to_bits(), "{v:e}");
+                // The shorter of Rust's two shortest round-trip forms, computed the long way.
+                let (plain, exponent) = (v.to_string(), format!("{v:e}"));
+                let expected =
+                    if v.fract() == 0.0 && v.abs() < 1e15 || plain.len() <= exponent.len() {
+                        plain
+                    } else {
+                        exponent
+                    };
+                assert_eq!(shortest(v), expected);
+            }
+        }
     }
 
     #[test]

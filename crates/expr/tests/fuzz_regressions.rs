@@ -154,6 +154,28 @@ fn time_derivatives_finish_quickly() {
     assert_robust(&format!("{}x{}''''''''", "sin(".repeat(10), ")".repeat(10)));
 }
 
+#[test]
+fn derivatives_stop_within_their_work_budget() {
+    // The cost of a derivative is the operands the sum and product constructors flatten (each
+    // hashed, merged and sorted); `dt_bounded` allows 64 per node of its node budget, checked
+    // before each node is differentiated, so one pass may overshoot by what that node's rules
+    // build. Counted, not timed: the same on every machine.
+    for src in [
+        "-\n5/der(xk/-5/fff/-kpax1x*xbhfx1x/fff/-der(xkj*p/NH/ffffffffpiNfkpax1x/fffffpiNf/f0/NL/4990/NL/499*xbh0/N906ufrL)''')''".to_string(),
+        format!("{}x{}''''''''", "sin(".repeat(10), ")".repeat(10)),
+    ] {
+        let mut pool = Pool::new();
+        let parsed = pool.parse(&src, &Scope::default());
+        assert!(parsed.is_err(), "{src:?} is refused");
+        let allowed = 64 * sulky_expr::lower::MAX_DERIVATIVE_NODES as u64;
+        assert!(
+            pool.work() < 2 * allowed,
+            "{src:?}: {} operands flattened, the budget is {allowed}",
+            pool.work()
+        );
+    }
+}
+
 // found by fuzzing
 #[test]
 fn many_lexical_errors_render_in_linear_size() {

@@ -8,8 +8,10 @@ use std::time::{Duration, Instant};
 
 use sulky_expr::{Diagnostic, Diagnostics, Pool, Scope, Severity, UnitExpr, UnitResolver};
 
-/// The longest one input may take before it counts as a hang.
-pub const HANG: Duration = Duration::from_secs(1);
+/// The longest one input may take before it counts as a hang. It catches hangs only: the
+/// machines are shared, the tests built at opt-level 1, and the worst inputs take about half a
+/// second; what bounds the work is deterministic (see `derivatives_stop_within_their_work_budget`).
+pub const HANG: Duration = Duration::from_secs(5);
 
 // ---------------------------------------------------------------------------------------------
 // The checks
