@@ -23,6 +23,7 @@ pub(crate) fn coordinates(
     declared: &[String],
 ) -> Vec<Coordinate> {
     let mut out = Vec::new();
+    let declared: std::collections::HashSet<&String> = declared.iter().collect();
     for (name, key, value) in &fields.entries {
         if !declared.contains(name) {
             continue;
@@ -202,6 +203,7 @@ pub(crate) fn inputs(
     declared: &[String],
 ) -> Vec<Input> {
     let mut out = Vec::new();
+    let declared: std::collections::HashSet<&String> = declared.iter().collect();
     for (name, _, value) in &fields.entries {
         if !declared.contains(name) {
             continue;

@@ -22,17 +22,28 @@ pub(crate) struct Fields<'y> {
     pub node: &'y Yaml,
     /// `(key, key node, value)` in document order.
     pub entries: Vec<(String, &'y Yaml, &'y Yaml)>,
+    /// Where each key is in `entries` (a `parameters:` map may hold 100,000 of them).
+    index: std::collections::HashMap<String, usize>,
 }
 
 impl<'y> Fields<'y> {
+    /// A map with no entries.
+    pub fn empty(node: &'y Yaml) -> Self {
+        Fields {
+            node,
+            entries: Vec::new(),
+            index: std::collections::HashMap::new(),
+        }
+    }
+
     /// The value of `key`, if present.
     pub fn get(&self, key: &str) -> Option<&'y Yaml> {
-        self.entries.iter().find(|(k, _, _)| k == key).map(|e| e.2)
+        self.index.get(key).map(|&i| self.entries[i].2)
     }
 
     /// The key node of `key`, if present.
     pub fn key(&self, key: &str) -> Option<&'y Yaml> {
-        self.entries.iter().find(|(k, _, _)| k == key).map(|e| e.1)
+        self.index.get(key).map(|&i| self.entries[i].1)
     }
 }
 
@@ -93,12 +104,7 @@ impl<'a> Ctx<'a> {
     pub fn entries<'y>(&mut self, node: &'y Yaml, path: &str) -> Option<Fields<'y>> {
         let list = match &node.kind {
             Kind::Map(list) => list,
-            Kind::Null => {
-                return Some(Fields {
-                    node,
-                    entries: Vec::new(),
-                });
-            }
+            Kind::Null => return Some(Fields::empty(node)),
             _ => {
                 self.error(
                     node.span,
@@ -114,6 +120,7 @@ impl<'a> Ctx<'a> {
             }
         };
         let mut entries: Vec<(String, &Yaml, &Yaml)> = Vec::new();
+        let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         for (key, value) in list {
             if !key.is_scalar() {
                 self.error(
@@ -129,7 +136,7 @@ impl<'a> Ctx<'a> {
                 continue;
             }
             let name = key.text.trim().to_string();
-            if let Some((_, first, _)) = entries.iter().find(|(k, _, _)| *k == name) {
+            if let Some(first) = index.get(&name).map(|&i| entries[i].1) {
                 let (line, _) = sulky_expr::diag::line_col(self.src, first.span.start);
                 self.error(
                     key.span,
@@ -142,9 +149,14 @@ impl<'a> Ctx<'a> {
                 );
                 continue;
             }
+            index.insert(name.clone(), entries.len());
             entries.push((name, key, value));
         }
-        Some(Fields { node, entries })
+        Some(Fields {
+            node,
+            entries,
+            index,
+        })
     }
 
     /// [`Ctx::entries`] for a map with a fixed set of keys: unknown keys are reported with a
@@ -173,8 +185,16 @@ impl<'a> Ctx<'a> {
                 unknown.push(i);
             }
         }
-        for i in unknown.into_iter().rev() {
-            fields.entries.remove(i);
+        if !unknown.is_empty() {
+            for i in unknown.into_iter().rev() {
+                fields.entries.remove(i);
+            }
+            fields.index = fields
+                .entries
+                .iter()
+                .enumerate()
+                .map(|(i, e)| (e.0.clone(), i))
+                .collect();
         }
         for r in required {
             if fields.get(r).is_none() {

@@ -29,7 +29,9 @@ pub mod schema;
 pub mod simulate;
 mod validate;
 
-pub use load::{LoadError, load_file, load_str};
+pub use load::{
+    LoadError, MAX_MODEL_BYTES, ReadError, load_file, load_file_limited, load_str, read_text,
+};
 pub use model::{
     Component, ComponentKind, Coordinate, Equation, Expression, Input, Lagrangian, Matrices, Model,
     Parameter, Simulate, Source, UnitSystem,

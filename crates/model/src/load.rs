@@ -33,22 +33,121 @@ impl std::error::Error for LoadError {}
 /// How deep a document may nest (a model needs about six levels).
 const MAX_DEPTH: usize = 32;
 
+/// The most YAML values a document may hold: a 64 MiB file of one-line parameters is about
+/// four million, and validation is linear in them.
+const MAX_NODES: usize = 5_000_000;
+
+/// The largest model file read by default (64 MiB): a model is a few kilobytes, and reading
+/// `/dev/zero` or a mistaken multi-gigabyte file must end at once, not when memory runs out.
+pub const MAX_MODEL_BYTES: u64 = 64 << 20;
+
 /// Reads and validates the model file at `path`. `overrides` are `--set NAME=VALUE` pairs, each
-/// replacing the expression of parameter `NAME` by `VALUE`.
+/// replacing the expression of parameter `NAME` by `VALUE`. Files above [`MAX_MODEL_BYTES`]
+/// are refused ([`load_file_limited`] sets another limit).
 pub fn load_file(path: &Path, overrides: &[(String, String)]) -> Result<Model, LoadError> {
+    load_file_limited(path, overrides, MAX_MODEL_BYTES)
+}
+
+/// [`load_file`] with a size limit of `max_bytes`.
+pub fn load_file_limited(
+    path: &Path,
+    overrides: &[(String, String)],
+    max_bytes: u64,
+) -> Result<Model, LoadError> {
     let origin = path.display().to_string();
-    match std::fs::read_to_string(path) {
+    match read_text(path, max_bytes) {
         Ok(text) => load_str(&text, &origin, overrides),
-        Err(e) => Err(LoadError {
+        Err(why) => Err(LoadError {
             source: Source {
                 path: origin.clone(),
                 text: String::new(),
             },
-            diagnostics: Diagnostic::error(format!("cannot read `{origin}`: {e}"), Span::default())
-                .with_help("check the path and that the file is readable")
+            diagnostics: Diagnostic::error(why.message, Span::default())
+                .with_help(why.help)
                 .into(),
         }),
     }
+}
+
+/// Why a file could not be read as text, and the fix.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct ReadError {
+    /// What went wrong, naming the file.
+    pub message: String,
+    /// How to fix it.
+    pub help: String,
+}
+
+/// The UTF-8 text of the regular file at `path`, at most `max_bytes` long: a folder, a device
+/// (`/dev/zero`, `/dev/urandom`), a pipe or a larger file is refused before it is read
+/// (and the read stops at the limit should the file grow meanwhile).
+pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, ReadError> {
+    use std::io::Read;
+    let shown = path.display();
+    let fail = |message: String, help: &str| ReadError {
+        message,
+        help: help.to_string(),
+    };
+    let meta = std::fs::metadata(path).map_err(|e| {
+        fail(
+            format!("cannot read `{shown}`: {e}"),
+            "check the path and that the file is readable",
+        )
+    })?;
+    if !meta.is_file() {
+        return Err(fail(
+            format!(
+                "`{shown}` is not a regular file ({})",
+                if meta.is_dir() {
+                    "a folder"
+                } else {
+                    "a device, pipe or socket"
+                }
+            ),
+            "give the path of a file",
+        ));
+    }
+    let too_big = |size: u64| {
+        fail(
+            format!(
+                "`{shown}` is {:.1} MiB, above the limit of {} MiB for an input file",
+                size as f64 / f64::from(1u32 << 20),
+                max_bytes >> 20
+            ),
+            "is it the right file? `--max-input MIB` raises the limit",
+        )
+    };
+    if meta.len() > max_bytes {
+        return Err(too_big(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| {
+        fail(
+            format!("cannot read `{shown}`: {e}"),
+            "check the path and that the file is readable",
+        )
+    })?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| {
+            fail(
+                format!("cannot read `{shown}`: {e}"),
+                "check that the file is readable",
+            )
+        })?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_big(bytes.len() as u64));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        fail(
+            format!(
+                "`{shown}` is not UTF-8 text (byte {} is not valid)",
+                e.utf8_error().valid_up_to()
+            ),
+            "a model file is YAML text; save it as UTF-8",
+        )
+    })
 }
 
 /// Validates the model in `text`; `origin` names it in diagnostics (a path, or `<embedded>`).
@@ -67,7 +166,7 @@ pub fn load_str(
         Err(d) => {
             return Err(LoadError {
                 source,
-                diagnostics: d.into(),
+                diagnostics: Diagnostics(d),
             });
         }
     };
@@ -89,21 +188,33 @@ fn is_error(d: &Diagnostic) -> bool {
 }
 
 /// Reads `text` as YAML into a tree with spans.
-pub(crate) fn parse_yaml(text: &str) -> Result<Yaml, Diagnostic> {
+pub(crate) fn parse_yaml(text: &str) -> Result<Yaml, Vec<Diagnostic>> {
     if text.trim().is_empty() {
-        return Err(
+        return Err(vec![
             Diagnostic::error("the model file is empty", Span::new(0, 0))
                 .with_help("a model starts with `sulky: 1`"),
-        );
+        ]);
     }
     let options = serde_saphyr::options! {
-        budget: serde_saphyr::budget! { max_depth: MAX_DEPTH },
+        budget: serde_saphyr::budget! { max_depth: MAX_DEPTH, max_nodes: MAX_NODES },
         duplicate_keys: DuplicateKeyPolicy::PassThrough,
     };
-    match serde_saphyr::from_str_with_options::<Spanned<Node>>(text, options) {
-        Ok(root) => Ok(convert(text, root)),
-        Err(e) => Err(yaml_error(text, &e)),
-    }
+    let root = match serde_saphyr::from_str_with_options::<Spanned<Node>>(text, options) {
+        Ok(root) => convert(text, root),
+        Err(e) => return Err(vec![yaml_error(text, &e)]),
+    };
+    let tags: Vec<Diagnostic> = crate::raw::tags(text, &root)
+        .into_iter()
+        .map(|span| {
+            Diagnostic::error(
+                format!("the YAML tag `{}` has no meaning in a sulky model", span.text(text)),
+                span,
+            )
+            .with_label("a tag")
+            .with_help("remove it: values are plain numbers, texts and expressions, and their meaning comes from their key")
+        })
+        .collect();
+    if tags.is_empty() { Ok(root) } else { Err(tags) }
 }
 
 /// A YAML syntax error as a diagnostic, with a hint for the common traps.
@@ -111,6 +222,44 @@ fn yaml_error(text: &str, e: &serde_saphyr::Error) -> Diagnostic {
     let mut message = e.without_snippet().to_string();
     if let Some(i) = message.rfind(" at line ") {
         message.truncate(i);
+    }
+    // A reader limit, in the user's terms (the library says `budget breached: Nodes {..}`).
+    let limit = message
+        .strip_prefix("budget breached: ")
+        .map(|breach| match breach.split([' ', '{']).next().unwrap_or("") {
+            "Nodes" | "Events" | "ScalarBytes" | "TotalScalarBytes" if text.contains('*') => (
+                            "the file's YAML aliases (`*a`) expand to more than 5 million values (keys, values and list items)".to_string(),
+                "write the values out, or use families and `for:` loops; an alias to a long list, used many times, multiplies its size",
+            ),
+            "Nodes" | "Events" | "ScalarBytes" | "TotalScalarBytes" => (
+                            "the file holds more than 5 million YAML values (keys, values and list items), more than a model needs".to_string(),
+                "describe repeated parts with families (`x: {count: 1000}`) and `for:` loops instead of listing them",
+            ),
+            "Depth" => (
+                format!("the file nests more than {MAX_DEPTH} levels deep (a model needs about six)"),
+                "check the indentation and the brackets",
+            ),
+            "Aliases" | "Anchors" | "RecordedAnchorEvents" | "RecordedAnchorBytes" | "MergeKeys" => (
+                "the file's YAML anchors and aliases (`&a`, `*a`) expand beyond what the reader allows".to_string(),
+                "write the values out, or use `for:` loops; an alias that refers to a long list many times multiplies its size",
+            ),
+            _ => (
+                "the file exceeds one of the YAML reader's limits".to_string(),
+                "is it the right file? A model is a short YAML file",
+            ),
+        });
+    if let Some((what, help)) = limit {
+        let span = e
+            .location()
+            .filter(|l| l.line() > 0)
+            .map(|l| {
+                let o = offset_of(text, l.line() as usize, l.column() as usize);
+                Span::new(o, o)
+            })
+            .unwrap_or_default();
+        return Diagnostic::error(what, span)
+            .with_label("the limit was reached here")
+            .with_help(help);
     }
     let span = match e.location() {
         Some(l) if l.line() > 0 => match (l.span().byte_offset(), l.span().byte_len()) {

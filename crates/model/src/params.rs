@@ -23,8 +23,9 @@ pub(crate) fn parameters(
 ) -> Vec<Parameter> {
     let mut exprs: Vec<(String, Expression)> = Vec::new();
     let names: Vec<&str> = declared.iter().map(String::as_str).collect();
+    let known: std::collections::HashSet<&str> = names.iter().copied().collect();
     for (name, value) in overrides {
-        if !names.contains(&name.as_str()) {
+        if !known.contains(name.as_str()) {
             let help = match crate::ctx::did_you_mean(name, names.iter().copied()) {
                 Some(s) => format!("did you mean `--set {s}={value}`?"),
                 None => format!("the parameters are {}", crate::ctx::list(&names)),
@@ -38,7 +39,7 @@ pub(crate) fn parameters(
         }
     }
     for (name, _, value) in &fields.entries {
-        if !names.contains(&name.as_str()) {
+        if !known.contains(name.as_str()) {
             continue;
         }
         let path = format!("parameters.{name}");

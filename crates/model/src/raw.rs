@@ -222,3 +222,62 @@ pub(crate) fn convert(src: &str, node: Spanned<Node>) -> Yaml {
         value,
     }
 }
+
+/// The YAML tags (`!foo`, `!!str`) written on the nodes of `root`, as spans: a sulky model has
+/// no use for them, and serde would drop an unknown one silently. A tag stands just before its
+/// node, on the node's line (after any anchor `&a`), or alone at the end of the line above
+/// (`key: !tag` over a block); a plain scalar cannot begin with `!`, so a token that does is a
+/// tag.
+pub(crate) fn tags(src: &str, root: &Yaml) -> Vec<Span> {
+    let mut out = Vec::new();
+    let mut stack = vec![root];
+    while let Some(node) = stack.pop() {
+        if let Some(span) = tag_before(src, node.span.start)
+            && !out.contains(&span)
+        {
+            out.push(span);
+        }
+        match &node.kind {
+            Kind::Seq(items) => stack.extend(items.iter()),
+            Kind::Map(entries) => {
+                for (k, v) in entries {
+                    stack.push(k);
+                    stack.push(v);
+                }
+            }
+            _ => {}
+        }
+    }
+    out.sort_by_key(|s| s.start);
+    out
+}
+
+/// The tag written just before byte `at`, if any.
+fn tag_before(src: &str, at: usize) -> Option<Span> {
+    let at = at.min(src.len());
+    let mut end = src[..at].trim_end_matches([' ', '\t']).len();
+    // Over a line break only when the node's own line holds nothing before it.
+    if end > 0 && src[..end].ends_with('\n') {
+        let line_start = src[..end - 1].rfind('\n').map_or(0, |i| i + 1);
+        let line = &src[line_start..end - 1];
+        if line.contains('#') {
+            return None;
+        }
+        end = line_start + line.trim_end_matches([' ', '\t', '\r']).len();
+    }
+    loop {
+        let before = &src[..end];
+        let start = before
+            .rfind(|c: char| c.is_whitespace() || matches!(c, '[' | '{' | ','))
+            .map_or(0, |i| i + 1);
+        let token = &before[start..];
+        if token.starts_with('!') {
+            return Some(Span::new(start, end));
+        }
+        if !token.starts_with('&') || start == 0 {
+            return None;
+        }
+        // An anchor: the tag may stand before it.
+        end = src[..start].trim_end_matches([' ', '\t']).len();
+    }
+}

@@ -105,10 +105,7 @@ fn build(
     let (cf, cnames) = section(cx, "coordinates", Sym::Coord, &mut syms);
     let (inf, inames) = section(cx, "inputs", Sym::Input, &mut syms);
 
-    let empty = Fields {
-        node: root,
-        entries: Vec::new(),
-    };
+    let empty = Fields::empty(root);
     let parameters = crate::params::parameters(
         cx,
         pf.as_ref().unwrap_or(&empty),
@@ -180,7 +177,14 @@ fn version(cx: &mut Ctx, top: &Fields) {
     let Some(node) = top.get("sulky") else {
         return;
     };
-    if node.text.trim() != "1" {
+    if !matches!(node.kind, crate::raw::Kind::Number) && node.text.trim() == "1" {
+        cx.error(
+            node.span,
+            "sulky",
+            "the format version is the number 1, not the text \"1\"",
+            "write `sulky: 1` without quotes",
+        );
+    } else if node.text.trim() != "1" {
         cx.error(
             node.span,
             "sulky",

@@ -455,7 +455,7 @@ fn missing_value_and_non_scalar_keys() {
 fn nesting_too_deep_is_a_diagnostic() {
     let deep = format!("sulky: 1\nx: {}1{}\n", "[".repeat(200), "]".repeat(200));
     let r = fails(&deep);
-    assert!(r.contains("not valid YAML"), "{r}");
+    assert!(r.contains("nests more than 32 levels deep"), "{r}");
 }
 
 #[test]
@@ -532,4 +532,54 @@ fn parameters_cannot_depend_on_time() {
         1,
     ));
     has(&r, "5:8", "the time `t` has no value here");
+}
+
+#[test]
+fn a_quoted_version_is_a_text_not_the_number() {
+    let r = fails(&format!("sulky: \"1\"{}{MASS}", &BASE["sulky: 1".len()..]));
+    has(
+        &r,
+        "1:8",
+        "the format version is the number 1, not the text \"1\"",
+    );
+}
+
+#[test]
+fn yaml_tags_are_errors_where_they_stand() {
+    let r = fails(&format!(
+        "{BASE}components:\n  - {{type: mass, coordinate: x, value: !kg m}}\n  - !spring {{type: spring, between: [x, 0], stiffness: k}}\n"
+    ));
+    has(&r, "8:40", "the YAML tag `!kg` has no meaning");
+    has(&r, "9:5", "the YAML tag `!spring` has no meaning");
+    // Over a block, after an anchor, and with the standard `!!` prefix too.
+    let r = fails(&format!(
+        "{BASE}components: !!seq\n  - {{type: mass, coordinate: x, value: &v !!str m}}\n"
+    ));
+    has(&r, "7:13", "`!!seq`");
+    has(&r, "8:43", "`!!str`");
+    // An exclamation mark in a text, a block scalar or a comment is no tag.
+    ok(&format!(
+        "{BASE}description: |\n  Careful!\n  ! noted\n{MASS}  # bang!\n  - {{type: spring, between: [x, 0], stiffness: k}} # !x\n"
+    ));
+}
+
+#[test]
+fn reader_limits_are_explained_in_the_users_terms() {
+    let deep = format!("{BASE}x: {}{}\n", "[".repeat(40), "]".repeat(40));
+    let r = fails(&deep);
+    assert!(
+        r.contains("nests more than 32 levels deep") && !r.contains("budget"),
+        "{r}"
+    );
+    // An alias bomb: ten aliases to ten aliases to ... a list of ten.
+    let mut bomb = format!("{BASE}{MASS}a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n");
+    for i in 1..8 {
+        let refs = vec![format!("*a{}", i - 1); 10].join(", ");
+        bomb += &format!("a{i}: &a{i} [{refs}]\n");
+    }
+    let r = fails(&bomb);
+    assert!(
+        r.contains("aliases (`*a`) expand to more than 5 million") && !r.contains("Nodes"),
+        "{r}"
+    );
 }
