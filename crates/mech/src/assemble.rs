@@ -272,7 +272,88 @@ impl Equations {
     }
 }
 
+/// The smallest mass, relative to the largest entry of M, that still counts as a mass: a
+/// coordinate whose entries of M all lie below it is massless. (64 ε: M is not known better
+/// than that, and a smaller mass gives eigenvalues and step sizes beyond what double precision
+/// resolves next to the others.)
+pub const MASS_RTOL: f64 = 64.0 * f64::EPSILON;
+
+/// Whether a coordinate whose largest entry of M (in its row and column) is `own` counts as
+/// massless beside `largest`, the largest entry of M: when it is zero, subnormal (below
+/// `f64::MIN_POSITIVE`, where no arithmetic is reliable and a reciprocal overflows), or below
+/// [`MASS_RTOL`]·`largest`. One rule for every consumer: the solvers, the modal analysis and
+/// `check` all call the same coordinates massless.
+pub fn negligible_mass(own: f64, largest: f64) -> bool {
+    let own = own.abs();
+    !(own >= f64::MIN_POSITIVE && own > MASS_RTOL * largest.abs())
+}
+
+/// What kind of dynamics M, C, K describe.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dynamics {
+    /// Some coordinate has mass: second-order equations of motion.
+    SecondOrder,
+    /// No coordinate has mass, but some carry dampers: first order (C q' + K q = F), motion
+    /// that relaxes and never oscillates.
+    FirstOrder,
+    /// No coordinate has mass or damping: every equation is algebraic (K q = F), so the
+    /// coordinates follow the inputs instantly and there is nothing to integrate.
+    Static,
+}
+
 impl NumericMatrices {
+    /// The coordinates that count as massless ([`negligible_mass`]), each with its largest
+    /// entry of M (0 for a zero row and column).
+    pub fn massless(&self) -> Vec<(usize, f64)> {
+        let n = self.m.n;
+        let mut own = vec![0.0f64; n];
+        for (i, row) in self.m.rows.iter().enumerate() {
+            for &(j, v) in row {
+                own[i] = own[i].max(v.abs());
+                own[j] = own[j].max(v.abs());
+            }
+        }
+        let largest = own.iter().fold(0.0f64, |a, &b| a.max(b));
+        own.into_iter()
+            .enumerate()
+            .filter(|&(_, v)| negligible_mass(v, largest))
+            .collect()
+    }
+
+    /// Sets the entries of M of the massless coordinates that are not exactly zero to zero, so
+    /// that every later stage sees what [`NumericMatrices::massless`] says; returns those
+    /// coordinates with the mass they had.
+    pub fn drop_negligible_masses(&mut self) -> Vec<(usize, f64)> {
+        let dropped: Vec<(usize, f64)> = self
+            .massless()
+            .into_iter()
+            .filter(|&(_, v)| v != 0.0)
+            .collect();
+        if dropped.is_empty() {
+            return dropped;
+        }
+        let gone: std::collections::HashSet<usize> = dropped.iter().map(|&(i, _)| i).collect();
+        for (i, row) in self.m.rows.iter_mut().enumerate() {
+            if gone.contains(&i) {
+                row.clear();
+            } else {
+                row.retain(|&(j, _)| !gone.contains(&j));
+            }
+        }
+        dropped
+    }
+
+    /// Second order, first order or static ([`Dynamics`]).
+    pub fn dynamics(&self) -> Dynamics {
+        if self.massless().len() < self.m.n {
+            Dynamics::SecondOrder
+        } else if self.c.rows.iter().any(|r| !r.is_empty()) {
+            Dynamics::FirstOrder
+        } else {
+            Dynamics::Static
+        }
+    }
+
     /// Plain-language warnings about the structure of M, C, K, naming coordinates: massless
     /// coordinates (zero rows of M), negative diagonal entries of M or K (a stiffness that pushes
     /// a coordinate away from equilibrium, as in the thesis's Appendix A), and asymmetry.
@@ -291,12 +372,26 @@ impl NumericMatrices {
             return out;
         };
         let name = |i: usize| coordinates.get(i).map_or("?", String::as_str);
+        let massless = self.massless();
         for i in 0..m.len() {
-            if m[i].iter().all(|&v| v == 0.0) {
-                out.push(format!(
-                    "`{}` has no mass or inertia (its row of M is zero): the mass matrix is singular",
-                    name(i)
-                ));
+            if let Some(&(_, own)) = massless.iter().find(|&&(j, _)| j == i) {
+                out.push(if own == 0.0 {
+                    format!(
+                        "`{}` has no mass or inertia (its row of M is zero): the mass matrix is singular",
+                        name(i)
+                    )
+                } else {
+                    format!(
+                        "`{}` has a negligible mass or inertia ({} in M, {}): it is treated as massless",
+                        name(i),
+                        sulky_expr::shortest(own),
+                        if own.abs() < f64::MIN_POSITIVE {
+                            "below the smallest normal double, where arithmetic loses its precision".to_string()
+                        } else {
+                            format!("below {MASS_RTOL:.1e} times the largest entry of M")
+                        }
+                    )
+                });
             } else if m[i][i] < 0.0 {
                 out.push(format!(
                     "the mass matrix has {} < 0 on the diagonal for `{}`",

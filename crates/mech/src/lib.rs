@@ -23,8 +23,12 @@ mod derive;
 mod equations;
 mod linearise;
 mod stamp;
+mod structure;
 
-pub use assemble::{Assembled, InputColumns, NumericMatrices, NumericMatrix, SymbolicMatrix};
+pub use assemble::{
+    Assembled, Dynamics, InputColumns, MASS_RTOL, NumericMatrices, NumericMatrix, SymbolicMatrix,
+    negligible_mass,
+};
 pub use compare::{CompareError, Comparison, Difference, Variable, compare};
 pub use compile::Compiled;
 pub use contributions::{ComponentMatrices, component_matrices};
@@ -32,3 +36,4 @@ pub use derive::derive;
 pub use equations::{Equations, Formulation};
 pub use linearise::Linearised;
 pub use stamp::{NotStampable, stamp};
+pub use structure::structure_diagnostics;

@@ -34,8 +34,10 @@ pub(crate) struct Normalised {
 /// Normalises K, C, M.
 pub(crate) fn normalise(d: &Dense) -> Normalised {
     let (nk, nc, nm) = (d.k.norm_l2(), d.c.norm_l2(), d.m.norm_l2());
+    // Square roots and divisions one at a time: ‖K‖/‖M‖ and ω₀² overflow for masses near the
+    // bottom of the double range, where ω₀ itself does not.
     let omega = if nk > 0.0 && nm > 0.0 {
-        (nk / nm).sqrt()
+        nk.sqrt() / nm.sqrt()
     } else if nc > 0.0 && nm > 0.0 {
         nc / nm
     } else if nk > 0.0 && nc > 0.0 {
@@ -43,16 +45,18 @@ pub(crate) fn normalise(d: &Dense) -> Normalised {
     } else {
         1.0
     };
-    let s = (nk / (omega * omega))
+    let s = (nk / omega / omega)
         .max(nc / omega)
         .max(nm)
         .max(f64::MIN_POSITIVE);
-    let scaled = |a: &Mat<f64>, f: f64| Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] / f);
+    let scaled = |a: &Mat<f64>, f: &dyn Fn(f64) -> f64| {
+        Mat::from_fn(a.nrows(), a.ncols(), |i, j| f(a[(i, j)]))
+    };
     Normalised {
         scale: Scale { omega, s },
-        a0: scaled(&d.k, omega * omega * s),
-        a1: scaled(&d.c, omega * s),
-        a2: scaled(&d.m, s),
+        a0: scaled(&d.k, &|v| v / omega / omega / s),
+        a1: scaled(&d.c, &|v| v / omega / s),
+        a2: scaled(&d.m, &|v| v / s),
     }
 }
 
@@ -148,24 +152,45 @@ pub(crate) fn pencil_eigen(nm: &Normalised) -> Result<RawEigen, ModalError> {
     })
 }
 
-/// ω² ascending and the mass-normalised shapes (one per column).
-pub(crate) type SymmetricModes = (Vec<f64>, Mat<f64>);
+/// Undamped modes in scaled form: ω_j² = μ_j·ω₀², so that ω_j = √|μ_j|·ω₀ is found without
+/// forming ω², which overflows for masses near the bottom of the double range.
+pub(crate) struct SymmetricModes {
+    /// μ ascending (ω² in units of ω₀²).
+    pub mu: Vec<f64>,
+    /// The reference frequency ω₀ = √(‖K‖/‖M‖) (1 when K is zero).
+    pub omega0: f64,
+    /// The mass-normalised shapes (ΦᵀMΦ = I), one per column.
+    pub phi: Mat<f64>,
+}
 
-/// Undamped modes of a symmetric K and a symmetric positive definite M by Cholesky reduction:
-/// M = L Lᵀ, L⁻¹ K L⁻ᵀ y = ω² y, φ = L⁻ᵀ y. Returns ω² ascending and Φ with ΦᵀMΦ = I, or
-/// `None` when M is not positive definite.
+impl SymmetricModes {
+    /// ω² of mode j (infinite when it overflows).
+    pub fn omega_squared(&self, j: usize) -> f64 {
+        self.mu[j] * self.omega0 * self.omega0
+    }
+}
+
+/// Undamped modes of a symmetric K and a symmetric positive definite M by Cholesky reduction of
+/// the scaled matrices M/‖M‖ and K/‖K‖: M = L Lᵀ, L⁻¹ K L⁻ᵀ y = μ y, φ = L⁻ᵀ y. Returns μ
+/// ascending and Φ with ΦᵀMΦ = I, or `None` when M is not positive definite.
 pub(crate) fn symmetric_eigen(
     m: MatRef<'_, f64>,
     k: MatRef<'_, f64>,
 ) -> Result<Option<SymmetricModes>, ModalError> {
     let n = m.nrows();
-    let Ok(llt) = m.llt(faer::Side::Lower) else {
+    let (nm, nk) = (m.norm_l2(), k.norm_l2());
+    if nm.is_nan() || nm <= 0.0 {
+        return Ok(None);
+    }
+    let nk = if nk > 0.0 { nk } else { 1.0 };
+    let ms = Mat::from_fn(n, n, |i, j| m[(i, j)] / nm);
+    let Ok(llt) = ms.llt(faer::Side::Lower) else {
         return Ok(None);
     };
     let l = llt.L();
     let par = faer::Par::Seq;
     // X = L⁻¹ K, then A = L⁻¹ Xᵀ = L⁻¹ K L⁻ᵀ (K symmetric).
-    let mut x = k.to_owned();
+    let mut x = Mat::from_fn(n, n, |i, j| k[(i, j)] / nk);
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, x.as_mut(), par);
     let mut a = x.transpose().to_owned();
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, a.as_mut(), par);
@@ -173,17 +198,20 @@ pub(crate) fn symmetric_eigen(
     let evd = a
         .self_adjoint_eigen(faer::Side::Lower)
         .map_err(|_| ModalError::NoConvergence("symmetric eigenvalue iteration"))?;
-    let w: Vec<f64> = (0..n).map(|j| evd.S()[j]).collect();
+    let mu: Vec<f64> = (0..n).map(|j| evd.S()[j]).collect();
     let mut phi = evd.U().to_owned();
     faer::linalg::triangular_solve::solve_upper_triangular_in_place(
         l.transpose(),
         phi.as_mut(),
         par,
     );
-    // A deterministic sign: the largest entry of each shape is positive.
+    // Normalised for M itself, and a deterministic sign: the largest entry of each shape is
+    // positive.
+    let to_m = 1.0 / nm.sqrt();
     for j in 0..n {
         let (mut big, mut at) = (0.0f64, 0);
         for i in 0..n {
+            phi[(i, j)] *= to_m;
             if phi[(i, j)].abs() > big {
                 big = phi[(i, j)].abs();
                 at = i;
@@ -195,5 +223,9 @@ pub(crate) fn symmetric_eigen(
             }
         }
     }
-    Ok(Some((w, phi)))
+    Ok(Some(SymmetricModes {
+        mu,
+        omega0: nk.sqrt() / nm.sqrt(),
+        phi,
+    }))
 }

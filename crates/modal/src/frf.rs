@@ -121,13 +121,16 @@ impl FrequencyResponse {
         let mut out = String::with_capacity(64 * self.values.len() + 40);
         out.push_str("freq_hz,magnitude,phase_deg,re,im\n");
         for (f, z) in self.freq_hz.iter().zip(&self.values) {
-            out.push_str(&format!(
-                "{f},{},{},{},{}\n",
-                z.norm(),
-                z.arg().to_degrees(),
-                z.re,
-                z.im
-            ));
+            for (k, v) in [*f, z.norm(), z.arg().to_degrees(), z.re, z.im]
+                .into_iter()
+                .enumerate()
+            {
+                if k > 0 {
+                    out.push(',');
+                }
+                let _ = sulky_expr::write_shortest(&mut out, v);
+            }
+            out.push('\n');
         }
         out
     }

@@ -184,6 +184,9 @@ pub enum Verdict {
     RigidBody,
     /// Some mode grows exponentially.
     Unstable,
+    /// Every eigenvalue is infinite: nothing has mass or damping, so there is no motion of
+    /// its own (the coordinates follow the inputs at once).
+    NoDynamics,
 }
 
 impl Verdict {
@@ -194,6 +197,9 @@ impl Verdict {
             Verdict::MarginallyStable => "marginally stable (undamped modes oscillate forever)",
             Verdict::RigidBody => "stable apart from rigid-body modes",
             Verdict::Unstable => "unstable",
+            Verdict::NoDynamics => {
+                "no dynamics (every eigenvalue is infinite: no coordinate has mass or damping)"
+            }
         }
     }
 }
@@ -232,6 +238,8 @@ impl Analysis {
             Verdict::RigidBody
         } else if has(Class::Undamped) {
             Verdict::MarginallyStable
+        } else if self.modes.iter().all(|m| m.class == Class::Infinite) {
+            Verdict::NoDynamics
         } else {
             Verdict::AsymptoticallyStable
         }
@@ -255,8 +263,8 @@ pub fn analyse(system: &System, settings: &Settings) -> Result<Analysis, ModalEr
     let symmetric = system.undamped()
         && asymmetry(d.k.as_ref(), 1e-12).is_none()
         && asymmetry(d.m.as_ref(), 1e-12).is_none();
-    if symmetric && let Some((w2, phi)) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? {
-        return symmetric_analysis(system, &d, settings, &w2, phi.as_ref());
+    if symmetric && let Some(found) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? {
+        return symmetric_analysis(system, &d, settings, &found);
     }
     general(system, &d, settings)
 }
@@ -309,13 +317,13 @@ fn symmetric_analysis(
     system: &System,
     d: &Dense,
     settings: &Settings,
-    w2: &[f64],
-    phi: MatRef<'_, f64>,
+    found: &crate::eigen::SymmetricModes,
 ) -> Result<Analysis, ModalError> {
     let n = system.len();
-    let biggest = w2.iter().fold(0.0f64, |a, &w| a.max(w.abs()));
+    let (mu, omega0, phi) = (&found.mu, found.omega0, found.phi.as_ref());
+    let biggest = mu.iter().fold(0.0f64, |a, &w| a.max(w.abs()));
     let rigid: Vec<usize> = (0..n)
-        .filter(|&j| w2[j].abs() <= settings.rank_tolerance * biggest || biggest == 0.0)
+        .filter(|&j| mu[j].abs() <= settings.rank_tolerance * biggest || biggest == 0.0)
         .collect();
     let mut modes = Vec::new();
     if !rigid.is_empty() {
@@ -328,8 +336,8 @@ fn symmetric_analysis(
     }
     for j in (0..n).filter(|j| !rigid.contains(j)) {
         let shape = normalised((0..n).map(|i| c64::new(phi[(i, j)], 0.0)).collect());
-        if w2[j] > 0.0 {
-            let w = w2[j].sqrt();
+        if mu[j] > 0.0 {
+            let w = mu[j].sqrt() * omega0;
             modes.push(Mode {
                 class: Class::Undamped,
                 eigenvalue: Some(c64::new(0.0, w)),
@@ -344,7 +352,7 @@ fn symmetric_analysis(
                 loaded: false,
             });
         } else {
-            let s = (-w2[j]).sqrt();
+            let s = (-mu[j]).sqrt() * omega0;
             modes.push(real_mode(s, shape.clone()));
             modes.push(real_mode(-s, shape));
         }
@@ -353,8 +361,8 @@ fn symmetric_analysis(
         system,
         modes,
         Method::Symmetric,
-        (biggest.sqrt()).max(f64::MIN_POSITIVE),
-        Vec::new(),
+        (biggest.sqrt() * omega0).max(f64::MIN_POSITIVE),
+        system.notes.clone(),
     )
 }
 
@@ -493,7 +501,7 @@ fn general(system: &System, d: &Dense, settings: &Settings) -> Result<Analysis, 
         (pencil_eigen(&nm)?, Method::Pencil)
     };
     let omega = nm.scale.omega;
-    let mut notes = Vec::new();
+    let mut notes = system.notes.clone();
     // Infinite: the least finite; rigid-body: the smallest of the rest.
     let mut order: Vec<usize> = (0..2 * n).collect();
     order.sort_by(|&a, &b| raw.finiteness[a].total_cmp(&raw.finiteness[b]));
@@ -775,6 +783,7 @@ fn sparse(system: &System, settings: &Settings) -> Result<Analysis, ModalError> 
         settings.dense_limit,
         found.omega_squared.len()
     )];
+    notes.extend(system.notes.iter().cloned());
     if !system.undamped() {
         notes.push(
             "the model is damped, but the sparse analysis finds undamped modes (C is left out)"

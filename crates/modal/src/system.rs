@@ -49,6 +49,8 @@ pub struct System {
     pub origin: Origin,
     /// Whether the numbers are SI (`units: si`) or the model's own (`units: none`).
     pub units: UnitSystem,
+    /// What was done to the matrices before the analysis (negligible masses set to zero).
+    pub notes: Vec<String>,
 }
 
 /// M, C, K as dense faer matrices.
@@ -83,18 +85,26 @@ impl System {
     pub fn from_model(model: &Model, at: &[(String, f64)]) -> Result<System, ModalError> {
         let mut eq = derive(model).map_err(|d| ModalError::Derive(model.source.render(&d)))?;
         let assembled = eq.assemble();
+        System::from_equations(model, &mut eq, &assembled, at)
+    }
+
+    /// [`System::from_model`] from equations already derived from `model` and assembled.
+    pub fn from_equations(
+        model: &Model,
+        eq: &mut sulky_mech::Equations,
+        assembled: &sulky_mech::Assembled,
+        at: &[(String, f64)],
+    ) -> Result<System, ModalError> {
         let n = eq.coordinates.len();
-        let (matrices, origin, constant_load) = match eq.numeric(&assembled) {
+        let (matrices, origin, constant_load) = match eq.numeric(assembled) {
             Ok(m) => {
-                let load = eq
-                    .constant_load(&assembled)
-                    .unwrap_or_else(|_| vec![0.0; n]);
+                let load = eq.constant_load(assembled).unwrap_or_else(|_| vec![0.0; n]);
                 (m, Origin::Linear, load)
             }
             Err(_) => {
-                let lin = eq.linearise(at).map_err(|why| {
-                    ModalError::Matrices(bad_entry(&eq, &assembled).unwrap_or(why))
-                })?;
+                let lin = eq
+                    .linearise(at)
+                    .map_err(|why| ModalError::Matrices(bad_entry(eq, assembled).unwrap_or(why)))?;
                 let load = lin.static_residual.iter().map(|r| -r).collect();
                 (
                     lin.matrices,
@@ -107,7 +117,7 @@ impl System {
             }
         };
         let inputs = if assembled.linear {
-            eq.input_matrices(&assembled)
+            eq.input_matrices(assembled)
         } else {
             Err("the model is nonlinear; a frequency response needs a linear model".to_string())
         };
@@ -116,7 +126,7 @@ impl System {
         } else {
             Vec::new()
         };
-        let system = System {
+        let mut system = System {
             name: model.name.clone(),
             coordinates: eq.coordinates.clone(),
             matrices,
@@ -125,8 +135,10 @@ impl System {
             constant_load,
             origin,
             units: model.units,
+            notes: Vec::new(),
         };
         system.check()?;
+        system.drop_negligible_masses();
         Ok(system)
     }
 
@@ -160,7 +172,7 @@ impl System {
                     .collect(),
             })
         };
-        let system = System {
+        let mut system = System {
             name: name.to_string(),
             coordinates: coordinates.iter().map(|s| s.to_string()).collect(),
             matrices: NumericMatrices {
@@ -173,8 +185,10 @@ impl System {
             constant_load: vec![0.0; n],
             origin: Origin::Given,
             units: UnitSystem::None,
+            notes: Vec::new(),
         };
         system.check()?;
+        system.drop_negligible_masses();
         Ok(system)
     }
 
@@ -186,6 +200,26 @@ impl System {
     /// Whether it has no coordinates.
     pub fn is_empty(&self) -> bool {
         self.coordinates.is_empty()
+    }
+
+    /// Treats negligible masses as none ([`sulky_mech::negligible_mass`], the rule the solvers
+    /// follow too), with a note naming each.
+    fn drop_negligible_masses(&mut self) {
+        for (i, mass) in self.matrices.drop_negligible_masses() {
+            self.notes.push(format!(
+                "`{}` has a negligible mass ({} in M against {} for the largest): treated as massless",
+                self.coordinates[i],
+                sulky_expr::shortest(mass),
+                sulky_expr::shortest(
+                    self.matrices
+                        .m
+                        .rows
+                        .iter()
+                        .flatten()
+                        .fold(0.0f64, |a, &(_, v)| a.max(v.abs()))
+                )
+            ));
+        }
     }
 
     /// Rejects empty systems and entries that are not finite numbers.

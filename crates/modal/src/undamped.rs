@@ -87,7 +87,7 @@ pub fn undamped_modes(system: &System) -> Result<UndampedModes, ModalError> {
             )));
         }
     }
-    let Some((w2, shapes)) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? else {
+    let Some(found) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? else {
         let massless: Vec<&str> = (0..system.len())
             .filter(|&i| (0..system.len()).all(|j| d.m[(i, j)] == 0.0))
             .map(|i| names[i].as_str())
@@ -105,8 +105,10 @@ pub fn undamped_modes(system: &System) -> Result<UndampedModes, ModalError> {
     let (nk, nm) = (d.k.norm_l2(), d.m.norm_l2());
     Ok(UndampedModes {
         coordinates: names.clone(),
-        omega_squared: w2,
-        shapes,
+        omega_squared: (0..found.mu.len())
+            .map(|j| found.omega_squared(j))
+            .collect(),
+        shapes: found.phi,
         scale: if nk > 0.0 { nk / nm } else { 1.0 },
     })
 }
