@@ -23,9 +23,10 @@
 //! their initial accelerations are taken as zero.
 
 use crate::error::SolveError;
-use crate::linalg::{Dense, Lu};
+use crate::factor::Factor;
 use crate::rk4::hermite;
 use crate::solve::{Options, Stepper};
+use crate::sparse::Sparse;
 use crate::stats::Stats;
 use crate::system::{SecondOrder, System};
 
@@ -70,12 +71,12 @@ pub struct AlphaMethod {
     va: Vec<f64>,
     aa: Vec<f64>,
     r: Vec<f64>,
-    scratch: Vec<f64>,
-    m: Dense,
-    c: Dense,
-    k: Dense,
-    jac: Dense,
-    lu: Lu,
+    /// The tangents and the iteration matrix, all on the system's one pattern.
+    m: Sparse,
+    c: Sparse,
+    k: Sparse,
+    jac: Sparse,
+    lu: Factor,
     /// The step the factorisation was made for (linear models).
     factored_for: f64,
     stats: Stats,
@@ -107,12 +108,11 @@ impl AlphaMethod {
             va: Vec::new(),
             aa: Vec::new(),
             r: Vec::new(),
-            scratch: Vec::new(),
-            m: Dense::zeros(0),
-            c: Dense::zeros(0),
-            k: Dense::zeros(0),
-            jac: Dense::zeros(0),
-            lu: Lu::new(0),
+            m: Sparse::default(),
+            c: Sparse::default(),
+            k: Sparse::default(),
+            jac: Sparse::default(),
+            lu: Factor::new(),
             factored_for: f64::NAN,
             stats: Stats::default(),
         }
@@ -145,35 +145,32 @@ impl AlphaMethod {
             .map_err(|e| SolveError::evaluation(t, e))?;
         self.stats.rhs_evaluations += 1;
         self.stats.jacobian_evaluations += 1;
-        let massive: Vec<usize> = (0..n)
-            .filter(|&i| (0..n).any(|j| self.m[(i, j)] != 0.0 || self.m[(j, i)] != 0.0))
-            .collect();
-        let massless: Vec<usize> = (0..n).filter(|i| !massive.contains(i)).collect();
+        let mut has_mass = vec![false; n];
+        for (i, j, v) in self.m.entries() {
+            if v != 0.0 {
+                has_mass[i] = true;
+                has_mass[j] = true;
+            }
+        }
+        let massive: Vec<usize> = (0..n).filter(|&i| has_mass[i]).collect();
+        let massless: Vec<usize> = (0..n).filter(|&i| !has_mass[i]).collect();
         if !massless.is_empty() {
             self.consistent_massless(so, &massless)?;
         }
         let (q, v) = self.y.split_at(n);
         so.residual(t, q, v, &self.q1, &mut self.r)
             .map_err(|e| SolveError::evaluation(t, e))?;
-        let na = massive.len();
-        let mut ma = Dense::zeros(na);
-        let mut rhs = vec![0.0; na];
-        for (ia, &i) in massive.iter().enumerate() {
-            rhs[ia] = -self.r[i];
-            for (ja, &j) in massive.iter().enumerate() {
-                ma[(ia, ja)] = self.m[(i, j)];
-            }
-        }
-        let mut lu = Lu::new(na);
-        lu.factor(&ma).map_err(|e| SolveError::Singular {
-            t,
-            what: "the mass matrix M (on the coordinates that carry mass)".into(),
-            detail: e.to_string(),
-            fix: String::new(),
-        })?;
+        let mut rhs: Vec<f64> = massive.iter().map(|&i| -self.r[i]).collect();
+        let mut lu = Factor::new();
+        lu.factor(&self.m.submatrix(&massive))
+            .map_err(|e| SolveError::Singular {
+                t,
+                what: "the mass matrix M (on the coordinates that carry mass)".into(),
+                detail: e.to_string(),
+                fix: String::new(),
+            })?;
         self.stats.factorisations += 1;
-        let mut s = vec![0.0; na];
-        lu.solve(&mut rhs, &mut s);
+        lu.solve(&mut rhs);
         self.a.fill(0.0);
         for (ia, &i) in massive.iter().enumerate() {
             self.a[i] = rhs[ia];
@@ -194,11 +191,11 @@ impl AlphaMethod {
         let n = self.n;
         let t = self.t;
         let nb = massless.len();
-        let mut jac = Dense::zeros(nb);
-        let mut lu = Lu::new(nb);
+        let mut lu = Factor::new();
         let mut rhs = vec![0.0; nb];
-        let mut scratch = vec![0.0; nb];
         let mut damped = vec![false; nb];
+        // Each massless column from C (a damper: its rate is the unknown) or K (its position).
+        let mut jac = Sparse::default();
         for iteration in 0..20 {
             let (q, v) = self.y.split_at(n);
             so.residual(t, q, v, &self.q1, &mut self.r)
@@ -208,26 +205,35 @@ impl AlphaMethod {
             self.stats.rhs_evaluations += 1;
             self.stats.jacobian_evaluations += 1;
             if iteration == 0 {
+                let mut in_c = vec![false; n];
+                for (_, j, v) in self.c.entries() {
+                    in_c[j] |= v != 0.0;
+                }
                 for (b, &j) in massless.iter().enumerate() {
-                    damped[b] = (0..n).any(|i| self.c[(i, j)] != 0.0);
+                    damped[b] = in_c[j];
+                }
+            }
+            let (cb, kb) = (self.c.submatrix(massless), self.k.submatrix(massless));
+            if iteration == 0 {
+                jac = Sparse::union(nb, &[&cb, &kb]);
+            }
+            jac.fill_zero();
+            for (from, which) in [(&cb, true), (&kb, false)] {
+                for (a, b, v) in from.entries() {
+                    if damped[b] == which {
+                        jac[(a, b)] = v;
+                    }
                 }
             }
             for (a, &i) in massless.iter().enumerate() {
                 rhs[a] = -self.r[i];
-                for (b, &j) in massless.iter().enumerate() {
-                    jac[(a, b)] = if damped[b] {
-                        self.c[(i, j)]
-                    } else {
-                        self.k[(i, j)]
-                    };
-                }
             }
             if lu.factor(&jac).is_err() {
                 // Their start values stand; the first step's Newton iteration takes over.
                 return Ok(());
             }
             self.stats.factorisations += 1;
-            lu.solve(&mut rhs, &mut scratch);
+            lu.solve(&mut rhs);
             let mut size: f64 = 0.0;
             for (b, &j) in massless.iter().enumerate() {
                 let slot = if damped[b] { n + j } else { j };
@@ -249,9 +255,16 @@ impl AlphaMethod {
             (1.0 - p.alpha_f) * p.gamma * h,
             (1.0 - p.alpha_f) * p.beta * h * h,
         );
-        self.jac.copy_from(&self.m);
-        self.jac.axpby(cm, cc, &self.c);
-        self.jac.axpby(1.0, ck, &self.k);
+        for (((j, m), c), k) in self
+            .jac
+            .values_mut()
+            .iter_mut()
+            .zip(self.m.values())
+            .zip(self.c.values())
+            .zip(self.k.values())
+        {
+            *j = cm * m + cc * c + ck * k;
+        }
         self.lu
             .factor(&self.jac)
             .map_err(|e| SolveError::Singular {
@@ -321,7 +334,7 @@ impl AlphaMethod {
             for i in 0..n {
                 self.r[i] = -self.r[i];
             }
-            self.lu.solve(&mut self.r, &mut self.scratch);
+            self.lu.solve(&mut self.r);
             let mut size: f64 = 0.0;
             for i in 0..n {
                 a1[i] += self.r[i];
@@ -385,17 +398,23 @@ impl Stepper for AlphaMethod {
             &mut self.va,
             &mut self.aa,
             &mut self.r,
-            &mut self.scratch,
         ] {
             *v = vec![0.0; n];
         }
         self.dy = vec![0.0; n];
         self.dy_prev = vec![0.0; 2 * n];
-        self.m = Dense::zeros(n);
-        self.c = Dense::zeros(n);
-        self.k = Dense::zeros(n);
-        self.jac = Dense::zeros(n);
-        self.lu = Lu::new(n);
+        let pattern = so.pattern();
+        if pattern.n() != n {
+            return Err(SolveError::Unsupported(format!(
+                "the tangents are {0}×{0} for {n} coordinates",
+                pattern.n()
+            )));
+        }
+        self.m = pattern.clone();
+        self.c = pattern.clone();
+        self.k = pattern.clone();
+        self.jac = pattern;
+        self.lu = Factor::new();
         self.factored_for = f64::NAN;
         self.stats = Stats::default();
         let so = sys.second_order().expect("checked above");

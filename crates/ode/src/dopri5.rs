@@ -250,6 +250,7 @@ impl Dopri5 {
                     t,
                     h,
                     component: stages.label(worst(&err_vec[..n], &y[..n], rtol, atol)),
+                    stiff_method: false,
                 });
             }
             let ev = |e| SolveError::evaluation(t, e);
@@ -340,6 +341,7 @@ impl Dopri5 {
                     t,
                     h,
                     component: stages.label(worst(&err_vec[..n], &y[..n], rtol, atol)),
+                    stiff_method: false,
                 });
             }
         }

@@ -6,7 +6,8 @@
 pub enum SolveError {
     /// The step size fell below what floating point can resolve at this time.
     #[error(
-        "step size underflow at t = {t}: the step fell to {h:e} (the error in {component} cannot be controlled); the solution may have a singularity here, or the problem is stiff (try --method rodas4)"
+        "step size underflow at t = {t}: the step fell to {h:e} (the error in {component} cannot be controlled); the solution may have a singularity here{}",
+        if *stiff_method { "" } else { ", or the problem is stiff (a stiff method, rodas4, may get through)" }
     )]
     StepSizeUnderflow {
         /// Time reached.
@@ -15,6 +16,9 @@ pub enum SolveError {
         h: f64,
         /// The component with the largest error.
         component: String,
+        /// Whether the method that failed is already the stiff one (then suggesting it is
+        /// no help).
+        stiff_method: bool,
     },
     /// The state stopped being finite.
     #[error("{component} became {value} at t = {t} (step {h:e}): the solution diverged{hint}")]
@@ -92,9 +96,26 @@ pub enum SolveError {
         /// What went wrong, naming the expression.
         message: String,
     },
+    /// A check on the method's own result showed it cannot be trusted (rather than return a
+    /// wrong answer).
+    #[error("{method} cannot be trusted at t = {t}: {detail}; {fix}")]
+    Inaccurate {
+        /// Which method.
+        method: &'static str,
+        /// Time reached.
+        t: f64,
+        /// What the check found, with its figure.
+        detail: String,
+        /// What to do instead.
+        fix: String,
+    },
     /// The request cannot be met by this method or problem.
     #[error("{0}")]
     Unsupported(String),
+    /// The model itself has nothing a solver could integrate (no mass and no damping
+    /// anywhere): a fault of the model, not of the solver.
+    #[error("{0}")]
+    Model(String),
 }
 
 /// A right-hand side that could not be evaluated.

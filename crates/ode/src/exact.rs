@@ -24,7 +24,14 @@
 //! is the next step's start.
 
 use crate::error::SolveError;
-use crate::expm::expm;
+use crate::expm::expm_checked;
+
+/// The largest relative disagreement between two computations of a step's exponential
+/// ([`expm_checked`]) that the exact method accepts: a trustworthy step gives about ε times the
+/// balanced generator's norm (10⁻¹⁵ for a slow model, 2·10⁻¹⁰ for a 1 kg mass on 10¹⁸ N/m at a
+/// 1 ms step, 10⁶ rad per step), and a disagreement this large means rounding already
+/// dominates a single step.
+const EXPM_TRUST: f64 = 1e-8;
 use crate::linalg::{Dense, Rect, dot};
 use crate::mechanical::Lti;
 use crate::rk4::hermite;
@@ -122,12 +129,24 @@ impl Exact {
                 g
             }
         };
-        self.phi = expm(&generator).map_err(|e| SolveError::Singular {
+        let checked = expm_checked(&generator).map_err(|e| SolveError::Singular {
             t: self.t,
             what: "the Padé denominator of the matrix exponential".into(),
             detail: e.to_string(),
             fix: String::new(),
         })?;
+        if checked.discrepancy.is_nan() || checked.discrepancy > EXPM_TRUST {
+            return Err(SolveError::Inaccurate {
+                method: "exact",
+                t: self.t,
+                detail: format!(
+                    "the matrix exponential of one {h} s step and the cube of the exponential of a third of it disagree by {} (a trustworthy result agrees to about 1e-12): its rounding would swamp the answer",
+                    sulky_expr::shortest(checked.discrepancy)
+                ),
+                fix: "take a shorter step (--dt), or integrate with rodas4".into(),
+            });
+        }
+        self.phi = checked.value;
         self.phi_h = h;
         self.stats.factorisations += 1;
         Ok(())
@@ -187,6 +206,17 @@ impl Stepper for Exact {
         y0: &[f64],
         options: &Options,
     ) -> Result<(), SolveError> {
+        // The exponential is dense: about ten d×d matrices (Padé terms, squarings, the
+        // augmented input block). Refused before any of them exists when they would not fit.
+        let d = sys.dim() as u64;
+        let bytes = 10 * d * d * 8;
+        if bytes > crate::MEMORY_BUDGET {
+            return Err(SolveError::Unsupported(format!(
+                "exact needs about {} for the dense matrix exponential of {d} states, above the {} budget; integrate this model with newmark (--dt), which works on its sparse M, C and K, or dopri5",
+                crate::plan::bytes_text(bytes),
+                crate::plan::bytes_text(crate::MEMORY_BUDGET)
+            )));
+        }
         let lti = sys.lti().ok_or_else(|| {
             SolveError::Unsupported(
                 "exact needs a linear model with a constant mass matrix (and no massless coordinate left as an algebraic equation); use dopri5 or rodas4".into(),

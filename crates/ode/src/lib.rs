@@ -27,6 +27,7 @@ pub mod dopri5;
 mod error;
 pub mod exact;
 pub mod expm;
+pub mod factor;
 pub mod generalized_alpha;
 pub mod harmonic;
 pub mod hht;
@@ -39,13 +40,21 @@ pub mod rk4;
 pub mod rodas4;
 mod rows;
 mod solve;
+pub mod sparse;
 mod stats;
 mod system;
 
 pub use error::{EvalError, SolveError};
+
+/// The most memory a solve's matrices may take (1 GiB). A method whose matrices would need more
+/// refuses at its start, before allocating, with the figure and the methods that fit.
+pub const MEMORY_BUDGET: u64 = 1 << 30;
 pub use linear_rhs::{LinearRhs, MAX_FIXED, Wave};
 pub use mechanical::{Lti, Mechanical};
-pub use plan::{EXACT_AUTO_LIMIT, Method, Settings, Simulation, simulate};
-pub use solve::{Options, Output, Solution, Stepper, solve};
+pub use plan::{
+    EXACT_AUTO_LIMIT, MAX_ROWS, Method, RTOL_MIN, Setting, Settings, SettingsError, Simulation,
+    Stopped, T_END_MAX, simulate, simulate_partial,
+};
+pub use solve::{Options, Output, Solution, Stepper, solve, solve_partial};
 pub use stats::Stats;
 pub use system::{JacobianWork, SecondOrder, System};

@@ -175,6 +175,11 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// starts from), so the values are the same; four rows run side by side, so that four sums are
 /// in flight instead of one chain of dependent additions.
 fn rows_times(a: &[f64], cols: usize, x: &[f64], out: &mut [f64]) {
+    if cols == 0 {
+        // Empty sums (a system with no states of one kind, as a model without masses).
+        out.fill(-0.0);
+        return;
+    }
     let x = &x[..cols];
     let rows = out.len();
     let a = &a[..rows * cols];

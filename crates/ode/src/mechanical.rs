@@ -35,8 +35,10 @@ use sulky_mech::Equations;
 
 use crate::affine::Affine;
 use crate::error::EvalError;
-use crate::linalg::{Dense, Lu, Rect};
+use crate::factor::Factor;
+use crate::linalg::{Dense, Rect};
 use crate::linear_rhs::LinearRhs;
+use crate::sparse::Sparse;
 use crate::system::{JacobianWork, SecondOrder, System};
 
 mod reduction;
@@ -92,18 +94,33 @@ pub struct Mechanical {
     mode: Mode,
     /// Why the descriptor form cannot be integrated, when it cannot.
     dae_problem: Option<String>,
-    /// M, factored when constant; the diagonal's inverse when it is diagonal.
-    m: Dense,
-    lu: Lu,
-    factored: bool,
+    /// Coordinates whose mass was negligible and taken as zero, with that mass.
+    negligible: Vec<(usize, f64)>,
+    /// Massless coordinates that carry a damper (constant M only).
+    damped_massless: Vec<usize>,
+    /// M on its pattern (the mass entries), factored when constant; the diagonal's inverse
+    /// when it is diagonal.
+    m: Sparse,
+    mass_factor: Factor,
     diagonal: Option<Vec<f64>>,
+    /// Where each mass entry, and each tangent entry, is stored in `m`, `kt` or `ct`.
+    mass_pos: Vec<usize>,
+    tangent_pos: Vec<usize>,
+    /// The union of the patterns of M, C and K (the Newmark family's matrices), and where
+    /// the entries of each are stored in it.
+    mck: Sparse,
+    m_in_mck: Vec<usize>,
+    c_in_mck: Vec<usize>,
+    k_in_mck: Vec<usize>,
     r: Vec<f64>,
     f: Vec<f64>,
     scratch: Vec<f64>,
     expand_work: ExpandWork,
-    kt: Dense,
-    ct: Dense,
-    /// Jacobian workspace: the accelerations, and [−K, −C] (then M⁻¹ applied).
+    /// ∂r/∂q and ∂r/∂q' on their patterns (the tangent entries).
+    kt: Sparse,
+    ct: Sparse,
+    /// Jacobian workspace: the accelerations, and [−K, −C] with M⁻¹ applied when M is not
+    /// diagonal (dense, small models only).
     scratch_a: Vec<f64>,
     column: Vec<f64>,
     kc: Rect,
@@ -225,6 +242,31 @@ impl Mechanical {
             initial[i] = q;
             initial[n + i] = v;
         }
+        let m = Sparse::with_pattern(n, mass_entries.iter().copied());
+        let of = |which: u8| {
+            Sparse::with_pattern(
+                n,
+                tangent_entries
+                    .iter()
+                    .filter(move |e| e.2 == which)
+                    .map(|&(i, j, _)| (i, j)),
+            )
+        };
+        let (kt, ct) = (of(0), of(1));
+        let mass_pos: Vec<usize> = mass_entries
+            .iter()
+            .map(|&(i, j)| m.find(i, j).unwrap_or(0))
+            .collect();
+        let tangent_pos: Vec<usize> = tangent_entries
+            .iter()
+            .map(|&(i, j, which)| if which == 0 { &kt } else { &ct }.find(i, j).unwrap_or(0))
+            .collect();
+        let mck = Sparse::union(n, &[&m, &ct, &kt]);
+        let (m_in_mck, c_in_mck, k_in_mck) = (
+            m.positions_in(&mck),
+            ct.positions_in(&mck),
+            kt.positions_in(&mck),
+        );
         let mut me = Mechanical {
             pool: eqs.pool.clone(),
             names: eqs.coordinates.clone(),
@@ -259,19 +301,26 @@ impl Mechanical {
             linear,
             mode: Mode::Ordinary,
             dae_problem: None,
-            m: Dense::zeros(n),
-            lu: Lu::new(n),
-            factored: false,
+            negligible: Vec::new(),
+            damped_massless: Vec::new(),
+            m,
+            mass_factor: Factor::new(),
             diagonal: None,
+            mass_pos,
+            tangent_pos,
+            mck,
+            m_in_mck,
+            c_in_mck,
+            k_in_mck,
             r: vec![0.0; n],
             f: vec![0.0; n],
             scratch: vec![0.0; n],
             expand_work: ExpandWork::default(),
-            kt: Dense::zeros(n),
-            ct: Dense::zeros(n),
+            kt,
+            ct,
             scratch_a: vec![0.0; n],
             column: vec![0.0; n],
-            kc: Rect::zeros(n, 2 * n),
+            kc: Rect::default(),
             initial,
         };
         me.prepare()?;
@@ -281,10 +330,11 @@ impl Mechanical {
     /// Re-evaluates what depends on the parameters: called by [`Mechanical::new`] and after
     /// [`Mechanical::set_parameter`].
     fn prepare(&mut self) -> Result<(), String> {
-        self.factored = false;
         self.diagonal = None;
         self.mode = Mode::Ordinary;
         self.dae_problem = None;
+        self.negligible.clear();
+        self.damped_massless.clear();
         self.inputs_at = None;
         let parameters = &self.slots[3 * self.n + 3 * self.n_inputs + 1..];
         self.inputs.set_fixed(parameters, &mut self.inputs_ws);
@@ -299,6 +349,7 @@ impl Mechanical {
         }
         let zero = vec![0.0; self.n];
         self.fill_mass(0.0, &zero).map_err(|e| e.0)?;
+        self.find_damped_massless();
         if self.affine.is_some() {
             self.set_state(0.0, &zero, &zero, &zero).map_err(|e| e.0)?;
             self.tangent.eval_varying(
@@ -324,13 +375,12 @@ impl Mechanical {
                 &self.mass_out,
             );
         }
-        if self.m.is_diagonal() && (0..self.n).all(|i| self.m[(i, i)] != 0.0) {
-            self.diagonal = Some((0..self.n).map(|i| 1.0 / self.m[(i, i)]).collect());
+        if self.m.is_diagonal() && (0..self.n).all(|i| self.m.get(i, i) != 0.0) {
+            self.diagonal = Some((0..self.n).map(|i| 1.0 / self.m.get(i, i)).collect());
             return Ok(());
         }
-        match self.lu.factor(&self.m) {
-            Ok(()) => self.factored = true,
-            Err(_) => self.mode = self.singular_mode()?,
+        if self.mass_factor.factor(&self.m).is_err() {
+            self.mode = self.singular_mode()?;
         }
         if let (Mode::Reduced(red), Some(affine)) = (&mut self.mode, &self.affine) {
             red.pf = affine
@@ -427,34 +477,72 @@ impl Mechanical {
         self.initial.clone()
     }
 
-    /// What was done about the mass matrix, as a sentence for the output; None when nothing
-    /// special was needed.
-    pub fn treatment(&self) -> Option<String> {
+    /// What was done about the mass matrix, as sentences for the output (none when nothing
+    /// special was needed).
+    pub fn treatment(&self) -> Vec<String> {
         let names = |ids: &[usize]| {
             ids.iter()
                 .map(|&i| self.names[i].as_str())
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        match &self.mode {
+        let values = |k: usize| if k == 1 { "value" } else { "values" };
+        let mut out: Vec<String> = self
+            .negligible
+            .iter()
+            .map(|&(i, m)| {
+                format!(
+                    "`{}` has a negligible mass ({} in M): treated as massless",
+                    self.names[i],
+                    sulky_expr::shortest(m)
+                )
+            })
+            .collect();
+        out.extend(match &self.mode {
             Mode::Ordinary => None,
             Mode::Reduced(red) if red.first_order => Some(format!(
-                "massless coordinates {} carry dampers: treated as first-order states (q' = C⁻¹(F − K q − ...)), so the state is {} values instead of {}",
+                "massless coordinates {} carry dampers: treated as first-order states (q' = C⁻¹(F − K q − ...)), so the state is {} {} instead of {}",
                 names(&red.massless),
                 red.lti.a.n(),
+                values(red.lti.a.n()),
                 2 * self.n
             )),
             Mode::Reduced(red) => Some(format!(
-                "massless coordinates {} carry only springs: eliminated by static condensation (q = K⁻¹(F − ...)), so the state is {} values instead of {}",
+                "massless coordinates {} carry only springs: eliminated by static condensation (q = K⁻¹(F − ...)), so the state is {} {} instead of {}",
                 names(&red.massless),
                 red.lti.a.n(),
+                values(red.lti.a.n()),
                 2 * self.n
             )),
             Mode::Descriptor(_) => Some(
                 "the mass matrix is singular: integrated as a differential-algebraic system E·y' = f(t, y) with E = diag(I, M)"
                     .into(),
             ),
-        }
+        });
+        out
+    }
+
+    /// Why this model has nothing to integrate, when it has not: no coordinate carries mass
+    /// or damping, so every equation is algebraic.
+    pub fn no_dynamics(&self) -> Option<String> {
+        // A linear model condensed to nothing, or a model with no mass and no rate in any
+        // equation (whatever its nonlinearity).
+        let condensed_away = matches!(&self.mode, Mode::Reduced(red) if red.lti.a.n() == 0);
+        let massless = self.mass_constant && self.m.values().iter().all(|&v| v == 0.0);
+        let undamped = !self.tangent_entries.iter().any(|&(_, _, which)| which == 1);
+        (condensed_away || (massless && undamped)).then(|| {
+            format!(
+                "the model has no dynamics: no coordinate has mass or inertia and none carries a damper, so every equation is algebraic ({} {} the inputs at once, q = K⁻¹F(t)) and there is nothing to integrate; give the moving parts their masses",
+                names_list(&self.names),
+                if self.n == 1 { "follows" } else { "follow" }
+            )
+        })
+    }
+
+    /// Whether the first-order Jacobian keeps K's and C's patterns: in the descriptor form, or
+    /// with a constant diagonal M (otherwise M⁻¹ fills the acceleration rows).
+    fn sparse_jacobian(&self) -> bool {
+        matches!(self.mode, Mode::Descriptor(_)) || self.diagonal.is_some()
     }
 
     /// Why the first-order (descriptor) form cannot be integrated, when it cannot; the
@@ -478,7 +566,7 @@ impl Mechanical {
         self.fill_mass(0.0, &zero).map_err(|e| e.0)?;
         self.fill_tangent(0.0, &zero, &zero, &zero)
             .map_err(|e| e.0)?;
-        Ok((self.m.clone(), self.ct.clone(), self.kt.clone()))
+        Ok((self.m.to_dense(), self.ct.to_dense(), self.kt.to_dense()))
     }
 
     /// The forcing F(t) of a linear model over [t0, t1] as a combination of 1, t and the
@@ -522,8 +610,8 @@ impl Mechanical {
                 let zero = vec![0.0; n];
                 self.fill_tangent(0.0, &zero, &zero, &zero).ok()?;
                 let all: Vec<usize> = (0..n).collect();
-                let mut mk = Rect::sub(&self.kt, &all, &all);
-                let mut mc = Rect::sub(&self.ct, &all, &all);
+                let mut mk = Rect::sub(&self.kt.to_dense(), &all, &all);
+                let mut mc = Rect::sub(&self.ct.to_dense(), &all, &all);
                 let mut minv = Rect::zeros(n, n);
                 for i in 0..n {
                     minv.set(i, i, 1.0);
@@ -630,8 +718,15 @@ impl Mechanical {
                 }
             }
         } else {
-            self.lu
-                .solve_rect_with(x, &mut self.column, &mut self.scratch);
+            for j in 0..x.cols {
+                for i in 0..x.rows {
+                    self.column[i] = x.get(i, j);
+                }
+                self.mass_factor.solve(&mut self.column);
+                for i in 0..x.rows {
+                    x.set(i, j, self.column[i]);
+                }
+            }
         }
     }
 
@@ -782,17 +877,46 @@ impl Mechanical {
             &mut self.mass_ws,
             &mut self.mass_out,
         );
-        self.m.fill_zero();
-        for (&(i, j), &v) in self.mass_entries.iter().zip(&self.mass_out) {
+        for (k, (&(i, j), &v)) in self.mass_entries.iter().zip(&self.mass_out).enumerate() {
             if !v.is_finite() {
                 return Err(EvalError(format!(
                     "the mass matrix entry ({}, {}) is {v} at t = {t}",
                     self.names[i], self.names[j]
                 )));
             }
-            self.m[(i, j)] = v;
+            self.m.values_mut()[self.mass_pos[k]] = v;
         }
+        self.drop_negligible_masses();
         Ok(())
+    }
+
+    /// Sets the rows and columns of M of coordinates whose mass is negligible
+    /// ([`sulky_mech::negligible_mass`], the rule of the modal analysis and `check` too) to
+    /// zero, remembering them for [`Mechanical::treatment`].
+    fn drop_negligible_masses(&mut self) {
+        let n = self.n;
+        let mut own = std::mem::take(&mut self.scratch);
+        own.fill(0.0);
+        let mut largest = 0.0f64;
+        for (k, &(i, j)) in self.mass_entries.iter().enumerate() {
+            let v = self.m.values()[self.mass_pos[k]].abs();
+            own[i] = own[i].max(v);
+            own[j] = own[j].max(v);
+            largest = largest.max(v);
+        }
+        for i in 0..n {
+            if own[i] != 0.0 && sulky_mech::negligible_mass(own[i], largest) {
+                for (k, &(a, b)) in self.mass_entries.iter().enumerate() {
+                    if a == i || b == i {
+                        self.m.values_mut()[self.mass_pos[k]] = 0.0;
+                    }
+                }
+                if !self.negligible.iter().any(|&(k, _)| k == i) {
+                    self.negligible.push((i, own[i]));
+                }
+            }
+        }
+        self.scratch = own;
     }
 
     fn fill_tangent(&mut self, t: f64, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), EvalError> {
@@ -803,9 +927,12 @@ impl Mechanical {
             &mut self.tangent_ws,
             &mut self.tangent_out,
         );
-        self.kt.fill_zero();
-        self.ct.fill_zero();
-        for (&(i, j, which), &x) in self.tangent_entries.iter().zip(&self.tangent_out) {
+        for (k, (&(i, j, which), &x)) in self
+            .tangent_entries
+            .iter()
+            .zip(&self.tangent_out)
+            .enumerate()
+        {
             if !x.is_finite() {
                 return Err(EvalError(format!(
                     "∂r/∂{}{} in the equation of {} is {x} at t = {t}",
@@ -814,11 +941,12 @@ impl Mechanical {
                     self.names[i]
                 )));
             }
-            if which == 0 {
-                self.kt[(i, j)] = x;
+            let target = if which == 0 {
+                &mut self.kt
             } else {
-                self.ct[(i, j)] = x;
-            }
+                &mut self.ct
+            };
+            target.values_mut()[self.tangent_pos[k]] = x;
         }
         Ok(())
     }
@@ -836,7 +964,7 @@ impl Mechanical {
             let filled = self.fill_mass(t, q);
             self.r = r;
             filled?;
-            self.lu.factor(&self.m).map_err(|e| {
+            self.mass_factor.factor(&self.m).map_err(|e| {
                 EvalError(format!(
                     "the mass matrix M(q) is singular at t = {t} ({e}); a coordinate has lost its inertia here"
                 ))
@@ -845,8 +973,18 @@ impl Mechanical {
         for r in self.r.iter_mut() {
             *r = -*r;
         }
-        self.lu.solve(&mut self.r, &mut self.scratch);
+        self.mass_factor.solve(&mut self.r);
         Ok(())
+    }
+}
+
+/// Names as a list for a sentence: `a`, `a and b`, `a, b and c` (the first 5, then a count).
+fn names_list(names: &[String]) -> String {
+    let shown: Vec<String> = names.iter().take(5).map(|n| format!("`{n}`")).collect();
+    match (shown.len(), names.len()) {
+        (_, total) if total > 5 => format!("{} and {} more", shown.join(", "), total - 5),
+        (1, _) => shown[0].clone(),
+        (k, _) => format!("{} and {}", shown[..k - 1].join(", "), shown[k - 1]),
     }
 }
 
@@ -945,17 +1083,47 @@ impl System for Mechanical {
         self.rhs_general(t, y, dy)
     }
 
+    fn jacobian_pattern(&mut self) -> Result<Sparse, crate::SolveError> {
+        let n = self.n;
+        if let Mode::Reduced(red) = &self.mode {
+            return Ok(Sparse::full(red.lti.a.n()));
+        }
+        let velocities = (0..n).map(|i| (i, n + i));
+        if self.sparse_jacobian() {
+            // [[0, I], [−M⁻¹K, −M⁻¹C]] with M diagonal (or E = diag(I, M) in the descriptor
+            // form, where the lower rows are [−K, −C]): K's and C's patterns.
+            let lower = self
+                .tangent_entries
+                .iter()
+                .map(|&(i, j, which)| (n + i, j + n * usize::from(which)));
+            return Ok(Sparse::with_pattern(2 * n, velocities.chain(lower)));
+        }
+        // M⁻¹ fills the lower rows.
+        let bytes = 2 * n * n * 16;
+        if bytes as u64 > crate::MEMORY_BUDGET {
+            return Err(crate::SolveError::Unsupported(format!(
+                "the Jacobian of this model is dense in its {n} acceleration rows (M is not diagonal, so M⁻¹K fills them): {} for {} states, above the {} budget; integrate it with a second-order method (newmark, hht or generalized-alpha) with a fixed step, which works on M, C and K directly",
+                crate::plan::bytes_text(bytes as u64),
+                2 * n,
+                crate::plan::bytes_text(crate::MEMORY_BUDGET)
+            )));
+        }
+        let lower = (n..2 * n).flat_map(|i| (0..2 * n).map(move |j| (i, j)));
+        Ok(Sparse::with_pattern(2 * n, velocities.chain(lower)))
+    }
+
     fn jacobian(
         &mut self,
         t: f64,
         y: &[f64],
         f0: &[f64],
-        jac: &mut Dense,
+        jac: &mut Sparse,
         _work: &mut JacobianWork,
     ) -> Result<(), EvalError> {
         let n = self.n;
         if let Mode::Reduced(red) = &self.mode {
-            jac.copy_from(&red.lti.a);
+            // Its pattern is the full one, stored row by row as A is.
+            jac.values_mut().copy_from_slice(red.lti.a.as_slice());
             return Ok(());
         }
         let descriptor = matches!(self.mode, Mode::Descriptor(_));
@@ -971,25 +1139,43 @@ impl System for Mechanical {
         let filled = self.fill_tangent(t, q, v, &a);
         self.scratch_a = a;
         filled?;
-        let mut kc = std::mem::take(&mut self.kc);
-        for i in 0..n {
-            for j in 0..n {
-                kc.set(i, j, -self.kt[(i, j)]);
-                kc.set(i, n + j, -self.ct[(i, j)]);
-            }
-        }
-        if !descriptor {
-            if !self.mass_constant {
-                self.fill_mass(t, q)?;
-                self.lu.factor(&self.m).map_err(|e| {
-                    EvalError(format!("the mass matrix M(q) is singular at t = {t} ({e})"))
-                })?;
-            }
-            self.apply_mass_inverse(&mut kc);
-        }
         jac.fill_zero();
         for i in 0..n {
             jac[(i, n + i)] = 1.0;
+        }
+        if self.sparse_jacobian() {
+            for &(i, j, which) in &self.tangent_entries {
+                let scale = match &self.diagonal {
+                    Some(d) if !descriptor => d[i],
+                    _ => 1.0,
+                };
+                let (matrix, column) = if which == 0 {
+                    (&self.kt, j)
+                } else {
+                    (&self.ct, n + j)
+                };
+                jac[(n + i, column)] = -matrix.get(i, j) * scale;
+            }
+            return Ok(());
+        }
+        if self.kc.rows != n {
+            self.kc = Rect::zeros(n, 2 * n);
+        }
+        let mut kc = std::mem::take(&mut self.kc);
+        for i in 0..n {
+            for j in 0..n {
+                kc.set(i, j, -self.kt.get(i, j));
+                kc.set(i, n + j, -self.ct.get(i, j));
+            }
+        }
+        if !self.mass_constant {
+            self.fill_mass(t, q)?;
+            self.mass_factor.factor(&self.m).map_err(|e| {
+                EvalError(format!("the mass matrix M(q) is singular at t = {t} ({e})"))
+            })?;
+        }
+        self.apply_mass_inverse(&mut kc);
+        for i in 0..n {
             for j in 0..2 * n {
                 jac[(n + i, j)] = kc.get(i, j);
             }
@@ -1026,7 +1212,7 @@ impl System for Mechanical {
         self.forcing(t, g)
     }
 
-    fn mass(&self) -> Option<&Dense> {
+    fn mass(&self) -> Option<&Sparse> {
         match &self.mode {
             Mode::Descriptor(e) => Some(e),
             _ => None,
@@ -1080,23 +1266,35 @@ impl SecondOrder for Mechanical {
         Ok(())
     }
 
+    fn pattern(&self) -> Sparse {
+        self.mck.clone()
+    }
+
     fn tangent(
         &mut self,
         t: f64,
         q: &[f64],
         v: &[f64],
         a: &[f64],
-        m: &mut Dense,
-        c: &mut Dense,
-        k: &mut Dense,
+        m: &mut Sparse,
+        c: &mut Sparse,
+        k: &mut Sparse,
     ) -> Result<(), EvalError> {
         if !self.mass_constant {
             self.fill_mass(t, q)?;
         }
         self.fill_tangent(t, q, v, a)?;
-        m.copy_from(&self.m);
-        c.copy_from(&self.ct);
-        k.copy_from(&self.kt);
+        for (out, from, at) in [
+            (m, &self.m, &self.m_in_mck),
+            (c, &self.ct, &self.c_in_mck),
+            (k, &self.kt, &self.k_in_mck),
+        ] {
+            out.fill_zero();
+            let values = out.values_mut();
+            for (&p, &x) in at.iter().zip(from.values()) {
+                values[p] = x;
+            }
+        }
         Ok(())
     }
 

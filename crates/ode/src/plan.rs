@@ -3,7 +3,7 @@
 
 use crate::error::SolveError;
 use crate::mechanical::Mechanical;
-use crate::solve::{Options, Output, Stepper, solve};
+use crate::solve::{Options, Output, Stepper, solve_partial};
 use crate::stats::Stats;
 use crate::system::System;
 
@@ -111,6 +111,187 @@ impl Default for Settings {
     }
 }
 
+/// The latest end time a simulation may have (10¹² s, about 31,700 years): beyond it the
+/// steps and the output grid are not resolved in double precision against t.
+pub const T_END_MAX: f64 = 1e12;
+
+/// The smallest relative tolerance (what double precision can deliver, with a margin).
+pub const RTOL_MIN: f64 = 1e-13;
+
+/// The most output rows a simulation may write.
+pub const MAX_ROWS: f64 = 1e8;
+
+/// Which setting is out of range.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Setting {
+    /// The method (a fixed-step one without a step).
+    Method,
+    /// The end time.
+    TEnd,
+    /// The fixed step.
+    Dt,
+    /// The output grid's step.
+    OutputStep,
+    /// The relative tolerance.
+    Rtol,
+    /// The absolute tolerance.
+    Atol,
+    /// The number of fixed steps the step makes (above the step budget).
+    Steps,
+    /// HHT's α.
+    Alpha,
+    /// Generalised-α's ρ∞.
+    RhoInf,
+    /// The step budget.
+    MaxSteps,
+}
+
+/// A setting out of range, in words (naming the setting, never a command-line flag).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct SettingsError {
+    /// The setting at fault.
+    pub setting: Setting,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl Settings {
+    /// Checks every setting and their combinations before any work: ranges, a step for a
+    /// fixed-step method, and budgets (steps, output rows) that the request would exceed.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let bad = |setting: Setting, message: String| Err(SettingsError { setting, message });
+        let text = sulky_expr::shortest;
+        if !(self.t_end > 0.0 && self.t_end <= T_END_MAX) {
+            return bad(
+                Setting::TEnd,
+                format!(
+                    "the end time must be positive and at most 1e12 s (about 31,700 years), not {}",
+                    text(self.t_end)
+                ),
+            );
+        }
+        if let Some(h) = self.dt
+            && !(h > 0.0 && h.is_finite())
+        {
+            return bad(
+                Setting::Dt,
+                format!(
+                    "the step must be a positive number of seconds, not {}",
+                    text(h)
+                ),
+            );
+        }
+        if let Some(h) = self.output_step {
+            if !(h > 0.0 && h.is_finite()) {
+                return bad(
+                    Setting::OutputStep,
+                    format!(
+                        "the output step must be a positive number of seconds, not {}",
+                        text(h)
+                    ),
+                );
+            }
+            if self.t_end / h > MAX_ROWS {
+                return bad(
+                    Setting::OutputStep,
+                    format!(
+                        "an output step of {} s over {} s is more than {} rows",
+                        text(h),
+                        text(self.t_end),
+                        text(MAX_ROWS)
+                    ),
+                );
+            }
+        }
+        if let Some(r) = self.rtol
+            && !(RTOL_MIN..=1.0).contains(&r)
+        {
+            return bad(
+                Setting::Rtol,
+                format!(
+                    "the relative tolerance must be from {} (what double precision resolves) to 1, not {}",
+                    text(RTOL_MIN),
+                    text(r)
+                ),
+            );
+        }
+        if let Some(a) = self.atol
+            && !(a > 0.0 && a.is_finite())
+        {
+            return bad(
+                Setting::Atol,
+                format!(
+                    "the absolute tolerance must be positive and finite, not {}",
+                    text(a)
+                ),
+            );
+        }
+        if !(-1.0 / 3.0..=0.0).contains(&self.alpha) {
+            return bad(
+                Setting::Alpha,
+                format!("HHT's alpha must be in [-1/3, 0], not {}", text(self.alpha)),
+            );
+        }
+        if !(0.0..=1.0).contains(&self.rho_inf) {
+            return bad(
+                Setting::RhoInf,
+                format!(
+                    "generalised-alpha's rho-inf must be in [0, 1], not {}",
+                    text(self.rho_inf)
+                ),
+            );
+        }
+        if self.max_steps == 0 {
+            return bad(
+                Setting::MaxSteps,
+                "the step budget must be at least 1".into(),
+            );
+        }
+        let fixed = matches!(
+            self.method,
+            Method::Rk4
+                | Method::Newmark
+                | Method::LinearAcceleration
+                | Method::Hht
+                | Method::GeneralizedAlpha
+        );
+        match self.dt {
+            None if fixed => bad(
+                Setting::Method,
+                format!(
+                    "{} is a fixed-step method: it needs a step",
+                    self.method.name()
+                ),
+            ),
+            Some(h) if fixed && (self.t_end / h).ceil() > self.max_steps as f64 => bad(
+                Setting::Steps,
+                format!(
+                    "a step of {} s over {} s is {} steps, above the budget of {}",
+                    text(h),
+                    text(self.t_end),
+                    text((self.t_end / h).ceil()),
+                    self.max_steps
+                ),
+            ),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// A byte count in words, in binary units: `1.0 GiB`, `763 MiB`, `12 KiB`.
+pub(crate) fn bytes_text(bytes: u64) -> String {
+    let b = bytes as f64;
+    let (gib, mib) = (f64::from(1u32 << 30), f64::from(1u32 << 20));
+    if b >= gib {
+        format!("{:.1} GiB", b / gib)
+    } else if b >= mib {
+        format!("{:.0} MiB", b / mib)
+    } else {
+        format!("{:.0} KiB", (b / 1024.0).max(1.0))
+    }
+}
+
 /// The largest state the automatic choice integrates exactly (the exponential is dense, O(n³)).
 pub const EXACT_AUTO_LIMIT: usize = 400;
 
@@ -147,13 +328,57 @@ impl Simulation {
     }
 }
 
+/// A simulation that stopped before its end: why, and the trajectory up to the last accepted
+/// step (`None` when it failed before the first row, as on a bad request).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stopped {
+    /// Why it stopped.
+    pub error: SolveError,
+    /// The rows computed before, in the model's coordinates.
+    pub partial: Option<Box<Simulation>>,
+}
+
 /// Simulates `mech` from its initial state.
 pub fn simulate(
     mech: &mut Mechanical,
     s: &Settings,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Simulation, SolveError> {
-    let mut notes: Vec<String> = mech.treatment().into_iter().collect();
+    simulate_partial(mech, s, progress).map_err(|stopped| stopped.error)
+}
+
+/// [`simulate`], keeping the trajectory computed before a failure ([`Stopped`]).
+pub fn simulate_partial(
+    mech: &mut Mechanical,
+    s: &Settings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Simulation, Stopped> {
+    match solve_mechanical(mech, s, progress) {
+        Ok((sim, None)) => Ok(sim),
+        Ok((sim, Some(error))) => Err(Stopped {
+            error,
+            partial: (!sim.t.is_empty()).then(|| Box::new(sim)),
+        }),
+        Err(error) => Err(Stopped {
+            error,
+            partial: None,
+        }),
+    }
+}
+
+/// The method chosen and run, its rows written in the model's coordinates, with why it
+/// stopped early if it did; an error when it could not start.
+fn solve_mechanical(
+    mech: &mut Mechanical,
+    s: &Settings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(Simulation, Option<SolveError>), SolveError> {
+    s.validate()
+        .map_err(|e| SolveError::Unsupported(e.message))?;
+    if let Some(why) = mech.no_dynamics() {
+        return Err(SolveError::Model(why));
+    }
+    let mut notes: Vec<String> = mech.treatment();
     let method = match s.method {
         Method::Auto => {
             if mech.needs_dae_solver() {
@@ -221,19 +446,19 @@ pub fn simulate(
         max_steps: s.max_steps,
     };
     // The Newmark family integrates the full second-order form, massless coordinates included.
-    let (sol, reduced) = if second_order {
+    let ((mut sol, mut failure), reduced) = if second_order {
         let n = mech.coordinates().len();
         let mut full = FullState(mech);
         let y0 = full.0.full_initial_state();
         debug_assert_eq!(y0.len(), 2 * n);
         (
-            solve(stepper.as_mut(), &mut full, &y0, &options, progress)?,
+            solve_partial(stepper.as_mut(), &mut full, &y0, &options, progress),
             false,
         )
     } else {
         let y0 = mech.initial_state();
         (
-            solve(stepper.as_mut(), mech, &y0, &options, progress)?,
+            solve_partial(stepper.as_mut(), mech, &y0, &options, progress),
             true,
         )
     };
@@ -242,21 +467,29 @@ pub fn simulate(
     let mut states = vec![0.0; sol.t.len() * 2 * n];
     for k in 0..sol.t.len() {
         let out = &mut states[k * 2 * n..(k + 1) * 2 * n];
-        if reduced {
+        let expanded = if reduced {
             mech.expand(sol.t[k], sol.state(k), out)
-                .map_err(|e| SolveError::evaluation(sol.t[k], e))?;
         } else {
             out.copy_from_slice(sol.state(k));
+            mech.settle_massless_rates(sol.t[k], out)
+        };
+        if let Err(e) = expanded {
+            // The rows before it stand; the first failure is the one to report.
+            failure.get_or_insert(SolveError::evaluation(sol.t[k], e));
+            sol.t.truncate(k);
+            states.truncate(k * 2 * n);
+            break;
         }
     }
-    Ok(Simulation {
+    let sim = Simulation {
         coordinates: mech.coordinates().to_vec(),
         t: sol.t,
         states,
         method: sol.method,
         stats: sol.stats,
         notes,
-    })
+    };
+    Ok((sim, failure))
 }
 
 /// The mechanical model seen with its full state [q, q'] (for the second-order methods, which

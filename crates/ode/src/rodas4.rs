@@ -38,8 +38,9 @@
 //!   methods", ACM Trans. Math. Software 20 (1994): the predictive controller.
 
 use crate::error::SolveError;
-use crate::linalg::{Dense, Lu};
+use crate::factor::Factor;
 use crate::solve::{InitialStepWork, Options, Stepper, initial_step, rms_norm, worst};
+use crate::sparse::Sparse;
 use crate::stats::Stats;
 use crate::system::{JacobianWork, System};
 
@@ -156,10 +157,14 @@ pub struct Rodas4 {
     scratch: Vec<f64>,
     /// Dense output: Σ d2_j u_j and Σ d3_j u_j of the last step.
     dense: [Vec<f64>; 2],
-    jac: Dense,
-    iteration: Dense,
-    lu: Lu,
-    mass: Option<Dense>,
+    /// J on the system's pattern; E/(hγ) − J on the union of J's and E's; where J's and E's
+    /// entries are stored in it.
+    jac: Sparse,
+    iteration: Sparse,
+    jac_in_iteration: Vec<usize>,
+    mass_in_iteration: Vec<usize>,
+    lu: Factor,
+    mass: Option<Sparse>,
     jac_work: JacobianWork,
     autonomous: bool,
     /// Gustafsson's controller: the last accepted step and its error.
@@ -191,9 +196,11 @@ impl Rodas4 {
             e_acc: Vec::new(),
             scratch: Vec::new(),
             dense: Default::default(),
-            jac: Dense::zeros(0),
-            iteration: Dense::zeros(0),
-            lu: Lu::new(0),
+            jac: Sparse::default(),
+            iteration: Sparse::default(),
+            jac_in_iteration: Vec::new(),
+            mass_in_iteration: Vec::new(),
+            lu: Factor::new(),
             mass: None,
             jac_work: JacobianWork::new(0),
             autonomous: false,
@@ -225,9 +232,7 @@ impl Rodas4 {
             .map_err(ev)?;
         self.stats.jacobian_evaluations += 1;
         self.stats.rhs_evaluations += sys.jacobian_rhs_cost();
-        let n = self.y.len();
-        if let Some(k) = self.jac.as_slice().iter().position(|v| !v.is_finite()) {
-            let (i, j) = (k / n, k % n);
+        if let Some((i, j, value)) = self.jac.entries().find(|e| !e.2.is_finite()) {
             return Err(self.non_finite(
                 t,
                 format!(
@@ -235,7 +240,7 @@ impl Rodas4 {
                     sys.label(i),
                     sys.label(j)
                 ),
-                self.jac[(i, j)],
+                value,
                 "; the equations are not differentiable at this state",
             ));
         }
@@ -253,20 +258,22 @@ impl Rodas4 {
 
     /// Factors E/(hγ) − J.
     fn factor(&mut self, h: f64) -> Result<(), crate::linalg::Singular> {
-        let n = self.y.len();
         let inv = 1.0 / (h * GAMMA);
-        for i in 0..n {
-            let row = self.iteration.row_mut(i);
-            for (r, j) in row.iter_mut().zip(self.jac.row(i)) {
-                *r = -j;
-            }
-            match &self.mass {
-                Some(m) => {
-                    for (r, e) in row.iter_mut().zip(m.row(i)) {
-                        *r += inv * e;
-                    }
+        let values = self.iteration.values_mut();
+        values.fill(0.0);
+        for (&p, j) in self.jac_in_iteration.iter().zip(self.jac.values()) {
+            values[p] -= j;
+        }
+        match &self.mass {
+            Some(m) => {
+                for (&p, e) in self.mass_in_iteration.iter().zip(m.values()) {
+                    values[p] += inv * e;
                 }
-                None => row[i] += inv,
+            }
+            None => {
+                for &p in &self.mass_in_iteration {
+                    values[p] += inv;
+                }
             }
         }
         self.lu.factor(&self.iteration)
@@ -314,7 +321,7 @@ impl Rodas4 {
                     *u += hd * d;
                 }
             }
-            self.lu.solve(us, &mut self.scratch);
+            self.lu.solve(us);
         }
         self.stats.rhs_evaluations += 5;
         // `arg` holds the last stage's argument, the embedded solution.
@@ -361,7 +368,7 @@ impl Stepper for Rodas4 {
                     m.n()
                 )));
             }
-            Some(m) if m.as_slice().iter().any(|v| !v.is_finite()) => {
+            Some(m) if m.values().iter().any(|v| !v.is_finite()) => {
                 return Err(SolveError::Unsupported(
                     "the mass matrix has an entry that is not finite".into(),
                 ));
@@ -385,9 +392,21 @@ impl Stepper for Rodas4 {
         self.e_acc = vec![0.0; n];
         self.scratch = vec![0.0; n];
         self.dense = std::array::from_fn(|_| vec![0.0; n]);
-        self.jac = Dense::zeros(n);
-        self.iteration = Dense::zeros(n);
-        self.lu = Lu::new(n);
+        self.jac = sys.jacobian_pattern()?;
+        if self.jac.n() != n {
+            return Err(SolveError::Unsupported(format!(
+                "the Jacobian's pattern is {0}×{0} for a system of {n} states",
+                self.jac.n()
+            )));
+        }
+        let shift = match &self.mass {
+            Some(m) => m.clone(),
+            None => Sparse::identity(n),
+        };
+        self.iteration = Sparse::union(n, &[&self.jac, &shift]);
+        self.jac_in_iteration = self.jac.positions_in(&self.iteration);
+        self.mass_in_iteration = shift.positions_in(&self.iteration);
+        self.lu = Factor::new();
         self.jac_work = JacobianWork::new(n);
         self.h_acc = 0.0;
         self.err_acc = 1e-2;
@@ -444,6 +463,7 @@ impl Stepper for Rodas4 {
                     t,
                     h,
                     component: sys.label(worst(&self.u[5], &self.y, self.rtol, self.atol)),
+                    stiff_method: true,
                 });
             }
             if let Err(e) = self.factor(h) {

@@ -137,17 +137,55 @@ pub fn solve(
     options: &Options,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Solution, SolveError> {
-    check_options(options, sys.dim(), y0)?;
+    let (sol, failure) = solve_partial(method, sys, y0, options, progress);
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(sol),
+    }
+}
+
+/// [`solve`], keeping what was computed when it fails: the solution up to the last accepted
+/// step (its output rows so far) and, when the solve stopped early, why. A request that fails
+/// before the first step (bad options, a method that does not apply) gives no rows.
+pub fn solve_partial(
+    method: &mut dyn Stepper,
+    sys: &mut dyn System,
+    y0: &[f64],
+    options: &Options,
+    progress: &mut dyn FnMut(f64),
+) -> (Solution, Option<SolveError>) {
     let n = sys.dim();
     let mut sol = Solution {
         method: method.name(),
-        t: vec![options.t0],
-        y: y0.to_vec(),
+        t: Vec::new(),
+        y: Vec::new(),
         dim: n,
         stats: Stats::default(),
         notes: Vec::new(),
     };
+    let outcome = solve_into(method, sys, y0, options, progress, &mut sol);
+    sol.stats = method.stats();
+    sol.notes.extend(method.notes());
+    if let Some(note) = growth_note(&sol) {
+        sol.notes.push(note);
+    }
+    (sol, outcome.err())
+}
+
+fn solve_into(
+    method: &mut dyn Stepper,
+    sys: &mut dyn System,
+    y0: &[f64],
+    options: &Options,
+    progress: &mut dyn FnMut(f64),
+    sol: &mut Solution,
+) -> Result<(), SolveError> {
+    check_options(options, sys.dim(), y0)?;
+    let n = sys.dim();
     method.start(sys, y0, options)?;
+    // The first row is the state the method starts from: y0 made consistent where the
+    // equations constrain it (massless coordinates under the Newmark family).
+    push(sol, options.t0, method.y());
     let mut buf = vec![0.0; n];
     let mut next_grid = 1u64;
     while method.t() < options.t_end {
@@ -162,15 +200,15 @@ pub fn solve(
             });
         }
         match options.output {
-            Output::Steps => push(&mut sol, t, method.y()),
+            Output::Steps => push(sol, t, method.y()),
             Output::Refine(k) => {
                 let t0 = method.t_prev();
                 for i in 1..k {
                     let ti = t0 + (t - t0) * i as f64 / k as f64;
                     method.interpolate(ti, &mut buf);
-                    push(&mut sol, ti, &buf);
+                    push(sol, ti, &buf);
                 }
-                push(&mut sol, t, method.y());
+                push(sol, t, method.y());
             }
             Output::Every(s) => loop {
                 // Grid points strictly inside the span; t_end itself is written at the end.
@@ -179,21 +217,16 @@ pub fn solve(
                     break;
                 }
                 method.interpolate(tg, &mut buf);
-                push(&mut sol, tg, &buf);
+                push(sol, tg, &buf);
                 next_grid += 1;
             },
         }
         progress(t);
     }
     if matches!(options.output, Output::Every(_)) {
-        push(&mut sol, method.t(), method.y());
+        push(sol, method.t(), method.y());
     }
-    sol.stats = method.stats();
-    sol.notes.extend(method.notes());
-    if let Some(note) = growth_note(&sol) {
-        sol.notes.push(note);
-    }
-    Ok(sol)
+    Ok(())
 }
 
 fn push(sol: &mut Solution, t: f64, y: &[f64]) {

@@ -6,9 +6,9 @@
 //! `r(t, q, q', q'') = 0` ([`SecondOrder`]), which [`System::second_order`] exposes when the
 //! problem has one.
 
-use crate::error::EvalError;
-use crate::linalg::Dense;
+use crate::error::{EvalError, SolveError};
 use crate::linear_rhs::LinearRhs;
+use crate::sparse::Sparse;
 
 /// A first-order system `E·y' = f(t, y)`.
 pub trait System {
@@ -18,14 +18,32 @@ pub trait System {
     /// dy = f(t, y).
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), EvalError>;
 
-    /// jac = ∂f/∂y at (t, y). The default is forward differences with f0 = f(t, y) given;
-    /// systems with symbolic derivatives override it.
+    /// The entries of ∂f/∂y that can be nonzero, the pattern [`System::jacobian`] fills. The
+    /// default is every entry; a model whose Jacobian is sparse says so, so that a stiff
+    /// method stores and factors only those. An error when the Jacobian would not fit in
+    /// memory ([`crate::MEMORY_BUDGET`]).
+    fn jacobian_pattern(&mut self) -> Result<Sparse, SolveError> {
+        let n = self.dim();
+        let bytes = (n as u64) * (n as u64) * 16;
+        if bytes > crate::MEMORY_BUDGET {
+            return Err(SolveError::Unsupported(format!(
+                "a dense Jacobian of {n} states needs {}, above the {} budget",
+                crate::plan::bytes_text(bytes),
+                crate::plan::bytes_text(crate::MEMORY_BUDGET)
+            )));
+        }
+        Ok(Sparse::full(n))
+    }
+
+    /// jac = ∂f/∂y at (t, y), on the pattern of [`System::jacobian_pattern`]. The default is
+    /// forward differences with f0 = f(t, y) given; systems with symbolic derivatives override
+    /// it.
     fn jacobian(
         &mut self,
         t: f64,
         y: &[f64],
         f0: &[f64],
-        jac: &mut Dense,
+        jac: &mut Sparse,
         work: &mut JacobianWork,
     ) -> Result<(), EvalError> {
         let n = self.dim();
@@ -37,7 +55,9 @@ pub trait System {
             self.rhs(t, &work.y, &mut work.f)?;
             work.y[j] = y[j];
             for i in 0..n {
-                jac[(i, j)] = (work.f[i] - f0[i]) / h;
+                if let Some(k) = jac.find(i, j) {
+                    jac.values_mut()[k] = (work.f[i] - f0[i]) / h;
+                }
             }
         }
         Ok(())
@@ -57,7 +77,7 @@ pub trait System {
     }
 
     /// The constant matrix E, when it is not the identity.
-    fn mass(&self) -> Option<&Dense> {
+    fn mass(&self) -> Option<&Sparse> {
         None
     }
 
@@ -126,7 +146,12 @@ pub trait SecondOrder {
         r: &mut [f64],
     ) -> Result<(), EvalError>;
 
-    /// The tangents ∂r/∂q'' (m), ∂r/∂q' (c) and ∂r/∂q (k) at (t, q, v, a).
+    /// The pattern the three tangents share (the union of theirs), all zero: they combine
+    /// entry by entry into an iteration matrix on the same pattern.
+    fn pattern(&self) -> Sparse;
+
+    /// The tangents ∂r/∂q'' (m), ∂r/∂q' (c) and ∂r/∂q (k) at (t, q, v, a), each on
+    /// [`SecondOrder::pattern`].
     #[allow(clippy::too_many_arguments, reason = "the three tangents of one state")]
     fn tangent(
         &mut self,
@@ -134,9 +159,9 @@ pub trait SecondOrder {
         q: &[f64],
         v: &[f64],
         a: &[f64],
-        m: &mut Dense,
-        c: &mut Dense,
-        k: &mut Dense,
+        m: &mut Sparse,
+        c: &mut Sparse,
+        k: &mut Sparse,
     ) -> Result<(), EvalError>;
 
     /// Whether the tangents are constant (a linear model): factorise once.

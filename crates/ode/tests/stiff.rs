@@ -14,6 +14,7 @@
 use sulky_ode::dopri5::Dopri5;
 use sulky_ode::linalg::Dense;
 use sulky_ode::rodas4::Rodas4;
+use sulky_ode::sparse::Sparse;
 use sulky_ode::{
     EvalError, JacobianWork, Options, Output, Solution, SolveError, Stats, Stepper, System, solve,
 };
@@ -44,7 +45,7 @@ impl System for VanDerPol {
         _t: f64,
         y: &[f64],
         _f0: &[f64],
-        jac: &mut Dense,
+        jac: &mut Sparse,
         _work: &mut JacobianWork,
     ) -> Result<(), EvalError> {
         jac[(0, 0)] = 0.0;
@@ -76,7 +77,7 @@ const VDPOL_REF: [f64; 2] = [1.706167732170483, -0.8928097010247975];
 /// on this problem at rtol 1e-8, atol 1e-14 it takes 88 400 steps with its own difference
 /// Jacobian and 1409 with the symbolic one.
 struct Robertson {
-    mass: Option<Dense>,
+    mass: Option<Sparse>,
 }
 
 impl Robertson {
@@ -87,7 +88,9 @@ impl Robertson {
     fn dae() -> Self {
         let mut e = Dense::identity(3);
         e[(2, 2)] = 0.0;
-        Robertson { mass: Some(e) }
+        Robertson {
+            mass: Some(Sparse::from_dense(&e)),
+        }
     }
 }
 
@@ -113,7 +116,7 @@ impl System for Robertson {
         _t: f64,
         y: &[f64],
         _f0: &[f64],
-        jac: &mut Dense,
+        jac: &mut Sparse,
         _work: &mut JacobianWork,
     ) -> Result<(), EvalError> {
         jac.fill_zero();
@@ -124,7 +127,9 @@ impl System for Robertson {
         jac[(1, 1)] = -1e4 * y[2] - 6e7 * y[1];
         jac[(1, 2)] = -1e4 * y[1];
         if self.mass.is_some() {
-            jac.row_mut(2).fill(1.0);
+            for j in 0..3 {
+                jac[(2, j)] = 1.0;
+            }
         } else {
             jac[(2, 1)] = 6e7 * y[1];
         }
@@ -135,7 +140,7 @@ impl System for Robertson {
         0
     }
 
-    fn mass(&self) -> Option<&Dense> {
+    fn mass(&self) -> Option<&Sparse> {
         self.mass.as_ref()
     }
 
@@ -298,14 +303,15 @@ impl System for Linear {
         _t: f64,
         _y: &[f64],
         _f0: &[f64],
-        jac: &mut Dense,
+        jac: &mut Sparse,
         _work: &mut JacobianWork,
     ) -> Result<(), EvalError> {
-        *jac = Dense::from_rows(&[
-            vec![-1.0, 10.0, 0.0],
-            vec![-10.0, -1.0, 0.0],
-            vec![0.0, 0.0, -2.0],
-        ]);
+        let rows = [[-1.0, 10.0, 0.0], [-10.0, -1.0, 0.0], [0.0, 0.0, -2.0]];
+        for (i, row) in rows.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                jac[(i, j)] = v;
+            }
+        }
         Ok(())
     }
 
@@ -373,13 +379,14 @@ struct MasslessNode {
     c: f64,
     amplitude: f64,
     omega: f64,
-    mass: Dense,
+    mass: Sparse,
 }
 
 impl MasslessNode {
     fn new() -> Self {
-        let mut mass = Dense::zeros(2);
-        mass[(0, 0)] = 1.0;
+        let mut e = Dense::zeros(2);
+        e[(0, 0)] = 1.0;
+        let mass = Sparse::from_dense(&e);
         MasslessNode {
             k: 4000.0,
             c: 40.0,
@@ -415,7 +422,7 @@ impl System for MasslessNode {
         Ok(())
     }
 
-    fn mass(&self) -> Option<&Dense> {
+    fn mass(&self) -> Option<&Sparse> {
         Some(&self.mass)
     }
 
@@ -462,7 +469,7 @@ fn rodas4_massless_node_matches_its_closed_form() {
 /// E = diag(1, 0) with an algebraic equation that involves no variable: E/(hγ) − J has a zero
 /// row for every h.
 struct NoAlgebraicVariable {
-    mass: Dense,
+    mass: Sparse,
 }
 
 impl System for NoAlgebraicVariable {
@@ -476,16 +483,18 @@ impl System for NoAlgebraicVariable {
         Ok(())
     }
 
-    fn mass(&self) -> Option<&Dense> {
+    fn mass(&self) -> Option<&Sparse> {
         Some(&self.mass)
     }
 }
 
 #[test]
 fn rodas4_reports_a_singular_iteration_matrix_with_the_variable() {
-    let mut mass = Dense::zeros(2);
-    mass[(0, 0)] = 1.0;
-    let mut sys = NoAlgebraicVariable { mass };
+    let mut e = Dense::zeros(2);
+    e[(0, 0)] = 1.0;
+    let mut sys = NoAlgebraicVariable {
+        mass: Sparse::from_dense(&e),
+    };
     let err = run(&mut sys, &[1.0, 0.0], &Options::default()).unwrap_err();
     match err {
         SolveError::Singular { t, fix, .. } => {

@@ -118,7 +118,7 @@ fn massless_node_between_springs_matches_its_hand_condensed_twin() {
     let mut ma = sulky_ode::Mechanical::new(&mut a).unwrap();
     let mut mb = sulky_ode::Mechanical::new(&mut b).unwrap();
     assert!(
-        ma.treatment().unwrap().contains("static condensation"),
+        ma.treatment().concat().contains("static condensation"),
         "{:?}",
         ma.treatment()
     );
@@ -348,5 +348,71 @@ fn time_varying_coefficients_are_not_treated_as_time_invariant() {
     .unwrap();
     for (a, b) in auto.states.iter().zip(&rk4.states) {
         assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+}
+
+/// A mass on a spring to ground, tied by a second spring to a massless node that a damper
+/// holds to ground: the node's equation c·y' = k(x − y) has no inertia and fixes its rate.
+const MASSLESS_DAMPED_NODE: &str = "sulky: 1
+units: none
+coordinates:
+  x: {initial: 1}
+  y: {initial: 0}
+components:
+  - {type: mass, coordinate: x, value: 1}
+  - {type: spring, between: [x, 0], stiffness: 100}
+  - {type: spring, between: [x, y], stiffness: 50}
+  - {type: damper, between: [y, 0], coefficient: 25}
+";
+
+#[test]
+fn massless_rates_under_the_newmark_family_follow_their_constraint() {
+    // At t = 0 the constraint gives y' = k(x − y)/c = 50·1/25 = 2 whatever the file says, and
+    // between steps the rate is recovered from the constraint, so it is as accurate as the
+    // positions (second order), not first order as an interpolant of the rate would be.
+    let mut eqs = common::equations_text(MASSLESS_DAMPED_NODE);
+    let mut mech = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+    let reference = simulate(
+        &mut mech,
+        &Settings {
+            method: Method::Exact,
+            t_end: 1.0,
+            output_step: Some(0.0025),
+            ..Settings::default()
+        },
+        &mut |_| {},
+    )
+    .unwrap();
+    for method in [Method::Newmark, Method::Hht, Method::GeneralizedAlpha] {
+        let mut worst = [0.0f64; 2];
+        for h in [0.01, 0.005] {
+            let sim = simulate(
+                &mut mech,
+                &Settings {
+                    method,
+                    t_end: 1.0,
+                    dt: Some(h),
+                    output_step: Some(0.0025),
+                    ..Settings::default()
+                },
+                &mut |_| {},
+            )
+            .unwrap();
+            assert_eq!(sim.t.len(), reference.t.len());
+            assert!(
+                (sim.states[3] - 2.0).abs() < 1e-12,
+                "{method:?}: y'(0) = {}",
+                sim.states[3]
+            );
+            let err = (0..sim.t.len())
+                .map(|k| (sim.states[4 * k + 3] - reference.states[4 * k + 3]).abs())
+                .fold(0.0f64, f64::max);
+            worst[usize::from(h < 0.01)] = err;
+        }
+        let order = (worst[0] / worst[1]).log2();
+        assert!(
+            order > 1.8,
+            "{method:?}: y' errors {worst:?}, order {order}"
+        );
     }
 }

@@ -10,9 +10,11 @@
 //! coordinate's q_b') in closed form when the forcing splits into sinusoids ([`SplitTerm`]).
 
 use crate::error::EvalError;
+use crate::factor::DENSE_LIMIT;
 use crate::linalg::{Dense, Lu, Rect};
 use crate::linear_rhs::Wave;
 use crate::rows::Rows;
+use crate::sparse::Sparse;
 
 use super::{Lti, Mechanical};
 
@@ -24,7 +26,7 @@ pub(super) enum Mode {
     /// Massless coordinates eliminated or made first-order (linear models).
     Reduced(Box<Reduction>),
     /// E·y' = f with E = diag(I, M) (constant, singular M).
-    Descriptor(Dense),
+    Descriptor(Sparse),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -214,24 +216,110 @@ impl Mechanical {
         Ok(())
     }
 
+    /// The massless coordinates that carry a damper (their equations fix their rates), for a
+    /// model with a constant M: set by `prepare`.
+    pub(super) fn find_damped_massless(&mut self) {
+        let n = self.n;
+        let massive = self.massive();
+        let mut damped = vec![false; n];
+        for &(_, j, which) in &self.tangent_entries {
+            damped[j] |= which == 1;
+        }
+        self.damped_massless = (0..n).filter(|&i| !massive[i] && damped[i]).collect();
+    }
+
+    /// Which coordinates have an entry of M that is not zero (in their row or column).
+    fn massive(&self) -> Vec<bool> {
+        let mut massive = vec![false; self.n];
+        for (i, j, v) in self.m.entries() {
+            if v != 0.0 {
+                massive[i] = true;
+                massive[j] = true;
+            }
+        }
+        massive
+    }
+
+    /// Sets the rates of the massless coordinates with dampers in the full state y = [q, q']
+    /// from their own equations, which have no inertia term and so fix them: C_bb q_b' =
+    /// −r_b(t, q, q' with the rest as given), by Newton's method with the tangent C (one step
+    /// for a linear model). The Newmark family's values between and at its steps only
+    /// approximate this constraint; [`crate::simulate`] applies it at every output time.
+    pub fn settle_massless_rates(&mut self, t: f64, y: &mut [f64]) -> Result<(), EvalError> {
+        let b = std::mem::take(&mut self.damped_massless);
+        let result = self.settle_rates_of(&b, t, y);
+        self.damped_massless = b;
+        result
+    }
+
+    fn settle_rates_of(&mut self, b: &[usize], t: f64, y: &mut [f64]) -> Result<(), EvalError> {
+        if b.is_empty() || !self.mass_constant {
+            return Ok(());
+        }
+        let (n, nb) = (self.n, b.len());
+        let zero = vec![0.0; n];
+        let mut jac = Dense::zeros(nb);
+        let mut lu = Lu::new(nb);
+        let (mut step, mut scratch) = (vec![0.0; nb], vec![0.0; nb]);
+        for _ in 0..8 {
+            let (q, v) = y.split_at(n);
+            self.slots[..n].copy_from_slice(q);
+            self.slots[n..2 * n].copy_from_slice(v);
+            self.slots[2 * n..3 * n].fill(0.0);
+            self.eval_residual(t)?;
+            for (k, &i) in b.iter().enumerate() {
+                step[k] = -self.r[i];
+            }
+            self.fill_tangent(t, q, v, &zero)?;
+            for (r, &i) in b.iter().enumerate() {
+                for (c, &j) in b.iter().enumerate() {
+                    jac[(r, c)] = self.ct.get(i, j);
+                }
+            }
+            if lu.factor(&jac).is_err() {
+                // C_bb singular here: the rates stand as the method left them.
+                return Ok(());
+            }
+            lu.solve(&mut step, &mut scratch);
+            let mut size = 0.0f64;
+            let mut scale = 0.0f64;
+            for (k, &i) in b.iter().enumerate() {
+                y[n + i] += step[k];
+                size = size.max(step[k].abs());
+                scale = scale.max(y[n + i].abs());
+            }
+            if self.linear || size <= 1e-14 * (1.0 + scale) {
+                break;
+            }
+        }
+        Ok(())
+    }
+
     /// Chooses between condensation, first-order massless coordinates and the descriptor form.
     pub(super) fn singular_mode(&mut self) -> Result<Mode, String> {
         let n = self.n;
-        let descriptor = |m: &Dense| {
-            let mut e = Dense::identity(2 * n);
+        let descriptor = |m: &Sparse| {
+            let mut e = Sparse::with_pattern(
+                2 * n,
+                (0..n)
+                    .map(|i| (i, i))
+                    .chain(m.entries().map(|(i, j, _)| (n + i, n + j))),
+            );
             for i in 0..n {
-                for j in 0..n {
-                    e[(n + i, n + j)] = m[(i, j)];
-                }
+                e[(i, i)] = 1.0;
+            }
+            for (i, j, v) in m.entries() {
+                e[(n + i, n + j)] = v;
             }
             Mode::Descriptor(e)
         };
+        let massive = self.massive();
         if !self.linear {
             // The descriptor form is index 1 only when every massless coordinate's equations
             // involve its rate (a damper); a spring-only massless coordinate of a nonlinear
             // model would make it index 2.
             let undamped: Vec<&str> = (0..n)
-                .filter(|&b| (0..n).all(|j| self.m[(b, j)] == 0.0 && self.m[(j, b)] == 0.0))
+                .filter(|&b| !massive[b])
                 .filter(|&b| {
                     !self
                         .tangent_entries
@@ -248,18 +336,21 @@ impl Mechanical {
             }
             return Ok(descriptor(&self.m));
         }
-        let massless: Vec<usize> = (0..n)
-            .filter(|&i| (0..n).all(|j| self.m[(i, j)] == 0.0 && self.m[(j, i)] == 0.0))
-            .collect();
-        let massive: Vec<usize> = (0..n).filter(|i| !massless.contains(i)).collect();
+        let massless: Vec<usize> = (0..n).filter(|&i| !massive[i]).collect();
+        let massive: Vec<usize> = (0..n).filter(|&i| massive[i]).collect();
+        // The reduction is dense (its state matrix couples everything through K_bb⁻¹ or
+        // C_bb⁻¹): a large model keeps the sparse descriptor form instead.
+        if massless.is_empty() || 2 * n > DENSE_LIMIT {
+            return Ok(descriptor(&self.m));
+        }
         let zero = vec![0.0; n];
         self.fill_tangent(0.0, &zero, &zero, &zero)
             .map_err(|e| e.0)?;
-        let (m, c, k) = (&self.m, &self.ct, &self.kt);
+        let (m, c, k) = (&self.m.to_dense(), &self.ct.to_dense(), &self.kt.to_dense());
         let (a_, b_) = (&massive[..], &massless[..]);
         let mut maa_lu = Lu::new(a_.len());
-        if massless.is_empty() || maa_lu.factor(&Rect::sub(m, a_, a_).square()).is_err() {
-            return Ok(descriptor(m));
+        if maa_lu.factor(&Rect::sub(m, a_, a_).square()).is_err() {
+            return Ok(descriptor(&self.m));
         }
         let (na, nb) = (a_.len(), b_.len());
         let all: Vec<usize> = (0..n).collect();
@@ -279,7 +370,7 @@ impl Mechanical {
             // Static condensation: q_b = K_bb⁻¹ (F_b − K_ba q_a).
             let mut kbb_lu = Lu::new(nb);
             if kbb_lu.factor(&Rect::sub(k, b_, b_).square()).is_err() {
-                return Ok(descriptor(m));
+                return Ok(descriptor(&self.m));
             }
             let mut s = Rect::sub(k, b_, a_);
             kbb_lu.solve_rect(&mut s);
@@ -331,7 +422,7 @@ impl Mechanical {
         }
         let mut cbb_lu = Lu::new(nb);
         if cbb_lu.factor(&cbb.square()).is_err() {
-            return Ok(descriptor(m));
+            return Ok(descriptor(&self.m));
         }
         // First order: v_b = C_bb⁻¹ (E_b F − C_ba v_a − K_ba q_a − K_bb q_b) = S x + P F,
         // x = [q_a, v_a, q_b].
