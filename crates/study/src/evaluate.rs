@@ -25,6 +25,18 @@ use crate::transient::{LinearPart, Outcome, Transient, linear_part};
 mod case;
 pub(crate) use case::complex_solve;
 
+/// The memory of the dense fast paths for n coordinates: complex n×n matrices and the exact
+/// discretisation of 2n states (a few matrices each).
+fn dense_bytes(n: usize) -> u64 {
+    let n = n as u64;
+    16 * n * n * 4
+}
+
+/// A byte count in binary units.
+fn bytes_text(bytes: u64) -> String {
+    format!("{:.1} GiB", bytes as f64 / f64::from(1u32 << 30))
+}
+
 /// The metric values of one case, inline up to four metrics (no allocation per case).
 pub type Values = smallvec::SmallVec<[f64; 4]>;
 
@@ -245,6 +257,30 @@ impl Evaluator {
             }
         }
         let mech = Mechanical::new(eqs)?;
+        // The frequency response and the exact discretisation are dense in the coordinates
+        // (and each worker thread has its own copy): refused before any of it is allocated
+        // when it would not fit. Simulations by a sparse method (newmark, dopri5, rodas4)
+        // and the sparse modal analysis have no such limit.
+        let dense = dense_bytes(n);
+        let too_big = dense > sulky_ode::MEMORY_BUDGET;
+        let exact = matches!(
+            settings.method,
+            sulky_ode::Method::Auto | sulky_ode::Method::Exact
+        );
+        if too_big && amplitude_of.iter().any(Option::is_some) {
+            return Err(format!(
+                "amplitude(...) solves (K − ω²M + iωC)·X = F densely, and for {n} coordinates that needs about {} per worker, above the {} budget; sweep a time-domain metric with a sparse method instead (peak or rms with --method newmark --dt H)",
+                bytes_text(dense),
+                bytes_text(sulky_ode::MEMORY_BUDGET)
+            ));
+        }
+        if too_big && any_time && exact && mech.is_linear() {
+            return Err(format!(
+                "the exact discretisation of {n} coordinates is dense and needs about {} per worker, above the {} budget; give a sparse method: --method newmark --dt H (or dopri5)",
+                bytes_text(dense),
+                bytes_text(sulky_ode::MEMORY_BUDGET)
+            ));
+        }
         let frequency_parameters = mech.frequency_parameters();
         let frequencies_fixed = !names.iter().any(|n| frequency_parameters.contains(n));
         if amplitude_of.iter().any(Option::is_some) && !mech.is_linear() {
@@ -426,9 +462,42 @@ impl Evaluator {
     /// there and (r, why) appended to `errors`, in case order. Nothing is allocated per case
     /// on the batched paths.
     ///
+    /// A metric that comes out NaN or infinite (a response at an exact undamped resonance, a
+    /// metric expression outside its domain) makes its case fail, naming the metric: a value
+    /// in the results is always a finite number.
+    ///
     /// # Panics
     /// When `cases` does not hold as many cases as `values` has rows.
     pub fn evaluate_into(
+        &mut self,
+        cases: &[f64],
+        values: &mut [f64],
+        errors: &mut Vec<(usize, String)>,
+    ) {
+        let before = errors.len();
+        self.evaluate_rows(cases, values, errors);
+        let width = self.width();
+        let mut bad: Vec<(usize, String)> = Vec::new();
+        let mut known = errors[before..].iter().map(|e| e.0).peekable();
+        for (r, row) in values.chunks_exact(width.max(1)).enumerate() {
+            while known.next_if(|&k| k < r).is_some() {}
+            if known.peek() == Some(&r) {
+                continue;
+            }
+            if let Some(k) = row.iter().position(|v| !v.is_finite()) {
+                bad.push((
+                    r,
+                    format!("the metric `{}` is {}", self.metrics[k].text, row[k]),
+                ));
+            }
+        }
+        if !bad.is_empty() {
+            errors.extend(bad);
+            errors[before..].sort_by_key(|e| e.0);
+        }
+    }
+
+    fn evaluate_rows(
         &mut self,
         cases: &[f64],
         values: &mut [f64],

@@ -39,13 +39,122 @@ impl Grid {
                 });
             }
         }
+        // Counted before anything is made: refusing a sweep too large to run must not cost
+        // the memory of its cases.
+        let total = Grid::count(ranges, parameters, units)?;
         let mut grid = Grid {
             names,
-            values: Vec::new(),
+            values: Vec::with_capacity(total * ranges.len()),
         };
         let mut chosen = Vec::with_capacity(ranges.len());
         grid.fill(ranges, parameters, units, &mut chosen)?;
         Ok(grid)
+    }
+
+    /// The number of cases `ranges` give, at most [`MAX_CASES`] (more is an error), without
+    /// making them: ranges that read no earlier swept value multiply; a range that does is
+    /// counted for each combination of the earlier values it reads.
+    pub fn count(
+        ranges: &[Range],
+        parameters: &dyn Fn(&str) -> Option<f64>,
+        units: &dyn UnitResolver,
+    ) -> Result<usize, RangeError> {
+        let too_many = |r: &Range| RangeError {
+            text: r.text.clone(),
+            message: format!(
+                "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
+            ),
+        };
+        let Some(last) = ranges.len().checked_sub(1) else {
+            return Ok(0);
+        };
+        // The ranges from the first one that depends on an earlier swept value onwards are
+        // counted by walking the combinations before it; those before it just multiply.
+        let names: Vec<String> = ranges.iter().map(|r| r.name.clone()).collect();
+        let first_dependent = (1..ranges.len())
+            .find(|&i| ranges[i].reads_any(&names[..i]))
+            .unwrap_or(ranges.len());
+        let mut independent: usize = 1;
+        for r in &ranges[..first_dependent] {
+            independent = independent
+                .checked_mul(r.count(parameters, units)?)
+                .filter(|&n| n <= MAX_CASES)
+                .ok_or_else(|| too_many(r))?;
+        }
+        if first_dependent == ranges.len() {
+            return Ok(independent);
+        }
+        // Walk the values of ranges[..first_dependent] (each at most MAX_CASES long) and count
+        // the rest recursively for each.
+        let mut chosen: Vec<f64> = Vec::with_capacity(ranges.len());
+        let mut total = 0usize;
+        Grid::count_from(
+            ranges,
+            &names,
+            0,
+            last,
+            parameters,
+            units,
+            &mut chosen,
+            &mut total,
+        )?;
+        Ok(total)
+    }
+
+    #[allow(clippy::too_many_arguments, reason = "the walk's state")]
+    fn count_from(
+        ranges: &[Range],
+        names: &[String],
+        depth: usize,
+        last: usize,
+        parameters: &dyn Fn(&str) -> Option<f64>,
+        units: &dyn UnitResolver,
+        chosen: &mut Vec<f64>,
+        total: &mut usize,
+    ) -> Result<(), RangeError> {
+        let lookup = |n: &str| {
+            names[..depth]
+                .iter()
+                .position(|s| s == n)
+                .map(|i| chosen[i])
+                .or_else(|| parameters(n))
+        };
+        let range = &ranges[depth];
+        if depth == last {
+            *total = total
+                .checked_add(range.count(&lookup, units)?)
+                .filter(|&n| n <= MAX_CASES)
+                .ok_or_else(|| RangeError {
+                    text: ranges[0].text.clone(),
+                    message: format!(
+                        "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
+                    ),
+                })?;
+            return Ok(());
+        }
+        if range.count(&lookup, units)? > MAX_CASES {
+            return Err(RangeError {
+                text: range.text.clone(),
+                message: format!(
+                    "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
+                ),
+            });
+        }
+        for v in range.values(&lookup, units)? {
+            chosen.push(v);
+            Grid::count_from(
+                ranges,
+                names,
+                depth + 1,
+                last,
+                parameters,
+                units,
+                chosen,
+                total,
+            )?;
+            chosen.pop();
+        }
+        Ok(())
     }
 
     fn fill(
@@ -175,6 +284,32 @@ mod tests {
         assert_eq!(g.len(), 2 + 5);
         assert_eq!(g.case(1), &[1.0, 1.0]);
         assert_eq!(g.case(6), &[4.0, 2.0]);
+    }
+
+    #[test]
+    fn counting_agrees_with_expanding_and_refuses_oversized_sweeps_without_expanding() {
+        let params = |n: &str| matches!(n, "k" | "c" | "m").then_some(2.0);
+        for texts in [
+            vec!["k=linspace(1, 3, 7)", "c=range(0, 1, 0.25)"],
+            vec!["k=[1, 4, 9]", "c=linspace(0, sqrt(k*m), k + 1)"],
+            vec!["m=[1, 2]", "k=logspace(0, 1, 3)", "c=range(0, k, 1)"],
+        ] {
+            let ranges: Vec<Range> = texts.iter().map(|t| Range::parse(t).unwrap()).collect();
+            let counted = Grid::count(&ranges, &params, &NoUnits).unwrap();
+            let grid = Grid::expand(&ranges, &params, &NoUnits).unwrap();
+            assert_eq!(counted, grid.len(), "{texts:?}");
+        }
+        // 10^8 independent cases and 10^8 dependent ones: refused by counting (a grid of that
+        // size would take gigabytes before its own limit were reached).
+        for texts in [
+            ["k=linspace(0, 1, 10000)", "c=linspace(0, 1, 10000)"],
+            ["k=linspace(1, 2, 10000)", "c=linspace(0, k, 10000)"],
+        ] {
+            let ranges: Vec<Range> = texts.iter().map(|t| Range::parse(t).unwrap()).collect();
+            let e = Grid::count(&ranges, &params, &NoUnits).unwrap_err();
+            assert!(e.message.contains("more than"), "{e}");
+            assert!(Grid::expand(&ranges, &params, &NoUnits).is_err());
+        }
     }
 
     #[test]

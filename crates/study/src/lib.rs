@@ -9,6 +9,7 @@ pub mod metric;
 pub mod optimize;
 pub mod range;
 pub mod sweep;
+pub mod table;
 mod transient;
 
 pub use active::{Active, ActiveError, Force, Limit, Objective, Parametrisation, Problem};
@@ -18,4 +19,5 @@ pub use grid::{Grid, MAX_CASES, Shard};
 pub use metric::{Metric, Part};
 pub use optimize::{Bound, BoundError, OptimizeError, Optimum, Side, Space, minimize};
 pub use range::{Kind, Range, RangeError};
-pub use sweep::{Extremes, Results, csv, csv_field, extremes, fingerprint, run};
+pub use sweep::{BLOCK, Block, Extremes, Results, csv, extremes, fingerprint, run, run_blocks};
+pub use table::{Row, check_row, csv_field, parse_row};

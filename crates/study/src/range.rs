@@ -117,6 +117,66 @@ impl Range {
         })
     }
 
+    /// How many values [`Range::values`] gives, without making them.
+    pub fn count(
+        &self,
+        lookup: &dyn Fn(&str) -> Option<f64>,
+        units: &dyn UnitResolver,
+    ) -> Result<usize, RangeError> {
+        let err = |message: String| RangeError {
+            text: self.text.clone(),
+            message,
+        };
+        let eval = |a: &Ast| a.eval(lookup, units).map_err(|d| err(first_message(&d)));
+        match &self.kind {
+            Kind::List(items) => Ok(items.len()),
+            Kind::Linspace(_, _, n) | Kind::Logspace(_, _, n) => {
+                let v = eval(n)?;
+                if v.fract() != 0.0 || !(1.0..=MAX_VALUES as f64).contains(&v) {
+                    return Err(err(format!(
+                        "the number of values must be a whole number from 1 to {MAX_VALUES}, not {v}"
+                    )));
+                }
+                Ok(v as usize)
+            }
+            Kind::Range(a, b, s) => {
+                let (a, b, s) = (eval(a)?, eval(b)?, eval(s)?);
+                if s == 0.0 || (b - a) / s < 0.0 || !((b - a) / s).is_finite() {
+                    return Err(err(format!("a step of {s} never gets from {a} to {b}")));
+                }
+                let steps = ((b - a) / s * (1.0 + 1e-12)).floor();
+                if steps + 1.0 > MAX_VALUES as f64 {
+                    return Err(err(format!("more than {MAX_VALUES} values")));
+                }
+                Ok(steps as usize + 1)
+            }
+        }
+    }
+
+    /// Whether its arguments read any of `names` (earlier swept parameters), judged by
+    /// evaluating them with every name at 1.
+    pub fn reads_any(&self, names: &[String]) -> bool {
+        let asts: Vec<&Ast> = match &self.kind {
+            Kind::List(items) => items.iter().collect(),
+            Kind::Linspace(a, b, c) | Kind::Logspace(a, b, c) | Kind::Range(a, b, c) => {
+                vec![a, b, c]
+            }
+        };
+        let read = std::cell::RefCell::new(false);
+        let lookup = |n: &str| {
+            if names.iter().any(|m| m == n) {
+                *read.borrow_mut() = true;
+            }
+            Some(1.0)
+        };
+        // An argument that cannot be evaluated this way may not have read everything: count it
+        // as dependent (always correct, only slower to count).
+        let failed = asts
+            .into_iter()
+            .any(|a| a.eval(&lookup, &sulky_expr::NoUnits).is_err());
+        failed || read.into_inner()
+    }
+
     /// The values, with `lookup` giving parameters and earlier swept values.
     pub fn values(
         &self,
@@ -158,16 +218,10 @@ impl Range {
                 .into_iter()
                 .map(|e| 10f64.powf(e))
                 .collect()),
-            Kind::Range(a, b, s) => {
-                let (a, b, s) = (eval(a)?, eval(b)?, eval(s)?);
-                if s == 0.0 || (b - a) / s < 0.0 {
-                    return Err(err(format!("a step of {s} never gets from {a} to {b}")));
-                }
-                let steps = ((b - a) / s * (1.0 + 1e-12)).floor();
-                if steps + 1.0 > MAX_VALUES as f64 {
-                    return Err(err(format!("more than {MAX_VALUES} values")));
-                }
-                Ok((0..=steps as usize).map(|i| a + s * i as f64).collect())
+            Kind::Range(a, _, s) => {
+                let (a, s) = (eval(a)?, eval(s)?);
+                let count = self.count(lookup, units)?;
+                Ok((0..count).map(|i| a + s * i as f64).collect())
             }
         }
     }

@@ -58,6 +58,130 @@ impl Results {
     }
 }
 
+/// The most shard rows one block holds. A sweep is evaluated, and written, block by block, so
+/// its rows reach the file in order as it goes and an interrupted sweep loses at most the block
+/// in flight; blocks are sized to take about [`BLOCK_SECONDS`] (whole chunks, one chunk per
+/// thread at first), which changes nothing in the results.
+pub const BLOCK: usize = 64 * CHUNK;
+
+/// The work one block aims at, in seconds.
+pub const BLOCK_SECONDS: f64 = 0.5;
+
+/// The results of a run of consecutive shard rows, handed to [`run_blocks`]'s sink.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Block<'a> {
+    /// The shard row of its first case.
+    pub first: usize,
+    /// Metrics per case.
+    pub width: usize,
+    /// Its cases' metric values, case after case.
+    pub values: &'a [f64],
+    /// (shard row, why) of each case that failed, in order.
+    pub errors: &'a [(usize, String)],
+}
+
+/// A thread's evaluator, taken from a shared stock and put back when the thread is done with
+/// it, so that each block does not clone the evaluator afresh for every thread.
+struct Lease<'a> {
+    evaluator: Option<Evaluator>,
+    stock: &'a std::sync::Mutex<Vec<Evaluator>>,
+}
+
+impl Drop for Lease<'_> {
+    fn drop(&mut self) {
+        if let (Some(e), Ok(mut stock)) = (self.evaluator.take(), self.stock.lock()) {
+            stock.push(e);
+        }
+    }
+}
+
+/// Evaluates the cases of `shard` from shard row `from` on, on `jobs` threads (0: one per
+/// core), in blocks of [`BLOCK`] rows, handing each block to `sink` in case order (a sink's
+/// error stops the run). `progress` is told how many of the shard's cases are done.
+pub fn run_blocks(
+    grid: &Grid,
+    shard: Shard,
+    evaluator: &Evaluator,
+    jobs: usize,
+    from: usize,
+    progress: &(dyn Fn(usize) + Sync),
+    sink: &mut dyn FnMut(Block<'_>) -> Result<(), String>,
+) -> Result<(), String> {
+    let count = shard.cases_of(grid.len());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| format!("cannot start {jobs} threads: {e}"))?;
+    let width = evaluator.width();
+    let d = grid.names.len();
+    let done = std::sync::atomic::AtomicUsize::new(from);
+    let stock = std::sync::Mutex::new(Vec::<Evaluator>::new());
+    let mut values = Vec::new();
+    let mut first = from;
+    let mut size = CHUNK * pool.current_num_threads();
+    while first < count {
+        let cases = size.min(count - first);
+        let started = std::time::Instant::now();
+        values.clear();
+        values.resize(cases * width, 0.0);
+        // Each chunk of cases is evaluated straight into its rows, its failures kept apart and
+        // concatenated in order; the progress counter is touched once per chunk.
+        let errors: Vec<Vec<(usize, String)>> = pool.install(|| {
+            values
+                .par_chunks_mut(CHUNK * width.max(1))
+                .enumerate()
+                .map_init(
+                    || Lease {
+                        evaluator: Some(
+                            stock
+                                .lock()
+                                .ok()
+                                .and_then(|mut s| s.pop())
+                                .unwrap_or_else(|| evaluator.clone()),
+                        ),
+                        stock: &stock,
+                    },
+                    |lease, (chunk, rows)| {
+                        let start = first + chunk * CHUNK;
+                        let n = rows.len() / width.max(1);
+                        let mut gathered = Vec::new();
+                        let inputs: &[f64] = if shard.count == 1 {
+                            &grid.values[start * d..(start + n) * d]
+                        } else {
+                            for r in start..start + n {
+                                gathered
+                                    .extend_from_slice(grid.case(shard.index + r * shard.count));
+                            }
+                            &gathered
+                        };
+                        let mut errors = Vec::new();
+                        if let Some(ev) = lease.evaluator.as_mut() {
+                            ev.evaluate_into(inputs, rows, &mut errors);
+                        }
+                        for e in &mut errors {
+                            e.0 += start;
+                        }
+                        let reached = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+                        progress(reached + n);
+                        errors
+                    },
+                )
+                .collect()
+        });
+        let errors: Vec<(usize, String)> = errors.into_iter().flatten().collect();
+        sink(Block {
+            first,
+            width,
+            values: &values,
+            errors: &errors,
+        })?;
+        first += cases;
+        let rate = cases as f64 / started.elapsed().as_secs_f64().max(1e-6);
+        size = ((rate * BLOCK_SECONDS / CHUNK as f64) as usize).clamp(1, BLOCK / CHUNK) * CHUNK;
+    }
+    Ok(())
+}
+
 /// Evaluates every case of `shard` on `jobs` threads (0: one per core); `progress` is told how
 /// many cases are done (called from the worker threads).
 pub fn run(
@@ -67,54 +191,43 @@ pub fn run(
     jobs: usize,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Results, String> {
-    let count = shard.cases_of(grid.len());
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| format!("cannot start {jobs} threads: {e}"))?;
-    let width = evaluator.width();
-    let d = grid.names.len();
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    // The values are allocated once, in case order; each chunk of cases is evaluated straight
-    // into its rows, its failures kept apart and concatenated in order at the end. The
-    // progress counter is touched once per chunk.
-    let mut values = vec![0.0; count * width];
-    let errors: Vec<Vec<(usize, String)>> = pool.install(|| {
-        values
-            .par_chunks_mut(CHUNK * width.max(1))
-            .enumerate()
-            .map_init(
-                || (evaluator.clone(), Vec::new()),
-                |(ev, gathered), (chunk, rows)| {
-                    let first = chunk * CHUNK;
-                    let cases = rows.len() / width.max(1);
-                    let inputs: &[f64] = if shard.count == 1 {
-                        &grid.values[first * d..(first + cases) * d]
-                    } else {
-                        gathered.clear();
-                        for r in first..first + cases {
-                            gathered.extend_from_slice(grid.case(shard.index + r * shard.count));
-                        }
-                        gathered
-                    };
-                    let mut errors = Vec::new();
-                    ev.evaluate_into(inputs, rows, &mut errors);
-                    for e in &mut errors {
-                        e.0 += first;
-                    }
-                    let n = done.fetch_add(cases, std::sync::atomic::Ordering::Relaxed);
-                    progress(n + cases);
-                    errors
-                },
-            )
-            .collect()
-    });
-    Ok(Results {
+    let mut results = Results {
         shard,
-        width,
-        values,
-        errors: errors.into_iter().flatten().collect(),
-    })
+        width: evaluator.width(),
+        values: Vec::with_capacity(shard.cases_of(grid.len()) * evaluator.width()),
+        errors: Vec::new(),
+    };
+    run_blocks(grid, shard, evaluator, jobs, 0, progress, &mut |block| {
+        results.extend(&block);
+        Ok(())
+    })?;
+    Ok(results)
+}
+
+impl Results {
+    /// Appends a block (which must start at the next row).
+    pub fn extend(&mut self, block: &Block<'_>) {
+        debug_assert_eq!(block.first, self.len());
+        self.values.extend_from_slice(block.values);
+        self.errors.extend(block.errors.iter().cloned());
+    }
+
+    /// The CSV lines of rows `rows` (shard rows), without the header.
+    pub fn csv_rows(&self, grid: &Grid, rows: std::ops::Range<usize>) -> String {
+        let mut s = String::with_capacity(rows.len() * 16 * (1 + grid.names.len() + self.width));
+        let first_error = self.errors.partition_point(|e| e.0 < rows.start);
+        let mut failures = self.errors[first_error..].iter().peekable();
+        for r in rows {
+            let failed = failures.next_if(|(k, _)| *k == r).map(|(_, e)| e.as_str());
+            let index = self.index(r);
+            let row = match failed {
+                Some(e) => Err(e),
+                None => Ok(&self.values[r * self.width..(r + 1) * self.width]),
+            };
+            crate::table::write_row(&mut s, index, grid.case(index), self.width, row);
+        }
+        s
+    }
 }
 
 /// The smallest and largest value of one metric and where they are.
@@ -152,50 +265,12 @@ pub fn extremes(metrics: &[String], results: &Results) -> Vec<Extremes> {
     all
 }
 
-/// A CSV field, quoted when it holds a comma, quote or newline.
-pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// The CSV: `index`, the swept names, the metrics, `error`; one row per case, in case order.
+/// The CSV: `index`, the swept names, the metrics, `error`; one row per case, in case order
+/// (the format of [`crate::table`]).
 pub fn csv(grid: &Grid, metrics: &[String], results: &Results) -> String {
-    let mut s = String::new();
-    let header: Vec<String> = std::iter::once("index".to_string())
-        .chain(grid.names.iter().cloned())
-        .chain(metrics.iter().map(|m| csv_field(m)))
-        .chain(std::iter::once("error".to_string()))
-        .collect();
-    s.push_str(&header.join(","));
+    let mut s = crate::table::header(&grid.names, metrics);
     s.push('\n');
-    // Formatting straight into the string: no temporary per field.
-    use std::fmt::Write as _;
-    s.reserve(results.len() * 16 * (1 + grid.names.len() + metrics.len()));
-    for (index, row) in results.iter() {
-        let _ = write!(s, "{index}");
-        for v in grid.case(index) {
-            let _ = write!(s, ",{v}");
-        }
-        match row {
-            Ok(vals) => {
-                for v in vals {
-                    let _ = write!(s, ",{v}");
-                }
-                s.push(',');
-            }
-            Err(e) => {
-                for _ in metrics {
-                    s.push(',');
-                }
-                s.push(',');
-                s.push_str(&csv_field(e));
-            }
-        }
-        s.push('\n');
-    }
+    s.push_str(&results.csv_rows(grid, 0..results.len()));
     s
 }
 
