@@ -349,8 +349,9 @@ fn simulate_writes_a_full_precision_csv_and_statistics() {
     let rows: Vec<&str> = text.lines().collect();
     assert_eq!(rows[0], "t,x,x'");
     assert_eq!(rows.len(), 1 + 5);
-    assert_eq!(rows[1], "0,0.001,0");
-    // Shortest round-trip decimals: every value parses back to the same double.
+    // Shortest round-trip decimals, with an exponent where that is shorter (0.001 is `1e-3`):
+    // every value parses back to the same double.
+    assert_eq!(rows[1], "0,1e-3,0");
     let last: Vec<f64> = rows[5].split(',').map(|v| v.parse().unwrap()).collect();
     assert_eq!(last[0].to_bits(), 1f64.to_bits());
     let err = stderr(&o);
@@ -385,19 +386,29 @@ fn simulate_json_has_columns_stats_and_notes() {
 #[test]
 fn simulate_reports_bad_requests_and_solver_failures() {
     let sdof = model("examples/sdof.yaml");
-    let o = sulky(&["simulate", &sdof]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("--t-end"), "{}", stderr(&o));
-    let o = sulky(&["simulate", &sdof, "--t-end", "1", "--method", "rk5"]);
-    assert_eq!(o.status.code(), Some(1));
+    // Bad requests are usage errors (exit 2), named by their flag, before any work.
+    for (args, flag) in [
+        (vec!["simulate", &sdof], "--t-end"),
+        (
+            vec!["simulate", &sdof, "--t-end", "1", "--method", "rk5"],
+            "--method",
+        ),
+        (
+            vec!["simulate", &sdof, "--t-end", "1", "--method", "rk4"],
+            "--dt",
+        ),
+        (vec!["simulate", &sdof, "--t-end=-1"], "--t-end"),
+    ] {
+        let o = sulky(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+    }
     assert!(
-        stderr(&o).contains("unknown method `rk5`"),
-        "{}",
-        stderr(&o)
+        stderr(&sulky(&[
+            "simulate", &sdof, "--t-end", "1", "--method", "rk5"
+        ]))
+        .contains("possible values")
     );
-    let o = sulky(&["simulate", &sdof, "--t-end", "1", "--method", "rk4"]);
-    assert_eq!(o.status.code(), Some(4));
-    assert!(stderr(&o).contains("give --dt"), "{}", stderr(&o));
     // An explicit method far past its stability limit overflows: the failure names the
     // coordinate, the time and the step.
     let o = sulky(&[
@@ -406,9 +417,6 @@ fn simulate_reports_bad_requests_and_solver_failures() {
     assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(err.contains("at t =") && err.contains("diverged"), "{err}");
-    let o = sulky(&["simulate", &sdof, "--t-end=-1"]);
-    assert_eq!(o.status.code(), Some(4));
-    assert!(stderr(&o).contains("time span"), "{}", stderr(&o));
 }
 
 #[test]

@@ -79,7 +79,7 @@ fn shards_merge_into_the_unsharded_sweep() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
     let o = sulky(&["merge", "-o", &out, &p(0), &p(1), &p(2), &p(2)]);
-    assert!(stderr(&o).contains("more than once"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("given twice"), "{}", stderr(&o));
     let other = dir.join("other.csv");
     let model = disk();
     let o = sulky(&[
@@ -175,7 +175,9 @@ fn bad_sweeps_say_why() {
         let mut a = vec!["sweep", model.as_str()];
         a.extend(args);
         let o = sulky(&a);
-        assert_eq!(o.status.code(), Some(1), "{a:?}");
+        // A missing end time is a usage error; the rest are errors of the request's content.
+        let code = if needle == "end time" { 2 } else { 1 };
+        assert_eq!(o.status.code(), Some(code), "{a:?}");
         assert!(stderr(&o).contains(needle), "{a:?}: {}", stderr(&o));
     }
 }

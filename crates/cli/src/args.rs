@@ -11,6 +11,14 @@ pub struct Cli {
     /// What to do; with none, `sulky run` runs the built-in model.
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// The largest input file read, in MiB (models, shards, manifests; default 64).
+    #[arg(
+        long,
+        global = true,
+        value_name = "MIB",
+        value_parser = clap::value_parser!(u64).range(1..=1 << 20)
+    )]
+    pub max_input: Option<u64>,
 }
 
 /// The subcommands.
@@ -68,10 +76,9 @@ pub struct SolverArgs {
     /// End time in seconds.
     #[arg(long)]
     pub t_end: Option<f64>,
-    /// Method: auto, exact, dopri5, ode45, rk4, newmark, linear-acceleration, hht,
-    /// generalized-alpha, rodas4 (auto: exact for linear models, rodas4 for a singular mass
-    /// matrix that cannot be reduced, dopri5 otherwise).
-    #[arg(long)]
+    /// Method (auto: exact for linear models, rodas4 for a singular mass matrix that cannot be
+    /// reduced, dopri5 otherwise).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(sulky_model::simulate::METHODS))]
     pub method: Option<String>,
     /// Step of fixed-step methods (s); first step of adaptive ones.
     #[arg(long)]
@@ -92,7 +99,7 @@ pub struct SolverArgs {
     #[arg(long, default_value_t = 0.8)]
     pub rho_inf: f64,
     /// Give up after this many steps.
-    #[arg(long, default_value_t = 10_000_000)]
+    #[arg(long, default_value_t = 10_000_000, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: u64,
 }
 
@@ -146,7 +153,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "METRIC")]
     pub metric: Vec<String>,
     /// Ignore the simulated window before this time (s) in peak and rms.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::args::seconds)]
     pub settle: f64,
     /// How to integrate (for peak and rms).
     #[command(flatten)]
@@ -160,9 +167,9 @@ pub struct SweepArgs {
     /// Draw a heat map of the first metric (two swept parameters).
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Worker threads (0: one per core).
-    #[arg(long, default_value_t = 0)]
-    pub jobs: usize,
+    /// Worker threads (0: one per core; at most 256).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=256))]
+    pub jobs: u16,
     /// Run only shard i of n (`3/16`), or `auto` from SLURM_ARRAY_TASK_ID or
     /// JOB_COMPLETION_INDEX; writes a manifest beside the CSV for `sulky merge`.
     #[arg(long)]
@@ -170,6 +177,11 @@ pub struct SweepArgs {
     /// The number of shards for `--shard auto` when the environment does not say.
     #[arg(long)]
     pub shards: Option<usize>,
+    /// Continue an interrupted sweep from the checkpoint beside `-o FILE` (FILE.partial and
+    /// FILE.partial.json); the finished file is the same, byte for byte, as an uninterrupted
+    /// run's.
+    #[arg(long, requires = "output")]
+    pub resume: bool,
     /// Summary as text or JSON.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
@@ -183,6 +195,15 @@ pub struct MergeArgs {
     /// The merged CSV.
     #[arg(short, long)]
     pub output: PathBuf,
+}
+
+/// A time of zero or more seconds, finite (a clap value parser).
+pub(crate) fn seconds(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v >= 0.0 && v.is_finite() => Ok(v),
+        Ok(v) => Err(format!("{v} is not a time of zero or more seconds")),
+        Err(_) => Err(format!("`{text}` is not a number of seconds")),
+    }
 }
 
 /// Output formats of `simulate`.
@@ -294,6 +315,7 @@ mod tests {
     fn solver_defaults_match_the_command_line() {
         let Cli {
             command: Some(Command::Run(parsed)),
+            ..
         } = Cli::parse_from(["sulky", "run"])
         else {
             panic!("parses as run");

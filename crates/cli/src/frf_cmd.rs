@@ -63,6 +63,13 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
             message: "error: `sulky frf` writes CSV (--format text) or JSON, not LaTeX".into(),
         });
     }
+    crate::output::refuse_overwriting_inputs(
+        &[
+            ("-o", args.out.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[&args.model],
+    )?;
     let model = load(&args.model, &args.set, crate::EXIT_ERROR)?;
     print_warnings(&model);
     let system =
@@ -74,15 +81,17 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
             "{}: {} per unit {}",
             model.name, response.output, response.input
         );
-        let report = sulky_plot::bode(
-            path,
-            &title,
-            &response.freq_hz,
-            &response.magnitude(),
-            &response.phase_deg(),
-        )
-        .map_err(|e| Failure::error(format!("error: {e}")))?;
-        eprintln!("wrote {}", report.path.display());
+        crate::output::write_via(path, |tmp| {
+            sulky_plot::bode(
+                tmp,
+                &title,
+                &response.freq_hz,
+                &response.magnitude(),
+                &response.phase_deg(),
+            )
+            .map(|_| ())
+        })?;
+        eprintln!("wrote {}", path.display());
     }
     Ok(())
 }
@@ -155,9 +164,7 @@ fn emit(r: &FrequencyResponse, args: &FrfArgs) -> Result<(), Failure> {
     };
     match &args.out {
         Some(path) => {
-            std::fs::write(path, text).map_err(|e| {
-                Failure::error(format!("error: cannot write `{}`: {e}", path.display()))
-            })?;
+            crate::output::write_atomic(path, text.as_bytes())?;
             eprintln!(
                 "wrote {} ({} frequencies, {} Hz to {} Hz)",
                 path.display(),

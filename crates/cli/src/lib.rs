@@ -46,6 +46,7 @@ mod frf_cmd;
 mod model_cmd;
 mod modes_cmd;
 mod optimize_cmd;
+mod output;
 mod run_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
@@ -56,6 +57,9 @@ pub const EXIT_ERROR: u8 = 1;
 /// Runs the command line with the process arguments.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Some(mib) = cli.max_input {
+        let _ = model_cmd::MAX_INPUT.set(mib << 20);
+    }
     let result = match cli
         .command
         .unwrap_or(Command::Run(args::RunArgs::default()))

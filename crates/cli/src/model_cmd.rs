@@ -7,7 +7,7 @@ use sulky_mech::{
     Assembled, Comparison, Equations, NumericMatrices, NumericMatrix, SymbolicMatrix,
     compare as compare_equations, derive,
 };
-use sulky_model::{Model, load_file};
+use sulky_model::{Model, load_file_limited};
 
 use crate::Failure;
 use crate::args::{CheckArgs, CompareArgs, EomArgs, Format};
@@ -33,12 +33,44 @@ pub(crate) fn overrides(set: &[String]) -> Result<Vec<(String, String)>, Failure
         .collect()
 }
 
+/// The input size limit when `--max-input` is not given.
+pub(crate) const MAX_INPUT_DEFAULT: u64 = sulky_model::MAX_MODEL_BYTES;
+
+/// `--max-input`, in bytes, when given.
+pub(crate) static MAX_INPUT: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+
+/// The input size limit in force.
+pub(crate) fn max_input() -> u64 {
+    MAX_INPUT.get().copied().unwrap_or(MAX_INPUT_DEFAULT)
+}
+
+/// Reads a model file (within `--max-input`) and validates it.
+pub(crate) fn load_model(
+    path: &Path,
+    overrides: &[(String, String)],
+) -> Result<Model, sulky_model::LoadError> {
+    load_file_limited(path, overrides, max_input())
+}
+
+/// A text input (a shard, a manifest) within `limit` bytes, or `--max-input` when that is
+/// given: regular files only.
+pub(crate) fn read_limited(path: &Path, limit: u64) -> Result<String, Failure> {
+    let limit = MAX_INPUT.get().copied().unwrap_or(limit);
+    sulky_model::read_text(path, limit)
+        .map_err(|e| Failure::error(format!("error: {}\n  = help: {}", e.message, e.help)))
+}
+
 pub(crate) fn load(path: &Path, set: &[String], code: u8) -> Result<Model, Failure> {
     let overrides = overrides(set)?;
-    load_file(path, &overrides).map_err(|e| Failure {
+    load_model(path, &overrides).map_err(|e| Failure {
         code,
         message: e.source.render(&e.diagnostics),
     })
+}
+
+/// `1 coordinate`, `3 coordinates`.
+pub(crate) fn count(n: usize, noun: &str) -> String {
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
 }
 
 pub(crate) fn print_warnings(model: &Model) {
@@ -49,18 +81,17 @@ pub(crate) fn print_warnings(model: &Model) {
 
 pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
     let overrides = overrides(&args.set)?;
-    let result = load_file(&args.model, &overrides);
-    let (ok, source, diagnostics) = match &result {
+    let result = load_model(&args.model, &overrides);
+    let (mut ok, source, mut diagnostics) = match &result {
         Ok(m) => (true, &m.source, m.warnings.clone()),
         Err(e) => (false, &e.source, e.diagnostics.0.clone()),
     };
-    // A valid model is also derived, the structure of its matrices checked and its stability
-    // judged from its modes (a valid but unstable model is still valid: a warning, exit 0).
+    // A valid model is also derived and the structure of its matrices checked (a model with
+    // no dynamics, or a coordinate no equation determines, is an error at its declaration),
+    // then its stability judged from its modes (a valid but unstable model is still valid: a
+    // warning, exit 0).
     let mut structure: Vec<String> = Vec::new();
-    let stability = match &result {
-        Ok(model) => Some(crate::modes_cmd::stability(model)),
-        Err(_) => None,
-    };
+    let mut stability = None;
     if let Ok(model) = &result {
         match derive(model) {
             Err(d) => structure.push(format!(
@@ -74,6 +105,16 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                     .or_else(|_| eq.linearise(&[]).map(|l| l.matrices));
                 if let Ok(n) = numeric {
                     structure = n.structure_warnings(&eq.coordinates);
+                    let found = sulky_mech::structure_diagnostics(model, &n);
+                    ok &= !found
+                        .iter()
+                        .any(|d| d.severity == sulky_expr::Severity::Error);
+                    diagnostics.extend(found);
+                    diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
+                }
+                if ok {
+                    // The same equations, not derived again.
+                    stability = Some(crate::modes_cmd::stability(model, &mut eq, &a));
                 }
             }
         }
@@ -124,12 +165,18 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                         source.path
                     );
                 }
+                let warnings = diagnostics
+                    .iter()
+                    .filter(|d| d.severity == sulky_expr::Severity::Warning)
+                    .count()
+                    + structure.len()
+                    + usize::from(unstable);
                 crate::outln!(
-                    "{}: valid ({} coordinates, {} parameters, {} warnings)",
+                    "{}: valid ({}, {}, {})",
                     source.path,
-                    m.coordinates.len(),
-                    m.parameters.len(),
-                    m.warnings.len() + structure.len() + usize::from(unstable)
+                    count(m.coordinates.len(), "coordinate"),
+                    count(m.parameters.len(), "parameter"),
+                    count(warnings, "warning")
                 );
                 match &stability {
                     Some(Ok(r)) => crate::outln!("stability: {}", r.verdict_line()),
@@ -137,14 +184,11 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                     None => {}
                 }
             } else {
-                crate::outln!(
-                    "{}: {} errors",
-                    source.path,
-                    diagnostics
-                        .iter()
-                        .filter(|d| d.severity == sulky_expr::Severity::Error)
-                        .count()
-                );
+                let errors = diagnostics
+                    .iter()
+                    .filter(|d| d.severity == sulky_expr::Severity::Error)
+                    .count();
+                crate::outln!("{}: {}", source.path, count(errors, "error"));
             }
         }
     }

@@ -63,6 +63,7 @@ pub(crate) fn modes(args: &ModesArgs) -> Result<(), Failure> {
             message: "error: --count must be at least 1".into(),
         });
     }
+    crate::output::refuse_overwriting_inputs(&[("-o", args.output.as_deref())], &[&args.model])?;
     let model = load(&args.model, &args.set, crate::EXIT_ERROR)?;
     print_warnings(&model);
     let system = system(&model, &args.at)?;
@@ -77,9 +78,7 @@ pub(crate) fn modes(args: &ModesArgs) -> Result<(), Failure> {
         Format::Text | Format::Latex => report.to_text(args.count),
     };
     match &args.output {
-        Some(path) => std::fs::write(path, text).map_err(|e| {
-            Failure::error(format!("error: cannot write `{}`: {e}", path.display()))
-        })?,
+        Some(path) => crate::output::write_atomic(path, text.as_bytes())?,
         None => crate::out!("{text}"),
     }
     Ok(())
@@ -87,7 +86,11 @@ pub(crate) fn modes(args: &ModesArgs) -> Result<(), Failure> {
 
 /// The stability verdict for `sulky check`: the report of a valid model, or why there is none
 /// (the equations cannot be derived, the matrices cannot be evaluated).
-pub(crate) fn stability(model: &Model) -> Result<Report, String> {
-    let system = System::from_model(model, &[]).map_err(|e| e.to_string())?;
+pub(crate) fn stability(
+    model: &Model,
+    eq: &mut sulky_mech::Equations,
+    assembled: &sulky_mech::Assembled,
+) -> Result<Report, String> {
+    let system = System::from_equations(model, eq, assembled, &[]).map_err(|e| e.to_string())?;
     Report::new(&system, &Settings::default()).map_err(|e| e.to_string())
 }

@@ -61,7 +61,7 @@ pub struct OptimizeArgs {
     #[arg(long, value_name = "W")]
     pub frequency: Option<String>,
     /// Ignore the simulated window before this time (s).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::args::seconds)]
     pub settle: f64,
     /// How to integrate (for time-domain metrics and the piecewise-linear force).
     #[command(flatten)]
@@ -69,9 +69,9 @@ pub struct OptimizeArgs {
     /// Override a parameter: --set m=60 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Worker threads for the grid (0: one per core).
-    #[arg(long, default_value_t = 0)]
-    pub jobs: usize,
+    /// Worker threads for the grid (0: one per core; at most 256).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=256))]
+    pub jobs: u16,
     /// Write the result here instead of stdout.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -132,6 +132,13 @@ pub(crate) fn optimize(args: &OptimizeArgs) -> Result<(), Failure> {
             "--grid and --starts belong to the passive search (--vary); the actuator's problem is convex and solved directly",
         ));
     }
+    crate::output::refuse_overwriting_inputs(
+        &[
+            ("-o", args.output.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[&args.model],
+    )?;
     let model = crate::model_cmd::load(&args.model, &args.set, crate::EXIT_ERROR)?;
     let started = Instant::now();
     let (report, text) = if active {
@@ -157,8 +164,7 @@ pub(crate) fn optimize(args: &OptimizeArgs) -> Result<(), Failure> {
     };
     match &args.output {
         Some(p) => {
-            std::fs::write(p, &out)
-                .map_err(|e| fail(format!("cannot write {}: {e}", p.display())))?;
+            crate::output::write_atomic(p, out.as_bytes())?;
             eprintln!("wrote {}", p.display());
         }
         None => crate::out!("{out}"),
@@ -204,7 +210,7 @@ fn run_passive(
         grid: args.grid.unwrap_or(0),
         starts: args.starts.unwrap_or(3),
         max_evaluations: args.max_evaluations,
-        jobs: args.jobs,
+        jobs: usize::from(args.jobs),
         ..optimize::Settings::default()
     };
     let make = || {
@@ -648,6 +654,8 @@ fn plot(path: &std::path::Path, model: &str, a: &Active) -> Result<(), Failure> 
         "{model}: {} by {} (|{}| <= {})",
         a.objective, a.actuator, a.actuator, a.bound
     );
-    sulky_plot::time_series(path, &title, "t [s]", &series).map_err(fail)?;
+    crate::output::write_via(path, |tmp| {
+        sulky_plot::time_series(tmp, &title, "t [s]", &series).map(|_| ())
+    })?;
     Ok(())
 }

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 use sulky_mech::derive;
-use sulky_model::{Model, load_file, load_str};
+use sulky_model::{Model, load_str};
 
 use crate::Failure;
 use crate::args::{Format, RunArgs};
@@ -55,7 +55,7 @@ fn default_t_end(modes: &Result<sulky_modal::Report, String>) -> f64 {
 
 fn model(args: &RunArgs) -> Result<Model, Failure> {
     let loaded = match &args.model {
-        Some(path) => load_file(path, &[]),
+        Some(path) => crate::model_cmd::load_model(path, &[]),
         None => load_str(EMBEDDED_MODEL, EMBEDDED_NAME, &[]),
     };
     loaded.map_err(|e| Failure::error(e.source.render(&e.diagnostics)))
@@ -86,17 +86,14 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let equations = eom_text(&model, &eq, &assembled, &numeric);
     let free = no_restoring_force(&eq, &assembled);
 
-    let dir = args
+    let target = args
         .output
         .clone()
         .unwrap_or_else(|| PathBuf::from("sulky-out"));
-    std::fs::create_dir_all(&dir).map_err(|e| {
-        Failure::error(format!(
-            "error: cannot create the report folder {}: {e}",
-            dir.display()
-        ))
-    })?;
-    let modes = crate::modes_cmd::stability(&model);
+    // Everything is written into a folder beside the target and swapped in whole at the end.
+    let folder = crate::output::Folder::create(&target)?;
+    let dir = folder.dir().to_path_buf();
+    let modes = crate::modes_cmd::stability(&model, &mut eq, &assembled);
     let settings = settings(&model, &args.solver, Some(default_t_end(&modes)))?;
     let simulation = run_simulation(&model, &settings);
 
@@ -169,12 +166,23 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         Err(f) => {
             report.push_str(&format!(
                 "The simulation failed:\n\n```text\n{}```\n",
-                f.message
+                f.failure.message
             ));
-            Some(f)
+            if let Some(partial) = &f.partial {
+                // What was computed before the failure, marked as such.
+                files.push(write(&dir, "trajectory.partial.csv", &csv(partial))?);
+                report.push_str(&format!(
+                    "\nThe {} rows computed before it, up to t = {} s, are in `trajectory.partial.csv` (incomplete).\n",
+                    partial.t.len(),
+                    sulky_expr::shortest(partial.t.last().copied().unwrap_or(0.0))
+                ));
+            }
+            Some(&f.failure)
         }
     };
     files.insert(0, write(&dir, "report.md", &report)?);
+    let files: Vec<PathBuf> = files.iter().map(|f| folder.final_path(f)).collect();
+    folder.commit()?;
 
     match args.format {
         Format::Json => {

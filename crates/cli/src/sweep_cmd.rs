@@ -1,6 +1,5 @@
 //! `sulky sweep` and `sulky merge`: parameter sweeps, sharded across machines if need be.
 
-use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -27,6 +26,13 @@ fn shard(args: &SweepArgs) -> Result<Shard, Failure> {
 }
 
 pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
+    crate::output::refuse_overwriting_inputs(
+        &[
+            ("-o", args.output.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[&args.model],
+    )?;
     let model = crate::model_cmd::load(&args.model, &args.set, crate::EXIT_ERROR)?;
     let ranges: Vec<Range> = args
         .vary
@@ -51,12 +57,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
             "a shard writes its rows and manifest to a file: give -o FILE",
         ));
     }
-    let params = |n: &str| model.parameter(n).map(|p| p.value);
-    let units: &dyn sulky_expr::UnitResolver = match model.units {
-        sulky_model::UnitSystem::Si => &sulky_units::SiUnits,
-        sulky_model::UnitSystem::None => &sulky_expr::NoUnits,
-    };
-    let grid = Grid::expand(&ranges, &params, units).map_err(fail)?;
+    let grid = expand(&model, &ranges)?;
     let time_domain = metrics
         .iter()
         .any(|m| m.parts.iter().any(|p| p.is_time_domain()));
@@ -73,49 +74,108 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     )
     .map_err(fail)?;
     let path = evaluator.path_description();
+    let names: Vec<String> = metrics.iter().map(|m| m.text.clone()).collect();
+    let definition = definition(args);
+    let fingerprints = Fingerprints {
+        model: sulky_study::fingerprint(&model.source.text),
+        sweep: sulky_study::fingerprint(&definition),
+        shard,
+    };
 
-    let total = (0..grid.len()).filter(|&k| shard.contains(k)).count();
+    let total = shard.cases_of(grid.len());
+    let mut results = Results {
+        shard,
+        width: evaluator.width(),
+        values: Vec::with_capacity(total * evaluator.width()),
+        errors: Vec::new(),
+    };
+    let header = sulky_study::table::header(&grid.names, &names);
+    // Rows go out as the blocks finish, in case order: into FILE.partial, checkpointed, when
+    // a file is given; to stdout otherwise.
+    let mut partial = match &args.output {
+        Some(p) => Some(Partial::start(
+            p,
+            &header,
+            &fingerprints,
+            args.resume,
+            &grid,
+            &names,
+            &mut results,
+        )?),
+        None => {
+            crate::outln!("{header}");
+            None
+        }
+    };
+    let resumed = results.len();
     let bar = indicatif::ProgressBar::new(total as u64);
     if !std::io::stderr().is_terminal() {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let started = Instant::now();
-    let results = sulky_study::run(&grid, shard, &evaluator, args.jobs, &|d| {
-        bar.set_position(d as u64);
-    })
-    .map_err(fail)?;
+    let mut write_s = 0.0;
+    let run = sulky_study::run_blocks(
+        &grid,
+        shard,
+        &evaluator,
+        usize::from(args.jobs),
+        resumed,
+        &|d| bar.set_position(d as u64),
+        &mut |block| {
+            results.extend(&block);
+            let written = Instant::now();
+            let rows = block.first..block.first + block.values.len() / block.width.max(1);
+            let text = results.csv_rows(&grid, rows);
+            let outcome = match partial.as_mut() {
+                Some(p) => p.append(&text, results.len()).map_err(|f| f.message),
+                None => {
+                    crate::out!("{text}");
+                    Ok(())
+                }
+            };
+            write_s += written.elapsed().as_secs_f64();
+            outcome
+        },
+    );
     bar.finish_and_clear();
-    let compute_s = started.elapsed().as_secs_f64();
+    if let Err(e) = run {
+        let kept = match &partial {
+            Some(p) => format!(
+                "\n  = note: the {} cases done are kept in {}; `--resume` continues from there",
+                results.len(),
+                p.data.display()
+            ),
+            None => String::new(),
+        };
+        return Err(fail(format!("{e}{kept}")));
+    }
+    let compute_s = started.elapsed().as_secs_f64() - write_s;
 
-    let names: Vec<String> = metrics.iter().map(|m| m.text.clone()).collect();
-    let written = Instant::now();
-    let csv = sulky_study::csv(&grid, &names, &results);
     let mut files = Vec::new();
-    match &args.output {
-        Some(p) => {
-            write(p, &csv)?;
-            files.push(p.display().to_string());
-            if shard.count > 1 || args.shard.is_some() {
-                let m = manifest(
-                    &model.source.text,
-                    args,
-                    &grid,
-                    &names,
-                    shard,
-                    results.len(),
-                );
-                let mp = manifest_path(p);
-                write(&mp, &format!("{m:#}\n"))?;
-                files.push(mp.display().to_string());
-            }
+    let finishing = Instant::now();
+    if let (Some(p), Some(out)) = (partial.take(), &args.output) {
+        p.finish()?;
+        files.push(out.display().to_string());
+        if shard.count > 1 || args.shard.is_some() {
+            let m = manifest(
+                &model,
+                args,
+                &definition,
+                &grid,
+                &names,
+                shard,
+                results.len(),
+            );
+            let mp = manifest_path(out);
+            write(&mp, &format!("{m:#}\n"))?;
+            files.push(mp.display().to_string());
         }
-        None => crate::out!("{csv}"),
     }
     if let Some(plot) = &args.plot {
         heat_map(plot, &model.name, &grid, &names, &results)?;
         files.push(plot.display().to_string());
     }
-    let write_s = written.elapsed().as_secs_f64();
+    write_s += finishing.elapsed().as_secs_f64();
 
     let first_failure = results.errors.first().map(|(r, e)| (results.index(*r), e));
     let extremes = sulky_study::extremes(&names, &results);
@@ -131,6 +191,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         "model": model.name,
         "cases": results.len(),
         "cases_total": grid.len(),
+        "resumed_from": resumed,
         "shard": format!("{}/{}", shard.index, shard.count),
         "path": path,
         "compute_s": compute_s,
@@ -154,7 +215,239 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     } else {
         eprint!("{text}");
     }
+    if !results.is_empty() && results.errors.len() == results.len() {
+        let why = first_failure.map_or(String::new(), |(_, e)| e.clone());
+        return Err(Failure {
+            code: crate::simulate_cmd::EXIT_SOLVER,
+            message: format!(
+                "error: every one of the {} cases failed; the first: {why}",
+                results.len()
+            ),
+        });
+    }
     Ok(())
+}
+
+/// The cases of `ranges` (counted first: a sweep too large to run is refused at once).
+fn expand(model: &sulky_model::Model, ranges: &[Range]) -> Result<Grid, Failure> {
+    let params = |n: &str| model.parameter(n).map(|p| p.value);
+    let units: &dyn sulky_expr::UnitResolver = match model.units {
+        sulky_model::UnitSystem::Si => &sulky_units::SiUnits,
+        sulky_model::UnitSystem::None => &sulky_expr::NoUnits,
+    };
+    Grid::expand(ranges, &params, units).map_err(fail)
+}
+
+/// What identifies a sweep's rows: its model, its definition and its shard.
+struct Fingerprints {
+    model: String,
+    sweep: String,
+    shard: Shard,
+}
+
+/// A sweep's CSV being written as FILE.partial, with a checkpoint FILE.partial.json (the rows
+/// and bytes the data file holds, synced) at most once a second; renamed to FILE when done.
+struct Partial {
+    out: PathBuf,
+    data: PathBuf,
+    checkpoint: PathBuf,
+    file: std::fs::File,
+    bytes: u64,
+    identity: Value,
+    last_checkpoint: Instant,
+}
+
+impl Partial {
+    /// Starts FILE.partial with the header, or, resuming, reopens it at its checkpoint (the
+    /// rows after it, perhaps torn by a kill, are dropped) and reads its rows back into
+    /// `results`, each checked against the sweep.
+    fn start(
+        out: &Path,
+        header: &str,
+        fp: &Fingerprints,
+        resume: bool,
+        grid: &Grid,
+        metrics: &[String],
+        results: &mut Results,
+    ) -> Result<Partial, Failure> {
+        let data = suffixed(out, ".partial");
+        let checkpoint = suffixed(out, ".partial.json");
+        let identity = json!({
+            "format": "sulky-sweep-checkpoint",
+            "model_hash": fp.model,
+            "sweep_hash": fp.sweep,
+            "shard": {"index": fp.shard.index, "count": fp.shard.count},
+        });
+        let io =
+            |what: &Path, e: std::io::Error| fail(format!("cannot write {}: {e}", what.display()));
+        let saved = if resume {
+            Partial::saved(&data, &checkpoint, &identity)?
+        } else {
+            if data.exists() {
+                eprintln!(
+                    "note: {} is left from an interrupted run of a sweep and is replaced; give --resume to continue one",
+                    data.display()
+                );
+            }
+            None
+        };
+        let Some((rows, bytes)) = saved else {
+            let mut file = std::fs::File::create(&data).map_err(|e| io(&data, e))?;
+            let line = format!("{header}\n");
+            std::io::Write::write_all(&mut file, line.as_bytes()).map_err(|e| io(&data, e))?;
+            let mut p = Partial {
+                out: out.to_path_buf(),
+                data,
+                checkpoint,
+                file,
+                bytes: line.len() as u64,
+                identity,
+                last_checkpoint: Instant::now(),
+            };
+            p.save_checkpoint(0)?;
+            return Ok(p);
+        };
+        // Resume: the data file up to the checkpoint, every row checked.
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&data)
+            .map_err(|e| io(&data, e))?;
+        file.set_len(bytes).map_err(|e| io(&data, e))?;
+        let text = std::fs::read_to_string(&data)
+            .map_err(|e| fail(format!("cannot read {}: {e}", data.display())))?;
+        let mut lines = text.lines();
+        if lines.next() != Some(header) {
+            return Err(fail(format!(
+                "{} has another header than this sweep's; it cannot be resumed",
+                data.display()
+            )));
+        }
+        for (r, line) in lines.enumerate() {
+            let at = |e: String| fail(format!("{}:{}: {e}", data.display(), r + 2));
+            let row = sulky_study::parse_row(line, &grid.names, metrics).map_err(at)?;
+            sulky_study::check_row(&row, grid).map_err(at)?;
+            if row.index != results.index(r) {
+                return Err(at(format!(
+                    "case {} where the shard's row {r} is case {}",
+                    row.index,
+                    results.index(r)
+                )));
+            }
+            match row.metrics {
+                Ok(v) => results.values.extend(v),
+                Err(e) => {
+                    results
+                        .values
+                        .extend(std::iter::repeat_n(f64::NAN, results.width));
+                    results.errors.push((r, e));
+                }
+            }
+        }
+        if results.len() != rows {
+            return Err(fail(format!(
+                "{} holds {} rows where its checkpoint says {rows}",
+                data.display(),
+                results.len()
+            )));
+        }
+        let mut file = file;
+        std::io::Seek::seek(&mut file, std::io::SeekFrom::End(0)).map_err(|e| io(&data, e))?;
+        eprintln!("note: resuming after {rows} cases from {}", data.display());
+        Ok(Partial {
+            out: out.to_path_buf(),
+            data,
+            checkpoint,
+            file,
+            bytes,
+            identity,
+            last_checkpoint: Instant::now(),
+        })
+    }
+
+    /// The (rows, bytes) of the checkpoint of an interrupted run of this very sweep; None when
+    /// there is nothing to resume.
+    fn saved(
+        data: &Path,
+        checkpoint: &Path,
+        identity: &Value,
+    ) -> Result<Option<(usize, u64)>, Failure> {
+        let Ok(text) = std::fs::read_to_string(checkpoint) else {
+            eprintln!(
+                "note: no checkpoint at {}: nothing to resume, starting from the first case",
+                checkpoint.display()
+            );
+            return Ok(None);
+        };
+        let c: Value = serde_json::from_str(&text)
+            .map_err(|e| fail(format!("{} is not a checkpoint: {e}", checkpoint.display())))?;
+        for key in ["format", "model_hash", "sweep_hash", "shard"] {
+            if c[key] != identity[key] {
+                return Err(fail(format!(
+                    "{} belongs to another sweep (its {key} is {} where this one's is {}); run without --resume to start over",
+                    checkpoint.display(),
+                    c[key],
+                    identity[key]
+                )));
+            }
+        }
+        let (Some(rows), Some(bytes)) = (c["rows"].as_u64(), c["bytes"].as_u64()) else {
+            return Err(fail(format!(
+                "{} has no rows and bytes",
+                checkpoint.display()
+            )));
+        };
+        let length = std::fs::metadata(data).map(|m| m.len()).unwrap_or(0);
+        if length < bytes {
+            return Err(fail(format!(
+                "{} holds {length} bytes where its checkpoint says {bytes}: it was cut short; run without --resume to start over",
+                data.display()
+            )));
+        }
+        Ok(Some((rows as usize, bytes)))
+    }
+
+    /// Appends rows (`rows` in all now) and checkpoints when a second has passed.
+    fn append(&mut self, text: &str, rows: usize) -> Result<(), Failure> {
+        std::io::Write::write_all(&mut self.file, text.as_bytes())
+            .map_err(|e| fail(format!("cannot write {}: {e}", self.data.display())))?;
+        self.bytes += text.len() as u64;
+        if self.last_checkpoint.elapsed().as_secs_f64() >= 1.0 {
+            self.save_checkpoint(rows)?;
+        }
+        Ok(())
+    }
+
+    /// Syncs the data and records how much of it is complete.
+    fn save_checkpoint(&mut self, rows: usize) -> Result<(), Failure> {
+        self.file
+            .sync_data()
+            .map_err(|e| fail(format!("cannot write {}: {e}", self.data.display())))?;
+        let mut c = self.identity.clone();
+        c["rows"] = json!(rows);
+        c["bytes"] = json!(self.bytes);
+        write(&self.checkpoint, &format!("{c:#}\n"))?;
+        self.last_checkpoint = Instant::now();
+        Ok(())
+    }
+
+    /// Syncs the data, renames it to the final name and removes the checkpoint.
+    fn finish(self) -> Result<(), Failure> {
+        self.file
+            .sync_all()
+            .map_err(|e| fail(format!("cannot write {}: {e}", self.data.display())))?;
+        std::fs::rename(&self.data, &self.out)
+            .map_err(|e| fail(format!("cannot write {}: {e}", self.out.display())))?;
+        let _ = std::fs::remove_file(&self.checkpoint);
+        Ok(())
+    }
+}
+
+/// `path` with `suffix` appended to its file name.
+fn suffixed(path: &Path, suffix: &str) -> PathBuf {
+    let mut s = path.as_os_str().to_owned();
+    s.push(suffix);
+    PathBuf::from(s)
 }
 
 fn summary_text(s: &Value) -> String {
@@ -193,40 +486,53 @@ fn summary_text(s: &Value) -> String {
 }
 
 fn write(path: &Path, text: &str) -> Result<(), Failure> {
-    std::fs::write(path, text).map_err(|e| fail(format!("cannot write {}: {e}", path.display())))
+    crate::output::write_atomic(path, text.as_bytes())
 }
 
 fn manifest_path(csv: &Path) -> PathBuf {
-    let mut s = csv.as_os_str().to_owned();
-    s.push(".manifest.json");
-    PathBuf::from(s)
+    suffixed(csv, ".manifest.json")
 }
 
-/// What a shard did, and fingerprints that tell whether shards belong together.
+/// Everything that defines a sweep's rows besides the model, as canonical JSON text (keys
+/// sorted): its fingerprint is the `sweep_hash` of manifests and checkpoints, and `merge`
+/// reads the ranges back from it.
+fn definition(args: &SweepArgs) -> String {
+    json!({
+        "vary": args.vary,
+        "metric": args.metric,
+        "set": args.set,
+        "t_end": args.solver.t_end,
+        "output_step": args.solver.output_step,
+        "settle": args.settle,
+        "method": args.solver.method,
+        "dt": args.solver.dt,
+        "rtol": args.solver.rtol,
+        "atol": args.solver.atol,
+    })
+    .to_string()
+}
+
+/// What a shard did, with what `merge` needs to check every row against the sweep: the model's
+/// text, the sweep's definition and their fingerprints.
 fn manifest(
-    model_text: &str,
+    model: &sulky_model::Model,
     args: &SweepArgs,
+    definition: &str,
     grid: &Grid,
     metrics: &[String],
     shard: Shard,
     done: usize,
 ) -> Value {
-    let definition = format!(
-        "vary {:?} metric {:?} set {:?} t-end {:?} output-step {:?} settle {} method {:?} dt {:?} rtol {:?} atol {:?}",
-        args.vary,
-        args.metric,
-        args.set,
-        args.solver.t_end,
-        args.solver.output_step,
-        args.settle,
-        args.solver.method,
-        args.solver.dt,
-        args.solver.rtol,
-        args.solver.atol
-    );
+    let parsed: Value = serde_json::from_str(definition).unwrap_or(Value::Null);
     json!({
-        "model_hash": sulky_study::fingerprint(model_text),
-        "sweep_hash": sulky_study::fingerprint(&definition),
+        "format": MANIFEST_FORMAT,
+        "version": MANIFEST_VERSION,
+        "model": model.name,
+        "model_file": args.model.display().to_string(),
+        "model_text": model.source.text,
+        "definition": parsed,
+        "model_hash": sulky_study::fingerprint(&model.source.text),
+        "sweep_hash": sulky_study::fingerprint(definition),
         "shard": {"index": shard.index, "count": shard.count},
         "cases_total": grid.len(),
         "cases_done": done,
@@ -234,6 +540,11 @@ fn manifest(
         "metrics": metrics,
     })
 }
+
+/// What a manifest says it is.
+const MANIFEST_FORMAT: &str = "sulky-sweep-manifest";
+/// The manifest layout this version writes and reads.
+const MANIFEST_VERSION: u64 = 2;
 
 fn heat_map(
     path: &Path,
@@ -307,107 +618,161 @@ fn heat_map(
     } else {
         (z, metrics[0].clone())
     };
-    sulky_plot::heat_map(
-        path,
-        title,
-        &grid.names[0],
-        &outer,
-        &y_label,
-        &y,
-        &z_label,
-        &z,
-    )
-    .map_err(fail)?;
-    Ok(())
+    crate::output::write_via(path, |tmp| {
+        sulky_plot::heat_map(
+            tmp,
+            title,
+            &grid.names[0],
+            &outer,
+            &y_label,
+            &y,
+            &z_label,
+            &z,
+        )
+        .map(|_| ())
+    })
 }
 
 pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
     if args.parts.is_empty() {
         return Err(fail("give the shard files to merge"));
     }
-    let mut reference: Option<Value> = None;
-    let mut header: Option<String> = None;
-    let mut rows: BTreeMap<usize, String> = BTreeMap::new();
-    let mut duplicates = Vec::new();
-    for part in &args.parts {
-        let mp = manifest_path(part);
-        let m: Value = std::fs::read_to_string(&mp)
-            .map_err(|e| fail(format!("cannot read the manifest {}: {e}", mp.display())))
-            .and_then(|t| {
-                serde_json::from_str(&t)
-                    .map_err(|e| fail(format!("{} is not a manifest: {e}", mp.display())))
-            })?;
-        if let Some(r) = &reference {
-            for key in [
-                "model_hash",
-                "sweep_hash",
-                "cases_total",
-                "names",
-                "metrics",
-            ] {
+    let manifests: Vec<PathBuf> = args.parts.iter().map(|p| manifest_path(p)).collect();
+    let inputs: Vec<&Path> = args
+        .parts
+        .iter()
+        .chain(&manifests)
+        .map(PathBuf::as_path)
+        .collect();
+    crate::output::refuse_overwriting_inputs(&[("-o", Some(&args.output))], &inputs)?;
+    // Every manifest read and checked against its own fingerprints, and all of them against
+    // the first.
+    let mut shards: Vec<(PathBuf, Value)> = Vec::new();
+    for (part, mp) in args.parts.iter().zip(&manifests) {
+        let m = read_manifest(mp)?;
+        if let Some((first, r)) = shards.first() {
+            for key in ["model_hash", "sweep_hash", "names", "metrics"] {
                 if r[key] != m[key] {
                     return Err(fail(format!(
                         "{} belongs to another sweep: its {key} is {} where {} has {}",
                         part.display(),
                         m[key],
-                        args.parts[0].display(),
+                        first.display(),
                         r[key]
                     )));
                 }
             }
-        } else {
-            reference = Some(m.clone());
-        }
-        let text = std::fs::read_to_string(part)
-            .map_err(|e| fail(format!("cannot read {}: {e}", part.display())))?;
-        let mut lines = text.lines();
-        let h = lines.next().unwrap_or("").to_string();
-        if header.as_ref().is_some_and(|x| *x != h) {
-            return Err(fail(format!("{} has another header", part.display())));
-        }
-        header = Some(h);
-        for line in lines.filter(|l| !l.is_empty()) {
-            let index: usize = line
-                .split(',')
-                .next()
-                .and_then(|i| i.parse().ok())
-                .ok_or_else(|| {
-                    fail(format!(
-                        "{}: a row without an index: {line}",
-                        part.display()
-                    ))
-                })?;
-            if rows.insert(index, line.to_string()).is_some() {
-                duplicates.push(index);
+            if r["shard"]["count"] != m["shard"]["count"] {
+                return Err(fail(format!(
+                    "{} is shard {} of {} where {} is one of {}",
+                    part.display(),
+                    m["shard"]["index"],
+                    m["shard"]["count"],
+                    first.display(),
+                    r["shard"]["count"]
+                )));
             }
         }
+        shards.push((part.clone(), m));
     }
-    let reference = reference.unwrap_or_default();
-    let total = reference["cases_total"].as_u64().unwrap_or(0) as usize;
-    if !duplicates.is_empty() {
-        duplicates.sort_unstable();
+    // The cases are recomputed from the model and the sweep's definition, never taken from
+    // the manifest: its cases_total must agree.
+    let reference = &shards[0].1;
+    let grid = grid_of(&shards[0].0, reference)?;
+    let total = grid.len();
+    let names = strings(&reference["names"]);
+    let metrics = strings(&reference["metrics"]);
+    if names != grid.names {
         return Err(fail(format!(
-            "{} cases appear more than once (the first: {:?}); was a shard given twice?",
-            duplicates.len(),
-            &duplicates[..duplicates.len().min(5)]
+            "{}: the manifest names the swept parameters {names:?}, its definition {:?}",
+            manifest_path(&shards[0].0).display(),
+            grid.names
         )));
     }
-    let missing: Vec<usize> = (0..total).filter(|k| !rows.contains_key(k)).collect();
+    let count = reference["shard"]["count"].as_u64().unwrap_or(0) as usize;
+    let header = sulky_study::table::header(&grid.names, &metrics);
+    let mut rows: Vec<Option<String>> = Vec::new();
+    rows.resize(total, None);
+    let mut seen_shards = vec![None::<&Path>; count];
+    for (part, m) in &shards {
+        let mp = manifest_path(part);
+        if m["cases_total"].as_u64() != Some(total as u64) {
+            return Err(fail(format!(
+                "{}: the manifest says the sweep has {} cases, but its definition gives {total}",
+                mp.display(),
+                m["cases_total"]
+            )));
+        }
+        let index = m["shard"]["index"].as_u64().unwrap_or(u64::MAX) as usize;
+        let shard = Shard { index, count };
+        if index >= count {
+            return Err(fail(format!(
+                "{}: shard {index} of {count} does not exist",
+                mp.display()
+            )));
+        }
+        if let Some(other) = seen_shards[index] {
+            return Err(fail(format!(
+                "{} and {} are both shard {index} of {count}; was a shard given twice?",
+                other.display(),
+                part.display()
+            )));
+        }
+        seen_shards[index] = Some(part);
+        let text = crate::model_cmd::read_limited(part, crate::model_cmd::MAX_INPUT_DEFAULT)?;
+        let mut lines = text.split_inclusive('\n').enumerate();
+        match lines.next() {
+            Some((_, h)) if h.trim_end_matches(['\n', '\r']) == header => {}
+            Some((_, h)) => {
+                return Err(fail(format!(
+                    "{}:1: the header is `{}` where the sweep's is `{header}`",
+                    part.display(),
+                    h.trim_end()
+                )));
+            }
+            None => return Err(fail(format!("{} is empty", part.display()))),
+        }
+        let mut done = 0usize;
+        for (k, line) in lines {
+            let at = |e: String| fail(format!("{}:{}: {e}", part.display(), k + 1));
+            let Some(body) = line.strip_suffix('\n') else {
+                return Err(at(
+                    "the last line is cut short (no end of line): the shard was not written to the end; run it again".into(),
+                ));
+            };
+            let row = sulky_study::parse_row(body, &grid.names, &metrics).map_err(at)?;
+            sulky_study::check_row(&row, &grid).map_err(at)?;
+            if !shard.contains(row.index) {
+                return Err(at(format!(
+                    "case {} does not belong to shard {index} of {count}",
+                    row.index
+                )));
+            }
+            if rows[row.index].is_some() {
+                return Err(at(format!("case {} appears twice", row.index)));
+            }
+            rows[row.index] = Some(body.to_string());
+            done += 1;
+        }
+        let expected = shard.cases_of(total);
+        if done != expected || m["cases_done"].as_u64() != Some(done as u64) {
+            return Err(fail(format!(
+                "{} holds {done} cases where shard {index} of {count} has {expected} (its manifest says {}); run the shard again",
+                part.display(),
+                m["cases_done"]
+            )));
+        }
+    }
+    let missing: Vec<usize> = (0..count).filter(|&i| seen_shards[i].is_none()).collect();
     if !missing.is_empty() {
+        let cases = total - rows.iter().filter(|r| r.is_some()).count();
         return Err(fail(format!(
-            "{} of {total} cases are missing (the first: {:?}); run the shards that hold them",
-            missing.len(),
-            &missing[..missing.len().min(5)]
+            "{cases} of {total} cases are missing: shards {missing:?} of {count} were not given; run the shards that hold them"
         )));
     }
-    if let Some(k) = rows.keys().find(|&&k| k >= total) {
-        return Err(fail(format!(
-            "case {k} is outside the sweep's {total} cases"
-        )));
-    }
-    let mut out = header.unwrap_or_default();
+    let mut out = header;
     out.push('\n');
-    for line in rows.values() {
+    for line in rows.iter().flatten() {
         out.push_str(line);
         out.push('\n');
     }
@@ -419,4 +784,72 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
         args.output.display()
     );
     Ok(())
+}
+
+/// A manifest, checked: its format and version, and its fingerprints against its model text
+/// and definition (a manifest edited by hand or cut short is refused).
+fn read_manifest(path: &Path) -> Result<Value, Failure> {
+    let text =
+        crate::model_cmd::read_limited(path, crate::model_cmd::MAX_INPUT_DEFAULT).map_err(|f| {
+            fail(format!(
+                "cannot read the manifest: {}",
+                f.message.trim_start_matches("error: ")
+            ))
+        })?;
+    let m: Value = serde_json::from_str(&text)
+        .map_err(|e| fail(format!("{} is not a manifest: {e}", path.display())))?;
+    if m["format"] != MANIFEST_FORMAT || m["version"] != MANIFEST_VERSION {
+        return Err(fail(format!(
+            "{} is not a version {MANIFEST_VERSION} sweep manifest (written by an older sulky?); run the shard again",
+            path.display()
+        )));
+    }
+    let corrupt = |what: &str| {
+        fail(format!(
+            "{} is corrupt: {what}; run the shard again",
+            path.display()
+        ))
+    };
+    let model_text = m["model_text"]
+        .as_str()
+        .ok_or_else(|| corrupt("it has no model text"))?;
+    if sulky_study::fingerprint(model_text) != m["model_hash"] {
+        return Err(corrupt("its model text does not match its model_hash"));
+    }
+    if sulky_study::fingerprint(&m["definition"].to_string()) != m["sweep_hash"] {
+        return Err(corrupt("its definition does not match its sweep_hash"));
+    }
+    Ok(m)
+}
+
+/// The sweep's cases from a manifest's model text and definition.
+fn grid_of(part: &Path, m: &Value) -> Result<Grid, Failure> {
+    let origin = m["model_file"].as_str().unwrap_or("<manifest>");
+    let set = strings(&m["definition"]["set"]);
+    let overrides = crate::model_cmd::overrides(&set)?;
+    let model = sulky_model::load_str(m["model_text"].as_str().unwrap_or(""), origin, &overrides)
+        .map_err(|e| {
+        fail(format!(
+            "the model in {} does not load: {}",
+            manifest_path(part).display(),
+            e.source.render(&e.diagnostics)
+        ))
+    })?;
+    let ranges: Vec<Range> = strings(&m["definition"]["vary"])
+        .iter()
+        .map(|v| Range::parse(v))
+        .collect::<Result<_, _>>()
+        .map_err(fail)?;
+    expand(&model, &ranges)
+}
+
+/// A JSON list of strings (empty when it is not one).
+fn strings(v: &Value) -> Vec<String> {
+    v.as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|s| s.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default()
 }
