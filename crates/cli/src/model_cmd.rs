@@ -81,10 +81,10 @@ pub(crate) fn print_warnings(model: &Model) {
 
 pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
     let overrides = overrides(&args.set)?;
-    let result = load_model(&args.model, &overrides);
+    let mut result = load_model(&args.model, &overrides);
     let (mut ok, source, mut diagnostics) = match &result {
-        Ok(m) => (true, &m.source, m.warnings.clone()),
-        Err(e) => (false, &e.source, e.diagnostics.0.clone()),
+        Ok(m) => (true, m.source.clone(), m.warnings.clone()),
+        Err(e) => (false, e.source.clone(), e.diagnostics.0.clone()),
     };
     // A valid model is also derived and the structure of its matrices checked (a model with
     // no dynamics, or a coordinate no equation determines, is an error at its declaration),
@@ -92,13 +92,16 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
     // warning, exit 0).
     let mut structure: Vec<String> = Vec::new();
     let mut stability = None;
-    if let Ok(model) = &result {
+    if let Ok(model) = &mut result {
         match derive(model) {
             Err(d) => structure.push(format!(
                 "the equations cannot be derived:\n{}",
                 model.source.render(&d)
             )),
             Ok(mut eq) => {
+                // From here on `check` needs only the coordinates, names and units: the
+                // expanded components (half the memory of a million-coordinate chain) go.
+                model.components = Vec::new();
                 let a = eq.assemble();
                 let numeric = eq
                     .numeric(&a)

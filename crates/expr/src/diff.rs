@@ -11,6 +11,8 @@
     reason = "canonical forms compare numbers exactly: 1, -1, 1/2 and 2 are identities or special forms, not approximations"
 )]
 
+use smallvec::SmallVec;
+
 use crate::hash::FastMap;
 
 use crate::func::Func;
@@ -56,12 +58,16 @@ impl Pool {
     /// assert_eq!(pool.to_text(d), "3*x^2 + cos(x)");
     /// ```
     pub fn diff(&mut self, e: Expr, leaf: Leaf) -> Expr {
-        self.derive(
-            e,
-            &Wrt::Partial(leaf),
-            &mut FastMap::default(),
-            &Budget::unlimited(),
-        )
+        // The memo's table is the pool's, kept between calls: most derivatives are of small
+        // expressions, and a fresh table would be allocated and grown for each.
+        let mut memo = std::mem::take(&mut self.diff_memo);
+        memo.clear();
+        let d = self.derive(e, &Wrt::Partial(leaf), &mut memo, &Budget::unlimited());
+        if memo.capacity() <= 1 << 16 {
+            // A table grown by one large derivative is not kept.
+            self.diff_memo = memo;
+        }
+        d
     }
 
     /// The total time derivative of `e`. Symbols for which `time_varying` is false are
@@ -116,13 +122,13 @@ impl Pool {
             // Over budget: finish fast; the caller discards the result.
             return self.num(0.0);
         }
-        let d = match self.node(e).clone() {
-            Node::Num(_) | Node::Pi => self.num(0.0),
-            Node::Time => {
+        let d = match View::of(self.node(e)) {
+            View::Num | View::Pi => self.num(0.0),
+            View::Time => {
                 let hit = matches!(wrt, Wrt::Partial(Leaf::Time) | Wrt::Time(_));
                 self.num(if hit { 1.0 } else { 0.0 })
             }
-            Node::Sym(n, order) => match wrt {
+            View::Sym(n, order) => match wrt {
                 Wrt::Partial(leaf) => {
                     let hit = *leaf == Leaf::Sym(n, order);
                     self.num(if hit { 1.0 } else { 0.0 })
@@ -135,22 +141,22 @@ impl Pool {
                     }
                 }
             },
-            Node::Add(terms) => {
-                let d: Vec<Expr> = terms
+            View::Add(terms) => {
+                let d: SmallVec<[Expr; 8]> = terms
                     .iter()
                     .map(|&t| self.derive(t, wrt, memo, budget))
                     .collect();
                 self.add(d)
             }
-            Node::Mul(factors) => {
+            View::Mul(factors) => {
                 // Product rule: Σ_i f_i' Π_{j≠i} f_j, skipping factors whose derivative is 0.
-                let mut terms = Vec::new();
+                let mut terms: SmallVec<[Expr; 8]> = SmallVec::new();
                 for i in 0..factors.len() {
                     let di = self.derive(factors[i], wrt, memo, budget);
                     if self.is_num(di, 0.0) {
                         continue;
                     }
-                    let mut product: Vec<Expr> = Vec::with_capacity(factors.len());
+                    let mut product: SmallVec<[Expr; 8]> = SmallVec::with_capacity(factors.len());
                     product.push(di);
                     product.extend(
                         factors
@@ -163,7 +169,7 @@ impl Pool {
                 }
                 self.add(terms)
             }
-            Node::Pow(b, x) => {
+            View::Pow(b, x) => {
                 let db = self.derive(b, wrt, memo, budget);
                 let dx = self.derive(x, wrt, memo, budget);
                 if self.is_num(b, 0.0) {
@@ -187,7 +193,7 @@ impl Pool {
                     self.mul([e, s])
                 }
             }
-            Node::Call(Func::Log, args)
+            View::Call(Func::Log, args)
                 if matches!(self.node(args[0]), Node::Call(Func::Abs, _)) =>
             {
                 // d log|u| = u'/u (the chain rule through |u| would give sign(u) u'/|u|).
@@ -196,8 +202,8 @@ impl Pool {
                 let inv = self.powf(u, -1.0);
                 self.mul([du, inv])
             }
-            Node::Call(f, args) => {
-                let da: Vec<Expr> = args
+            View::Call(f, args) => {
+                let da: SmallVec<[Expr; 4]> = args
                     .iter()
                     .map(|&a| self.derive(a, wrt, memo, budget))
                     .collect();
@@ -291,5 +297,33 @@ impl Pool {
             }
         };
         self.mul([outer, d])
+    }
+}
+
+/// A node's kind and operands, copied out of the pool (inline up to eight operands) so that
+/// differentiating does not clone the node's boxed operand list.
+enum View {
+    Num,
+    Pi,
+    Time,
+    Sym(crate::pool::Name, u8),
+    Add(SmallVec<[Expr; 8]>),
+    Mul(SmallVec<[Expr; 8]>),
+    Pow(Expr, Expr),
+    Call(Func, SmallVec<[Expr; 8]>),
+}
+
+impl View {
+    fn of(node: &Node) -> View {
+        match node {
+            Node::Num(_) => View::Num,
+            Node::Pi => View::Pi,
+            Node::Time => View::Time,
+            Node::Sym(n, order) => View::Sym(*n, *order),
+            Node::Add(c) => View::Add(SmallVec::from_slice(c)),
+            Node::Mul(c) => View::Mul(SmallVec::from_slice(c)),
+            Node::Pow(a, b) => View::Pow(*a, *b),
+            Node::Call(f, c) => View::Call(*f, SmallVec::from_slice(c)),
+        }
     }
 }

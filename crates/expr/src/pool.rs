@@ -92,22 +92,70 @@ pub enum Node {
     Call(Func, Box<[Expr]>),
 }
 
-/// A node's hash for the interning table.
-fn hash_node(node: &Node) -> u64 {
+/// A node with operands, named without building it: [`Pool::intern_operands`] looks one up
+/// from a borrowed slice, so a node that exists already costs no allocation.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Shape {
+    Add,
+    Mul,
+    Call(Func),
+}
+
+/// The 32-bit hash of a node with operands: the same for [`hash_node`] of the built node.
+fn hash_operands(shape: Shape, operands: &[Expr]) -> u32 {
     use std::hash::{Hash, Hasher};
     let mut h = crate::hash::FastHasher::default();
-    node.hash(&mut h);
-    h.finish()
+    match shape {
+        Shape::Add => h.write_u8(4),
+        Shape::Mul => h.write_u8(5),
+        Shape::Call(f) => {
+            h.write_u8(7);
+            f.hash(&mut h);
+        }
+    }
+    for e in operands {
+        h.write_u32(e.0);
+    }
+    fold(h.finish())
+}
+
+/// A node's 32-bit hash, kept beside it so the table grows without hashing any node again.
+fn hash_node(node: &Node) -> u32 {
+    use std::hash::{Hash, Hasher};
+    match node {
+        Node::Add(c) => hash_operands(Shape::Add, c),
+        Node::Mul(c) => hash_operands(Shape::Mul, c),
+        Node::Call(f, c) => hash_operands(Shape::Call(*f), c),
+        _ => {
+            let mut h = crate::hash::FastHasher::default();
+            node.hash(&mut h);
+            fold(h.finish())
+        }
+    }
+}
+
+fn fold(h: u64) -> u32 {
+    (h ^ (h >> 32)) as u32
+}
+
+/// The table's 64-bit hash from a stored 32-bit one: the odd multiplier spreads it into the
+/// top bits, which hashbrown uses as its tag.
+fn spread(h: u32) -> u64 {
+    u64::from(h).wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }
 
 /// The store of interned expression nodes and symbol names.
 #[derive(Clone, Debug, Default)]
 pub struct Pool {
     nodes: Vec<Node>,
+    /// Each node's 32-bit hash ([`hash_node`]), so that growing `index` rehashes no node.
+    hashes: Vec<u32>,
     /// Handles by their node's hash; the nodes themselves live in `nodes` only.
     index: hashbrown::HashTable<Expr>,
     names: Vec<String>,
     name_index: FastMap<String, Name>,
+    /// The table [`Pool::diff`] memoises in, kept so each call need not allocate one.
+    pub(crate) diff_memo: FastMap<Expr, Expr>,
     /// Operands the sum and product constructors have flattened so far (each is hashed,
     /// merged and sorted): the cost of building, which bounded derivatives limit.
     work: u64,
@@ -164,14 +212,43 @@ impl Pool {
     fn intern(&mut self, node: Node) -> Expr {
         let hash = hash_node(&node);
         let nodes = &self.nodes;
-        if let Some(&e) = self.index.find(hash, |&e| nodes[e.0 as usize] == node) {
+        if let Some(&e) = self
+            .index
+            .find(spread(hash), |&e| nodes[e.0 as usize] == node)
+        {
             return e;
         }
+        self.push_new(hash, node)
+    }
+
+    /// [`Pool::intern`] of the node `shape(operands)`, built only when it is new.
+    fn intern_operands(&mut self, shape: Shape, operands: &[Expr]) -> Expr {
+        let hash = hash_operands(shape, operands);
+        let nodes = &self.nodes;
+        let same = |&e: &Expr| match (&nodes[e.0 as usize], shape) {
+            (Node::Add(c), Shape::Add) | (Node::Mul(c), Shape::Mul) => **c == *operands,
+            (Node::Call(f, c), Shape::Call(g)) => *f == g && **c == *operands,
+            _ => false,
+        };
+        if let Some(&e) = self.index.find(spread(hash), same) {
+            return e;
+        }
+        let operands: Box<[Expr]> = operands.into();
+        let node = match shape {
+            Shape::Add => Node::Add(operands),
+            Shape::Mul => Node::Mul(operands),
+            Shape::Call(f) => Node::Call(f, operands),
+        };
+        self.push_new(hash, node)
+    }
+
+    fn push_new(&mut self, hash: u32, node: Node) -> Expr {
         let e = Expr(self.nodes.len() as u32);
         self.nodes.push(node);
-        let nodes = &self.nodes;
+        self.hashes.push(hash);
+        let hashes = &self.hashes;
         self.index
-            .insert_unique(hash, e, |&e| hash_node(&nodes[e.0 as usize]));
+            .insert_unique(spread(hash), e, |&e| spread(hashes[e.0 as usize]));
         e
     }
 
@@ -298,7 +375,7 @@ impl Pool {
             return self.num(constants.first().copied().unwrap_or(0.0));
         }
         constants.sort_by(f64::total_cmp);
-        let mut terms: Vec<Expr> = Vec::with_capacity(out.len() + constants.len());
+        let mut terms: SmallVec<[Expr; 8]> = SmallVec::with_capacity(out.len() + constants.len());
         terms.extend(out.iter().map(|&(_, t)| t));
         for c in constants {
             terms.push(self.num(c));
@@ -306,7 +383,7 @@ impl Pool {
         if terms.len() == 1 {
             return terms[0];
         }
-        self.intern(Node::Add(terms.into_boxed_slice()))
+        self.intern_operands(Shape::Add, &terms)
     }
 
     /// Splits a term into its numeric coefficient and the rest: `3*x*y` → `(3, x*y)`.
@@ -319,12 +396,12 @@ impl Pool {
             Node::Mul(factors) => match self.node(factors[0]) {
                 Node::Num(n) => {
                     let c = n.value();
-                    let rest: Vec<Expr> = factors[1..].to_vec();
+                    let rest: SmallVec<[Expr; 8]> = SmallVec::from_slice(&factors[1..]);
                     let rest = if rest.len() == 1 {
                         rest[0]
                     } else {
                         // Still canonical: a sorted, flat product without its number.
-                        self.intern(Node::Mul(rest.into_boxed_slice()))
+                        self.intern_operands(Shape::Mul, &rest)
                     };
                     (c, rest)
                 }
@@ -388,7 +465,7 @@ impl Pool {
                 exponents.push(n, one);
             }
         }
-        let mut out: Vec<Expr> = Vec::with_capacity(exponents.len());
+        let mut out: SmallVec<[Expr; 8]> = SmallVec::with_capacity(exponents.len());
         let mut regroup = false;
         for (base, list) in exponents.into_iter() {
             let exponent = if list.len() == 1 {
@@ -460,7 +537,7 @@ impl Pool {
             let c = self.num(coefficient);
             out.insert(0, c);
         }
-        self.intern(Node::Mul(out.into_boxed_slice()))
+        self.intern_operands(Shape::Mul, &out)
     }
 
     /// For a factor that is a sum, or an integer power of a sum, whose first term has a
@@ -577,7 +654,7 @@ impl Pool {
                 return self.num(v);
             }
         }
-        self.intern(Node::Call(func, args.into()))
+        self.intern_operands(Shape::Call(func), args)
     }
 
     /// The children of a node, in order.
@@ -606,7 +683,16 @@ impl Pool {
                 continue;
             }
             stack.push((e, true));
-            for c in self.children(e).into_iter().rev() {
+            let pair;
+            let children: &[Expr] = match self.node(e) {
+                Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => &[],
+                Node::Add(c) | Node::Mul(c) | Node::Call(_, c) => c,
+                Node::Pow(a, b) => {
+                    pair = [*a, *b];
+                    &pair
+                }
+            };
+            for &c in children.iter().rev() {
                 if !seen.contains(&c) {
                     stack.push((c, false));
                 }

@@ -7,8 +7,9 @@
 //! step is one solve and one product with M. The Krylov basis is kept and fully
 //! re-orthogonalised (twice), which costs O(n·steps) per step and removes the ghost
 //! eigenvalues of plain Lanczos; steps are added until the wanted Ritz pairs have converged.
-//! A shift below zero keeps K − σM positive definite for free structures (singular K), whose
-//! rigid-body modes then come out as ω² ≈ 0.
+//! A shift just below zero (−1e-11 of ‖K‖/‖M‖) keeps K − σM positive definite for free
+//! structures (singular K), whose rigid-body modes then come out as ω² ≈ 0, while leaving the
+//! lowest real modes' θ well apart even on a million-mass chain.
 //!
 //! # References
 //!
@@ -104,7 +105,12 @@ pub(crate) fn lowest_modes(
     };
     let (km, mm) = (max_abs(k), max_abs(m));
     let scale = if km > 0.0 { km / mm } else { 1.0 };
-    let sigma = -1e-8 * scale;
+    // Just below zero, by far less than the wanted ω² are apart: the Ritz values θ = 1/(ω² − σ)
+    // of the lowest modes must be well separated, or Lanczos needs a step per mode it cannot
+    // tell apart (at σ = −1e-8·scale a fixed 1,000,000-mass chain's lowest 40 modes shared θ to
+    // 0.2 %). K − σM stays positive definite for a singular K, with a condition of about 1e11,
+    // whose solves are still accurate to 1e-5.
+    let sigma = -1e-11 * scale;
     // K − σM, both stored by sorted rows, as one sparse matrix.
     let mut triplets = Vec::new();
     for i in 0..n {

@@ -731,6 +731,10 @@ fn finish(
     })
 }
 
+/// ω² at or below this many units of roundoff of ‖K‖/‖M‖ is a rigid-body mode in the sparse
+/// analysis (computed rigid-body modes come out at a few units).
+const SPARSE_ZERO: f64 = 1e3;
+
 /// Above the dense limit: the lowest undamped modes by shift-invert Lanczos.
 fn sparse(system: &System, settings: &Settings) -> Result<Analysis, ModalError> {
     let found = lowest_modes(system, settings.count, settings)?;
@@ -746,7 +750,11 @@ fn sparse(system: &System, settings: &Settings) -> Result<Analysis, ModalError> 
                 .map(|i| c64::new(found.shapes[(i, j)], 0.0))
                 .collect(),
         );
-        if w2.abs() <= settings.rank_tolerance * found.scale {
+        // Zero to within the shift-invert solve's roundoff. The rank tolerance (1e-9 of the
+        // scale) would call a slow but real oscillation rigid: a fixed 100,000-mass chain's
+        // first mode has ω² at 5e-10 of ‖K‖/‖M‖, while a true rigid-body mode comes out near
+        // ε·‖K‖/‖M‖.
+        if w2.abs() <= SPARSE_ZERO * f64::EPSILON * found.scale {
             let mut m = rigid_mode(
                 Mat::from_fn(n, 1, |i, _| shape[i].re).as_ref(),
                 0,

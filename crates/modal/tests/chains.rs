@@ -179,3 +179,26 @@ fn the_10000_mass_chain_gives_its_lowest_modes_by_lanczos() {
         );
     }
 }
+
+#[test]
+fn a_nearly_free_chain_in_the_sparse_analysis_is_not_called_rigid() {
+    // 4,000 masses (above the dense limit) on end springs 10⁸ times softer than the links: the
+    // lowest mode is the chain bouncing as a whole on them, ω² ≈ 2·k_end/(N·m) = 5e-9 s⁻²,
+    // 4e-13 of K's scale. It is an oscillation, not a rigid-body mode: the threshold for zero
+    // follows the roundoff of the shift-invert solve (ε·‖K‖/‖M‖), not the rank tolerance.
+    // A 100,000-mass fixed chain (ω₁² ≈ 1e-6) was called rigid the same way.
+    let text = "sulky: 1\nname: soft-ends\nparameters:\n  N: 4000\n  m: 1 [kg]\n  k: 1000 [N/m]\n  ke: 1e-5 [N/m]\ncoordinates:\n  x: {count: N, unit: m}\ncomponents:\n  - {type: mass, for: i in 1..N, coordinate: \"x[i]\", value: m}\n  - {type: spring, for: i in 1..N-1, between: [\"x[i]\", \"x[i+1]\"], stiffness: k}\n  - {type: spring, between: [0, \"x[1]\"], stiffness: ke}\n  - {type: spring, between: [\"x[N]\", 0], stiffness: ke}\n";
+    let model = sulky_model::load_str(text, "soft-ends.yaml", &[]).unwrap();
+    let sys = System::from_model(&model, &[]).unwrap();
+    let settings = Settings {
+        count: 2,
+        ..Settings::default()
+    };
+    let analysis = analyse(&sys, &settings).unwrap();
+    let first = &analysis.modes[0];
+    assert_eq!(first.class, Class::Undamped, "{:?}", analysis.modes);
+    // Perturbation in k_end·N/k = 4e-5: the estimate holds to about that.
+    let want = (2.0 * 1e-5 / 4000.0f64).sqrt();
+    let got = first.natural_frequency.unwrap();
+    assert!(((got - want) / want).abs() < 1e-3, "{got} vs {want}");
+}
