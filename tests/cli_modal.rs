@@ -107,14 +107,35 @@ fn modes_linearises_a_nonlinear_model_at_the_given_point() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     assert!(
-        text.contains("linearised about theta = 3.142 (the model is nonlinear)"),
+        text.contains("linearised about theta = 3.142, theta' = 0 (the model is nonlinear)"),
         "{text}"
     );
     assert!(text.contains("stability: unstable"), "{text}");
+    // Rates are part of the operating point, named in text and JSON.
+    let o = sulky(&[
+        "modes",
+        "models/examples/pendulum.yaml",
+        "--at",
+        "theta=0.3",
+        "--at",
+        "theta'=2",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j = json(&o);
+    let point = &j["linearised_at"][0];
+    assert_eq!(point["rate"], 2.0, "{j}");
+    // θ'' = −(g/l)·sin θ at θ = 0.3, whatever the rate.
+    let want = -9.80665 / 0.5 * 0.3f64.sin();
+    assert!(
+        (point["acceleration"].as_f64().unwrap() - want).abs() < 1e-12,
+        "{j}"
+    );
     let o = sulky(&["modes", "models/examples/pendulum.yaml", "--at", "phi=1"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        stderr(&o).contains("`phi` is not a coordinate"),
+        stderr(&o).contains("`phi` is not a coordinate or a coordinate's rate"),
         "{}",
         stderr(&o)
     );

@@ -22,9 +22,9 @@ pub struct ModesArgs {
     /// Override a parameter: --set k=60 (repeatable; units allowed).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Linearise a nonlinear model about this coordinate value (SI), the others at their
-    /// initial values: --at theta=0.1 (repeatable).
-    #[arg(long = "at", value_name = "COORDINATE=VALUE")]
+    /// Linearise a nonlinear model about this coordinate value or rate (SI), the others at
+    /// their initial values: --at theta=0.1 --at "theta'=0" (repeatable).
+    #[arg(long = "at", value_name = "COORDINATE[']=VALUE")]
     pub at: Vec<String>,
     /// How many modes to show (all up to 100 coordinates, else 20); above 3,000 coordinates,
     /// how many of the lowest modes to compute (default 10).

@@ -36,15 +36,21 @@ impl ComponentMatrices {
 }
 
 /// Each component's share of M, C and K (and the `lagrangian:` section's, as one more entry),
-/// linearised about the model's initial state with the coordinates in `at` moved, exactly as
-/// [`Equations::linearise`] does; for a linear model the point does not matter. Unknown names
-/// in `at`, and expressions that cannot be evaluated there, are errors naming them.
+/// linearised about the model's initial state with the coordinates and rates in `at` moved and
+/// at the `accelerations` there (those of [`Equations::linearise`]'s result, so that the shares
+/// add up to its matrices; `None` for q'' = 0), exactly as [`Equations::linearise`] does; for a
+/// linear model the point does not matter. Unknown names in `at`, and expressions that cannot
+/// be evaluated there, are errors naming them.
 pub fn component_matrices(
     model: &Model,
     at: &[(String, f64)],
+    accelerations: Option<&[f64]>,
 ) -> Result<Vec<ComponentMatrices>, String> {
     for (name, _) in at {
-        if model.coordinate_index(name).is_none() {
+        if model
+            .coordinate_index(name.strip_suffix('\'').unwrap_or(name))
+            .is_none()
+        {
             return Err(format!(
                 "`{name}` is not a coordinate; the coordinates are {}",
                 model
@@ -110,7 +116,12 @@ pub fn component_matrices(
         energies: None,
     };
     let point = eq.operating_point(at);
-    let values = eq.point_values(&point);
+    let mut values = eq.point_values(&point);
+    if let Some(a) = accelerations {
+        for (leaf, &v) in eq.coordinate_leaves(2).into_iter().zip(a) {
+            values.insert(leaf, v);
+        }
+    }
     let index = eq.jacobian_index();
     parts
         .into_iter()

@@ -1,10 +1,15 @@
 //! Linearisation about an operating point.
 //!
-//! A nonlinear residual r(q, q', q'', u, t) is expanded to first order about a state
-//! (q₀, q₀', q'' = 0) with the inputs and t held at zero: r ≈ r₀ + M δq'' + C δq' + K δq, where
-//! M, C, K are the partial derivatives there. The default operating point is the model's initial
-//! state. When r₀ ≠ 0 the point is not an equilibrium, and the linear model describes motion
-//! about a state that is itself accelerating; [`Linearised::static_residual`] says by how much.
+//! A nonlinear residual r(q, q', q'', u, t) = 0 is expanded to first order about a state
+//! (q*, q*') with the inputs and t held at zero, and about the accelerations q*'' that the
+//! equations themselves give there (r(q*, q*', q*'') = 0): r ≈ M δq'' + C δq' + K δq with M, C,
+//! K the partial derivatives at (q*, q*', q*''). These are the Jacobians of the first-order
+//! system y' = f(y) at that state (∂a/∂q = −M⁻¹K, ∂a/∂q' = −M⁻¹C), also when M depends on q:
+//! taking q'' = 0 instead, as if every state were at rest, gives K the wrong terms
+//! ∂(M(q)·q'')/∂q away from equilibrium. The default operating point is the model's initial
+//! state; `at` moves coordinates (`theta`) and rates (`theta'`). At an equilibrium q*'' = 0 and
+//! [`Linearised::static_residual`] (r at q'' = 0) vanishes; otherwise it says how far off the
+//! point is.
 
 use std::collections::HashMap;
 
@@ -25,23 +30,35 @@ pub struct Linearised {
     pub matrices: NumericMatrices,
     /// The residuals at the operating point with q'' = 0 (zero at an equilibrium).
     pub static_residual: Vec<f64>,
+    /// The accelerations q*'' the equations give at the operating point, in coordinate order,
+    /// about which the matrices were taken: zero at an equilibrium (and for massless
+    /// coordinates, whose equations hold no q''); `None` when they could not be solved for
+    /// (M singular on the coordinates with mass, or more than [`ACCELERATION_LIMIT`]
+    /// coordinates), and the matrices are then taken at q'' = 0.
+    pub accelerations: Option<Vec<f64>>,
 }
+
+/// The most coordinates for which the operating point's accelerations are solved (one dense
+/// factorisation of M).
+pub const ACCELERATION_LIMIT: usize = 2000;
 
 impl Equations {
     /// Linearises about the initial state, with the coordinates named in `at` moved to the
     /// values given (`--at theta=0.1`). Unknown names are an error naming the coordinates.
     pub fn linearise(&mut self, at: &[(String, f64)]) -> Result<Linearised, String> {
         for (name, _) in at {
-            if !self.coordinates.contains(name) {
+            let coordinate = name.strip_suffix('\'').unwrap_or(name);
+            if !self.coordinates.iter().any(|c| c == coordinate) {
                 return Err(format!(
-                    "`{name}` is not a coordinate; the coordinates are {}",
-                    self.coordinates.join(", ")
+                    "`{name}` is not a coordinate or a coordinate's rate; the coordinates are {} (a rate is written `{}'`)",
+                    self.coordinates.join(", "),
+                    self.coordinates.first().map_or("x", String::as_str)
                 ));
             }
         }
         let n = self.coordinates.len();
         let point = self.operating_point(at);
-        let values = self.point_values(&point);
+        let mut values = self.point_values(&point);
         let mut rows: [Vec<Vec<(usize, f64)>>; 3] = [
             vec![Vec::new(); n],
             vec![Vec::new(); n],
@@ -54,6 +71,11 @@ impl Equations {
             static_residual.push(self.at_point(r, &values)?);
         }
         let index = self.jacobian_index();
+        let accelerations = if static_residual.iter().all(|&r| r == 0.0) {
+            Some(vec![0.0; n])
+        } else {
+            self.solve_accelerations(&residuals, &mut values, &index)?
+        };
         let entries = self.jacobian_entries(&residuals, &values, &index)?;
         for (which, list) in entries.into_iter().enumerate() {
             for (i, j, v) in list {
@@ -65,20 +87,77 @@ impl Equations {
             at: point,
             matrices: NumericMatrices { m, c, k },
             static_residual,
+            accelerations,
         })
     }
 
-    /// The initial state with the coordinates named in `at` moved (names already checked).
+    /// The accelerations q'' with r(q*, q*', q'') = 0 at the point in `values`, by Newton's
+    /// method on the coordinates with mass (one step when r is linear in q'', as energies give),
+    /// written into `values`; `None` (and `values` left at q'' = 0) when M is singular on them
+    /// or the model is too large for the dense solve.
+    fn solve_accelerations(
+        &mut self,
+        residuals: &[(usize, Expr)],
+        values: &mut HashMap<Leaf, f64>,
+        index: &HashMap<Leaf, (usize, usize)>,
+    ) -> Result<Option<Vec<f64>>, String> {
+        let n = self.coordinates.len();
+        if n > ACCELERATION_LIMIT {
+            return Ok(None);
+        }
+        let leaves = self.coordinate_leaves(2);
+        let mut a = vec![0.0; n];
+        for _ in 0..20 {
+            let [m, _, _] = self.jacobian_entries(residuals, values, index)?;
+            let mut dense = vec![vec![0.0; n]; n];
+            for (i, j, v) in m {
+                dense[i][j] += v;
+            }
+            let massive: Vec<usize> = (0..n)
+                .filter(|&i| dense[i].iter().any(|&v| v != 0.0))
+                .collect();
+            let mut r = Vec::with_capacity(massive.len());
+            for &i in &massive {
+                r.push(self.at_point(residuals[i].1, values)?);
+            }
+            let scale = r.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            if scale == 0.0 {
+                break;
+            }
+            let block: Vec<Vec<f64>> = massive
+                .iter()
+                .map(|&i| massive.iter().map(|&j| dense[i][j]).collect())
+                .collect();
+            let Some(step) = solve_dense(block, r) else {
+                for leaf in &leaves {
+                    values.insert(*leaf, 0.0);
+                }
+                return Ok(None);
+            };
+            let mut biggest = 0.0f64;
+            for (&i, d) in massive.iter().zip(&step) {
+                a[i] -= d;
+                biggest = biggest.max(d.abs());
+                values.insert(leaves[i], a[i]);
+            }
+            if biggest <= 1e-14 * a.iter().fold(1e-300f64, |s, v| s.max(v.abs())) {
+                break;
+            }
+        }
+        Ok(Some(a))
+    }
+
+    /// The initial state with the coordinates (`x`) and rates (`x'`) named in `at` moved
+    /// (names already checked).
     pub(crate) fn operating_point(&self, at: &[(String, f64)]) -> Vec<(String, f64, f64)> {
         self.coordinates
             .iter()
             .zip(&self.initial)
             .map(|(c, &(q0, v0))| {
-                let q = at
-                    .iter()
-                    .find(|(name, _)| name == c)
-                    .map_or(q0, |&(_, v)| v);
-                (c.clone(), q, v0)
+                let given = |name: &str| at.iter().find(|(n, _)| n == name).map(|&(_, v)| v);
+                let q = given(c).unwrap_or(q0);
+                let v = given(&format!("{c}'")).unwrap_or(v0);
+                (c.clone(), q, v)
             })
             .collect()
     }
@@ -156,6 +235,40 @@ impl Equations {
             .eval(e, &lookup)
             .map_err(|err| format!("`{}`: {err}", self.pool.to_text(err.node)))
     }
+}
+
+/// x with A·x = b by Gaussian elimination with partial pivoting; `None` when A is singular to
+/// working precision (a pivot below 1e-13 of the largest entry).
+fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    let biggest = a.iter().flatten().fold(0.0f64, |s, v| s.max(v.abs()));
+    if !(biggest > 0.0 && biggest.is_finite()) {
+        return None;
+    }
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
+        if a[p][k].abs() <= 1e-13 * biggest {
+            return None;
+        }
+        a.swap(k, p);
+        b.swap(k, p);
+        for i in k + 1..n {
+            let f = a[i][k] / a[k][k];
+            if f != 0.0 {
+                let (above, below) = a.split_at_mut(i);
+                for (x, p) in below[0][k..].iter_mut().zip(&above[k][k..]) {
+                    *x -= f * p;
+                }
+                b[i] -= f * b[k];
+            }
+        }
+    }
+    let mut x = vec![0.0; n];
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| a[k][j] * x[j]).sum();
+        x[k] = (b[k] - s) / a[k][k];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 #[cfg(test)]

@@ -30,13 +30,13 @@ fn component_shares_add_up_to_the_linearised_matrices_on_every_model() {
         if model.coordinates.len() > 100 {
             continue;
         }
-        let shares = component_matrices(&model, &[]).unwrap();
+        let mut eq = derive(&model).unwrap();
+        let lin = eq.linearise(&[]).unwrap();
+        let shares = component_matrices(&model, &[], lin.accelerations.as_deref()).unwrap();
         if !model.equations.is_empty() || model.matrices.is_some() {
             assert!(shares.is_empty(), "{}", file.display());
             continue;
         }
-        let mut eq = derive(&model).unwrap();
-        let lin = eq.linearise(&[]).unwrap();
         let n = model.coordinates.len();
         for (which, whole) in [&lin.matrices.m, &lin.matrices.c, &lin.matrices.k]
             .into_iter()
@@ -74,7 +74,7 @@ fn component_shares_add_up_to_the_linearised_matrices_on_every_model() {
 fn a_spring_adds_k_on_the_diagonal_and_minus_k_beside_it() {
     let src = "sulky: 1\nunits: none\nparameters: {k: 60, c: 3, m: 2}\ncoordinates: {a: {}, b: {}}\ncomponents:\n  - {type: mass, name: ma, coordinate: a, value: m}\n  - {type: mass, name: mb, coordinate: b, value: m}\n  - {type: spring, name: link, between: [b, a], stiffness: k}\n  - {type: damper, name: shock, between: [a, 0], coefficient: c}\n";
     let model = sulky_model::load_str(src, "two.yaml", &[]).unwrap();
-    let shares = component_matrices(&model, &[]).unwrap();
+    let shares = component_matrices(&model, &[], None).unwrap();
     let link = shares.iter().find(|s| s.name == "link").unwrap();
     assert_eq!(link.kind, "spring");
     assert!(link.entries[0].is_empty() && link.entries[1].is_empty());
@@ -87,7 +87,7 @@ fn a_spring_adds_k_on_the_diagonal_and_minus_k_beside_it() {
     let mb = shares.iter().find(|s| s.name == "mb").unwrap();
     assert_eq!(mb.entries[0], vec![(1, 1, 2.0)]);
     assert!(
-        component_matrices(&model, &[("z".into(), 1.0)])
+        component_matrices(&model, &[("z".into(), 1.0)], None)
             .unwrap_err()
             .contains("not a coordinate")
     );
@@ -98,7 +98,7 @@ fn a_pendulum_shares_its_gravity_stiffness_at_the_operating_point() {
     // V = −m g l cos θ: about θ = 0.3 the `lagrangian:` section's K is m g l cos 0.3.
     let src = "sulky: 1\nunits: none\nparameters: {m: 2, l: 0.5, g: 9.81}\ncoordinates: {theta: {initial: 0}}\nlagrangian:\n  kinetic: 1/2*m*l^2*theta'^2\n  potential: -m*g*l*cos(theta)\n";
     let model = sulky_model::load_str(src, "p.yaml", &[]).unwrap();
-    let shares = component_matrices(&model, &[("theta".into(), 0.3)]).unwrap();
+    let shares = component_matrices(&model, &[("theta".into(), 0.3)], None).unwrap();
     assert_eq!(shares.len(), 1);
     assert_eq!(shares[0].kind, "lagrangian");
     let k = shares[0].entries[2][0].2;

@@ -213,3 +213,94 @@ fn compiled_tape_agrees_with_the_symbolic_residuals() {
     }
     assert_eq!(compiled.mass.len(), 4);
 }
+
+/// An elastic pendulum (r, θ), whose mass matrix diag(m, m·r²) depends on r.
+const ELASTIC_PENDULUM: &str = "sulky: 1\nunits: none\nparameters: {m: 1.3, k: 40, L: 1.2, g: 9.81}\ncoordinates: {r: {initial: 1.2}, theta: {}}\nlagrangian:\n  kinetic: 1/2*m*(r'^2 + r^2*theta'^2)\n  potential: 1/2*k*(r - L)^2 - m*g*r*cos(theta)\n";
+
+/// Rows as dense vectors.
+fn dense(m: &sulky_mech::NumericMatrix) -> Vec<Vec<f64>> {
+    let mut out = vec![vec![0.0; m.n]; m.n];
+    for (i, row) in m.rows.iter().enumerate() {
+        for &(j, v) in row {
+            out[i][j] += v;
+        }
+    }
+    out
+}
+
+#[test]
+fn linearisation_away_from_equilibrium_is_the_jacobian_of_the_first_order_system() {
+    // At a state that is not an equilibrium the matrices must be taken at the accelerations
+    // the equations give there: −M⁻¹K and −M⁻¹C are then ∂a/∂q and ∂a/∂q' of y' = f(y), which
+    // central differences of the solved accelerations measure independently.
+    let model = sulky_model::load_str(ELASTIC_PENDULUM, "elastic.yaml", &[]).unwrap();
+    let mut eq = derive(&model).unwrap();
+    let names = ["r", "theta", "r'", "theta'"];
+    let accelerations = |eq: &mut Equations, y: [f64; 4]| -> [f64; 2] {
+        let at: Vec<(String, f64)> = names.iter().map(|n| n.to_string()).zip(y).collect();
+        let a = eq.linearise(&at).unwrap().accelerations.unwrap();
+        [a[0], a[1]]
+    };
+    for y in [
+        [1.5, 0.7, 0.3, -1.1],
+        [0.9, -1.2, -0.5, 2.0],
+        [1.1, 2.5, 0.1, 0.4],
+    ] {
+        let at: Vec<(String, f64)> = names.iter().map(|n| n.to_string()).zip(y).collect();
+        let lin = eq.linearise(&at).unwrap();
+        let (m, c, k) = (
+            dense(&lin.matrices.m),
+            dense(&lin.matrices.c),
+            dense(&lin.matrices.k),
+        );
+        // M is diagonal here: −M⁻¹K and −M⁻¹C row by row.
+        for j in 0..4 {
+            let h = 1e-6 * y[j].abs().max(1.0);
+            let (mut up, mut down) = (y, y);
+            up[j] += h;
+            down[j] -= h;
+            let (fu, fd) = (accelerations(&mut eq, up), accelerations(&mut eq, down));
+            for i in 0..2 {
+                let fd_value = (fu[i] - fd[i]) / (2.0 * h);
+                let symbolic = if j < 2 {
+                    -k[i][j] / m[i][i]
+                } else {
+                    -c[i][j - 2] / m[i][i]
+                };
+                assert!(
+                    (fd_value - symbolic).abs() <= 1e-6 * (1.0 + symbolic.abs()),
+                    "at {y:?}: ∂a_{i}/∂{} = {fd_value} by differences, {symbolic} from the matrices",
+                    names[j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn linearisation_takes_rates_and_reports_the_point_it_used() {
+    let model = sulky_model::load_str(ELASTIC_PENDULUM, "elastic.yaml", &[]).unwrap();
+    let mut eq = derive(&model).unwrap();
+    let lin = eq
+        .linearise(&[("theta".into(), 0.3), ("theta'".into(), -2.0)])
+        .unwrap();
+    assert_eq!(
+        lin.at,
+        vec![
+            ("r".to_string(), 1.2, 0.0),
+            ("theta".to_string(), 0.3, -2.0)
+        ]
+    );
+    // At r = L the spring is slack: r'' = r·θ'² + g·cos θ, θ'' = −(g/r)·sin θ − 2r'θ'/r.
+    let a = lin.accelerations.unwrap();
+    let (r, th, w, g) = (1.2f64, 0.3f64, -2.0f64, 9.81f64);
+    assert!((a[0] - (r * w * w + g * th.cos())).abs() < 1e-12, "{a:?}");
+    assert!((a[1] + g / r * th.sin()).abs() < 1e-12, "{a:?}");
+    let e = eq.linearise(&[("phi'".into(), 1.0)]).unwrap_err();
+    assert!(e.contains("`phi'`") && e.contains("rate"), "{e}");
+    // At rest in the hanging position the point is an equilibrium: no accelerations.
+    let rest = eq
+        .linearise(&[("r".into(), 1.2 + 1.3 * 9.81 / 40.0)])
+        .unwrap();
+    assert!(rest.accelerations.unwrap().iter().all(|v| v.abs() < 1e-12));
+}

@@ -61,9 +61,14 @@ pub fn diagnose(system: &System, analysis: &Analysis) -> Vec<Diagnosis> {
     if let Origin::Linearised {
         at,
         static_residual,
+        accelerations,
     } = &system.origin
     {
-        out.push(linearisation_note(at, static_residual));
+        out.push(linearisation_note(
+            at,
+            static_residual,
+            accelerations.as_deref(),
+        ));
     }
     if analysis.partial {
         return out;
@@ -71,10 +76,31 @@ pub fn diagnose(system: &System, analysis: &Analysis) -> Vec<Diagnosis> {
     let d = system.dense();
     let scaling = symmetrising_scale(&d);
     let parts = parts(system, &d, scaling.as_deref());
-    for (number, mode) in analysis.modes.iter().enumerate() {
-        if mode.class == Class::Unstable {
-            out.push(unstable(system, &d, &parts, number + 1, mode));
+    // A repeated real eigenvalue is one finding: equal modes get one message naming them all.
+    let unstable_modes: Vec<(usize, &Mode)> = analysis
+        .modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| m.class == Class::Unstable)
+        .collect();
+    let mut k = 0;
+    while k < unstable_modes.len() {
+        let (first, mode) = unstable_modes[k];
+        let mut numbers = vec![first + 1];
+        while let Some(&(next, other)) = unstable_modes.get(k + numbers.len()) {
+            let same = mode.natural_frequency.is_none()
+                && other.natural_frequency.is_none()
+                && match (mode.eigenvalue, other.eigenvalue) {
+                    (Some(a), Some(b)) => (a - b).norm() <= 1e-9 * a.norm().max(b.norm()),
+                    _ => false,
+                };
+            if !same {
+                break;
+            }
+            numbers.push(next + 1);
         }
+        k += numbers.len();
+        out.push(unstable(system, &d, &parts, &numbers, mode));
     }
     let free = free_coordinates(&d);
     for mode in analysis.of_class(Class::RigidBody) {
@@ -116,16 +142,14 @@ pub fn diagnose(system: &System, analysis: &Analysis) -> Vec<Diagnosis> {
     out
 }
 
-fn linearisation_note(at: &[(String, f64, f64)], residual: &[f64]) -> Diagnosis {
+fn linearisation_note(
+    at: &[(String, f64, f64)],
+    residual: &[f64],
+    accelerations: Option<&[f64]>,
+) -> Diagnosis {
     let point: Vec<String> = at
         .iter()
-        .map(|(c, q, v)| {
-            if *v == 0.0 {
-                format!("{c} = {}", num(*q))
-            } else {
-                format!("{c} = {}, {c}' = {}", num(*q), num(*v))
-            }
-        })
+        .map(|(c, q, v)| format!("{c} = {}, {c}' = {}", num(*q), num(*v)))
         .collect();
     let worst = residual
         .iter()
@@ -139,10 +163,21 @@ fn linearisation_note(at: &[(String, f64, f64)], residual: &[f64]) -> Diagnosis 
     );
     if worst.1 > 1e-9 {
         message += &format!(
-            " That point is not an equilibrium (the equation of `{}` is off by {} there), so the modes describe motion about a state that is itself accelerating. Fix: choose an equilibrium with --at.",
+            " That point is not an equilibrium (the equation of `{}` is off by {} at rest there), ",
             at[worst.0].0,
             num(worst.1)
         );
+        message += &match accelerations {
+            Some(a) => format!(
+                "so M, C and K are taken at the accelerations the equations give there ({}): the modes describe small deviations from a motion that is itself accelerating, and hold only briefly. Fix: choose an equilibrium with --at.",
+                at.iter()
+                    .zip(a)
+                    .map(|((c, _, _), a)| format!("{c}'' = {}", num(*a)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            None => "and its accelerations could not be solved for (M is singular, or the model too large), so M, C and K are taken at rest: they are not the Jacobian of the motion there. Fix: choose an equilibrium with --at.".to_string(),
+        };
     }
     Diagnosis {
         severity: Severity::Note,
@@ -254,7 +289,21 @@ fn energy(share: &[(usize, usize, f64)], phi: &[c64]) -> f64 {
         .sum::<f64>()
 }
 
-fn unstable(system: &System, d: &Dense, parts: &[Part], number: usize, mode: &Mode) -> Diagnosis {
+fn unstable(
+    system: &System,
+    d: &Dense,
+    parts: &[Part],
+    numbers: &[usize],
+    mode: &Mode,
+) -> Diagnosis {
+    let label = match numbers {
+        [n] => format!("Mode {n} is unstable"),
+        _ => format!(
+            "Modes {} are unstable (one eigenvalue of multiplicity {})",
+            and_list(&numbers.iter().map(|n| n.to_string()).collect::<Vec<_>>()),
+            numbers.len()
+        ),
+    };
     let names = &system.coordinates;
     let phi = &mode.shape;
     let rate = mode.growth_rate.unwrap_or(0.0);
@@ -282,13 +331,13 @@ fn unstable(system: &System, d: &Dense, parts: &[Part], number: usize, mode: &Mo
         Some(&[i, j]) if (phi[i].conj() * phi[j]).re < 0.0 => {
             format!("the relative motion {} − {}", names[i], names[j])
         }
-        Some(&[i, j]) => format!("the motion of {} and {}", names[i], names[j]),
-        Some(&[i]) => format!("the motion of {}", names[i]),
-        _ => "its motion".to_string(),
+        // Otherwise the coordinates by their share of the mode, not the culprit's.
+        _ => format!("the motion of {}", shares(names, phi)),
     };
     let mut message = if oscillating {
         format!(
-            "Mode {number} is unstable: {motion} oscillates at {} Hz with an amplitude that grows like e^({}·t) (rate {} s⁻¹, doubling time {} s, damping ratio {}).",
+            "{label}: {motion} oscillates at {} Hz (Im λ/2π; the natural frequency ωn/2π = |λ|/2π is {} Hz) with an amplitude that grows like e^({}·t) (rate {} s⁻¹, doubling time {} s, damping ratio {}).",
+            num(mode.eigenvalue.map_or(0.0, |l| l.im.abs()) / std::f64::consts::TAU),
             num(mode.freq_hz().unwrap_or(0.0)),
             num(rate),
             num(rate),
@@ -297,7 +346,7 @@ fn unstable(system: &System, d: &Dense, parts: &[Part], number: usize, mode: &Mo
         )
     } else {
         format!(
-            "Mode {number} is unstable: {motion} grows like e^({}·t), with rate {} s⁻¹ (doubling time {} s).",
+            "{label}: {motion} grows like e^({}·t), with rate {} s⁻¹ (doubling time {} s).",
             num(rate),
             num(rate),
             num(std::f64::consts::LN_2 / rate)
@@ -741,6 +790,44 @@ pub fn dominant(names: &[String], shape: &[c64]) -> Vec<String> {
     // Largest first; entries equal to nine digits stay in coordinate order.
     idx.sort_by_key(|&i| std::cmp::Reverse((shape[i].norm() * 1e9).round() as i64));
     idx.into_iter().map(|i| names[i].clone()).collect()
+}
+
+/// The coordinates that carry a mode, largest first, with the others' amplitudes relative to
+/// the largest: `x2 and x1 (x1 at 0.5 of x2's amplitude)`.
+fn shares(names: &[String], shape: &[c64]) -> String {
+    let mut idx: Vec<usize> = (0..shape.len())
+        .filter(|&i| shape[i].norm() > 0.0)
+        .collect();
+    idx.sort_by(|&a, &b| shape[b].norm().total_cmp(&shape[a].norm()));
+    let Some(&top) = idx.first() else {
+        return "its coordinates".to_string();
+    };
+    let big = shape[top].norm();
+    idx.retain(|&i| shape[i].norm() >= 0.1 * big);
+    idx.truncate(3);
+    let listed: Vec<String> = idx.iter().map(|&i| names[i].clone()).collect();
+    if idx.len() == 1 {
+        return listed[0].clone();
+    }
+    let relative: Vec<String> = idx[1..]
+        .iter()
+        .map(|&i| format!("{} at {}", names[i], num(shape[i].norm() / big)))
+        .collect();
+    format!(
+        "{} ({} of {}'s amplitude)",
+        and_list(&listed),
+        relative.join(", "),
+        names[top]
+    )
+}
+
+/// `a`, `a and b`, `a, b and c`.
+fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    }
 }
 
 /// Four significant digits, plain when reasonable.

@@ -136,7 +136,7 @@ impl Report {
         if let Origin::Linearised { at, .. } = &self.origin {
             let point: Vec<String> = at
                 .iter()
-                .map(|(c, q, _)| format!("{c} = {}", num(*q)))
+                .map(|(c, q, v)| format!("{c} = {}, {c}' = {}", num(*q), num(*v)))
                 .collect();
             lines.push(format!(
                 "linearised about {} (the model is nonlinear)",
@@ -317,7 +317,7 @@ impl Report {
             "coordinates": a.coordinates,
             "method": a.method.describe(),
             "linearised_at": match &self.origin {
-                Origin::Linearised { at, .. } => json!(at.iter().map(|(c, q, v)| json!({"coordinate": c, "value": q, "rate": v})).collect::<Vec<_>>()),
+                Origin::Linearised { at, accelerations, .. } => json!(at.iter().enumerate().map(|(i, (c, q, v))| json!({"coordinate": c, "value": q, "rate": v, "acceleration": accelerations.as_ref().map(|a| a[i])})).collect::<Vec<_>>()),
                 _ => Value::Null,
             },
             "stable": a.stable(),

@@ -24,6 +24,9 @@ pub enum Origin {
         at: Vec<(String, f64, f64)>,
         /// The residuals there with q'' = 0 (zero at an equilibrium).
         static_residual: Vec<f64>,
+        /// The accelerations the equations give there, about which M, C, K were taken
+        /// (`None`: not solvable, taken at q'' = 0).
+        accelerations: Option<Vec<f64>>,
     },
     /// Matrices given directly (not from a model file).
     Given,
@@ -111,6 +114,7 @@ impl System {
                     Origin::Linearised {
                         at: lin.at,
                         static_residual: lin.static_residual,
+                        accelerations: lin.accelerations,
                     },
                     load,
                 )
@@ -122,7 +126,11 @@ impl System {
             Err("the model is nonlinear; a frequency response needs a linear model".to_string())
         };
         let components = if eq.coordinates.len() <= COMPONENT_LIMIT {
-            component_matrices(model, at).map_err(ModalError::Matrices)?
+            let accelerations = match &origin {
+                Origin::Linearised { accelerations, .. } => accelerations.as_deref(),
+                _ => None,
+            };
+            component_matrices(model, at, accelerations).map_err(ModalError::Matrices)?
         } else {
             Vec::new()
         };

@@ -272,3 +272,63 @@ fn a_mass_matrix_singular_along_a_combination_is_named() {
         note.message
     );
 }
+
+#[test]
+fn an_unstable_oscillation_is_reported_at_the_frequency_it_oscillates_at() {
+    // λ = c/(2m) ± i√(k/m − c²/4m²) with c = −4: the motion oscillates at √96/2π = 1.559 Hz,
+    // while |λ|/2π = √(k/m)/2π = 1.592 Hz is the natural frequency.
+    let src = "sulky: 1\nunits: none\nparameters: {m: 1, k: 100, c: -4}\ncoordinates: {x: {}}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: spring, name: spring, between: [x, 0], stiffness: k}\n  - {type: damper, name: pump, between: [x, 0], coefficient: c}\n";
+    let s = from_text(src);
+    let a = analyse(&s, &Settings::default()).unwrap();
+    let d = diagnose(&s, &a);
+    let e = d.iter().find(|x| x.message.contains("unstable")).unwrap();
+    assert!(
+        e.message.contains("oscillates at 1.559 Hz") && e.message.contains("is 1.592 Hz"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn the_motion_is_named_by_each_coordinate_share_of_the_mode() {
+    // x1 on the ground by k, x2 on x1 by k, unit masses: the lower mode has x2 = φ·x1 with
+    // φ = (1 + √5)/2, so x1 moves at 1/φ = 0.618 of x2's amplitude. A slightly negative
+    // damper on x1 alone destabilises it; the sentence must not call it "the motion of x1".
+    let src = "sulky: 1\nunits: none\nparameters: {m: 1, k: 100, c: -0.002}\ncoordinates: {x1: {}, x2: {}}\ncomponents:\n  - {type: mass, coordinate: x1, value: m}\n  - {type: mass, coordinate: x2, value: m}\n  - {type: spring, between: [x1, 0], stiffness: k}\n  - {type: spring, between: [x2, x1], stiffness: k}\n  - {type: damper, name: pump, between: [x1, 0], coefficient: c}\n";
+    let s = from_text(src);
+    let a = analyse(&s, &Settings::default()).unwrap();
+    let d = diagnose(&s, &a);
+    let lower = (100.0 * (3.0 - 5f64.sqrt()) / 2.0).sqrt() / std::f64::consts::TAU;
+    let e = d
+        .iter()
+        .find(|x| {
+            x.message.contains("unstable")
+                && x.message.contains(&format!("oscillates at {lower:.4} Hz"))
+        })
+        .unwrap_or_else(|| panic!("no finding for the lower mode at {lower} Hz: {d:#?}"));
+    assert!(
+        e.message
+            .contains("the motion of x2 and x1 (x1 at 0.618 of x2's amplitude)"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn a_repeated_unstable_eigenvalue_is_one_finding() {
+    // Two identical, uncoupled masses on negative springs: λ = +10 twice.
+    let src = "sulky: 1\nunits: none\nparameters: {m: 1, k: -100}\ncoordinates: {x: {}, y: {}}\ncomponents:\n  - {type: mass, coordinate: x, value: m}\n  - {type: mass, coordinate: y, value: m}\n  - {type: spring, between: [x, 0], stiffness: k}\n  - {type: spring, between: [y, 0], stiffness: k}\n";
+    let s = from_text(src);
+    let a = analyse(&s, &Settings::default()).unwrap();
+    let d = diagnose(&s, &a);
+    let found: Vec<_> = d
+        .iter()
+        .filter(|x| x.message.contains("unstable"))
+        .collect();
+    assert_eq!(found.len(), 1, "{found:#?}");
+    assert!(
+        found[0].message.contains("rate 10 s⁻¹"),
+        "{}",
+        found[0].message
+    );
+}
