@@ -509,3 +509,110 @@ fn run_reports_modes_and_the_appendix_b_diagnosis() {
     assert!((t_end - want).abs() < 1e-9 * t_end, "{t_end} vs {want}");
     assert_eq!(v["stability"]["stable"], true);
 }
+
+#[test]
+fn schema_and_merge_take_format_json_like_every_command() {
+    let o = sulky(&["schema", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let schema = json(&o);
+    assert!(schema["properties"]["components"].is_object(), "{schema}");
+    let dir = scratch("merge-json");
+    let model = format!(
+        "{}/models/thesis/disk-newton.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let parts: Vec<String> = (0..2)
+        .map(|i| {
+            let out = dir.join(format!("p{i}.csv")).display().to_string();
+            let o = sulky(&[
+                "sweep",
+                &model,
+                "--vary",
+                "k=linspace(10, 100, 5)",
+                "--metric",
+                "amplitude(theta)",
+                "--shard",
+                &format!("{i}/2"),
+                "-o",
+                &out,
+            ]);
+            assert!(o.status.success(), "{}", stderr(&o));
+            out
+        })
+        .collect();
+    let all = dir.join("all.csv").display().to_string();
+    let o = sulky(&[
+        "merge", "-o", &all, &parts[0], &parts[1], "--format", "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = json(&o);
+    assert_eq!(summary["cases"], 5);
+    assert_eq!(summary["files"].as_array().unwrap().len(), 2);
+    assert_eq!(summary["output"], all);
+}
+
+#[test]
+fn check_says_which_way_gravity_pulls() {
+    let dir = scratch("gravity-words");
+    let path = dir.join("drop.yaml");
+    std::fs::write(
+        &path,
+        "sulky: 1\nname: drop\ncoordinates:\n  z: {unit: m}\ncomponents:\n  - {type: mass, name: ball, coordinate: z, value: \"1 [kg]\"}\n  - {type: spring, between: [z, 0], stiffness: \"100 [N/m]\"}\n  - {type: gravity, name: earth, g: \"9.81 [m/s^2]\"}\n",
+    )
+    .unwrap();
+    let p = path.display().to_string();
+    let o = sulky(&["check", &p]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("gravity: `earth` (g = 9.81 [m/s^2]) adds V = m·g·(1)·p per mass and pulls toward decreasing values"),
+        "{out}"
+    );
+    let j = json(&sulky(&["check", &p, "--format", "json"]));
+    assert!(
+        j["gravity"][0].as_str().unwrap().contains("direction: -1"),
+        "{j}"
+    );
+}
+
+#[test]
+fn a_set_value_must_have_the_parameters_dimension() {
+    let sdof = "models/examples/sdof.yaml"; // k: 4200 [lbf/ft], zeta: 0.05
+    // A bare number is read in the unit the model writes the parameter in, and it says so.
+    let o = sulky(&["simulate", sdof, "--t-end", "0.1", "--set", "k=4000"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--set k=4000: a number without a unit is read as 4000 [lbf/ft]"),
+        "{}",
+        stderr(&o)
+    );
+    // The same stiffness written out in SI gives the same trajectory.
+    let si = 4000.0 * 4.448_221_615_260_5 / 0.3048;
+    let same = sulky(&[
+        "simulate",
+        sdof,
+        "--t-end",
+        "0.1",
+        "--set",
+        &format!("k={si} [N/m]"),
+    ]);
+    assert_eq!(stdout(&o), stdout(&same));
+    // Another dimension is a usage error naming the flag, for every command.
+    for args in [
+        vec!["simulate", sdof, "--t-end", "0.1", "--set", "k=5 [kg]"],
+        vec!["check", sdof, "--set", "k=5 [kg]"],
+        vec!["modes", sdof, "--set", "zeta=1 [s]"],
+    ] {
+        let o = sulky(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(
+            err.contains("--set ") && err.contains("dimension"),
+            "{args:?}: {err}"
+        );
+    }
+    // Units: a plain number for a dimensionless parameter stays a plain number.
+    let o = sulky(&["check", sdof, "--set", "zeta=0.1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("read as"), "{}", stderr(&o));
+}

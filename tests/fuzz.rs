@@ -359,7 +359,7 @@ fn mutate(rng: &mut Rng, text: &str, other: &str) -> String {
 /// Loads `text` in this process; a panic or a diagnostic outside the file is a failure.
 fn load_cleanly(text: &str) -> Result<bool, String> {
     let outcome =
-        std::panic::catch_unwind(|| match sulky_model::load_str(text, "fuzz.yaml", &[]) {
+        std::panic::catch_unwind(|| match sulky::model::load_str(text, "fuzz.yaml", &[]) {
             Ok(_) => Ok(true),
             Err(e) => {
                 if e.diagnostics.0.is_empty() {

@@ -1004,3 +1004,23 @@ fn decayed_values_are_written_with_an_exponent() {
     // x(t) = e^(−12 t)(cos 16t + ¾ sin 16t): at t = 50 about 1e-261.
     assert!(last[1].abs() < 1e-250 && last[1] != 0.0, "{last:?}");
 }
+
+#[test]
+fn an_input_that_drives_nothing_is_a_warning_at_check() {
+    let dir = scratch("unused-input");
+    let model = file(
+        &dir,
+        "unused.yaml",
+        "sulky: 1\nname: unused\ncoordinates:\n  x: {unit: m}\ninputs:\n  road: 0.01 [m]*sin(3 [rad/s]*t)\n  wind: 2 [m]*t\ncomponents:\n  - {type: mass, coordinate: x, value: \"1 [kg]\"}\n  - {type: spring, between: [x, road], stiffness: \"100 [N/m]\"}\n",
+    );
+    let o = sulky(&["check", &model]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("input `wind` is defined but no equation of motion contains it")
+            && err.contains("unused.yaml:7:9"),
+        "{err}"
+    );
+    assert!(!err.contains("input `road`"), "{err}");
+    assert!(stdout(&o).contains("1 warning"), "{}", stdout(&o));
+}

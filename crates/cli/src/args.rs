@@ -45,7 +45,7 @@ pub enum Command {
     /// Frequency response / transmissibility from an input to a coordinate, as CSV.
     Frf(crate::frf_cmd::FrfArgs),
     /// Print the JSON Schema (draft-07) of the model format.
-    Schema,
+    Schema(SchemaArgs),
     /// Use the expression engine by hand: evaluate, differentiate, simplify.
     Expr {
         /// Which operation.
@@ -195,6 +195,17 @@ pub struct MergeArgs {
     /// The merged CSV.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Summary as text or JSON (`cases`, `files`, `output`).
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Arguments of `sulky schema`.
+#[derive(Debug, Args)]
+pub struct SchemaArgs {
+    /// The schema is JSON whichever is given (accepted for symmetry with the other commands).
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    pub format: Format,
 }
 
 /// A time of zero or more seconds, finite (a clap value parser).
@@ -236,9 +247,9 @@ pub struct EomArgs {
     /// Override a parameter: --set k=60 (repeatable; units allowed).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Linearise a nonlinear model about this coordinate value (SI), the others at their
-    /// initial values: --at theta=0.1 (repeatable).
-    #[arg(long = "at", value_name = "COORDINATE=VALUE")]
+    /// Linearise a nonlinear model about this coordinate value or rate (SI), the others at
+    /// their initial values: --at theta=0.1 --at "theta'=0" (repeatable).
+    #[arg(long = "at", value_name = "COORDINATE[']=VALUE")]
     pub at: Vec<String>,
     /// Text, JSON or LaTeX output.
     #[arg(long, value_enum, default_value_t = Format::Text)]

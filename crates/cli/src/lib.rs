@@ -75,7 +75,7 @@ pub fn main() -> ExitCode {
         Command::Compare(a) => model_cmd::compare(&a),
         Command::Modes(a) => modes_cmd::modes(&a),
         Command::Frf(a) => frf_cmd::frf(&a),
-        Command::Schema => {
+        Command::Schema(_) => {
             out!("{}", sulky_model::schema::schema_text());
             Ok(())
         }

@@ -63,8 +63,24 @@ pub(crate) fn read_limited(path: &Path, limit: u64) -> Result<String, Failure> {
 pub(crate) fn load(path: &Path, set: &[String], code: u8) -> Result<Model, Failure> {
     let overrides = overrides(set)?;
     load_model(path, &overrides).map_err(|e| Failure {
-        code,
+        code: if blames_set(&e.diagnostics.0) {
+            crate::output::EXIT_USAGE
+        } else {
+            code
+        },
         message: e.source.render(&e.diagnostics),
+    })
+}
+
+/// Whether an error is about a `--set` value (a usage error, exit 2) rather than the file.
+fn blames_set(diagnostics: &[sulky_expr::Diagnostic]) -> bool {
+    diagnostics.iter().any(|d| {
+        d.severity == sulky_expr::Severity::Error
+            && (d.message.starts_with("--set ")
+                || d.message.starts_with("in --set value")
+                || d.label
+                    .as_deref()
+                    .is_some_and(|l| l.contains("(from --set)")))
     })
 }
 
@@ -92,6 +108,10 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
     // warning, exit 0).
     let mut structure: Vec<String> = Vec::new();
     let mut stability = None;
+    let gravity = match &result {
+        Ok(model) => gravity_in_words(model),
+        Err(_) => Vec::new(),
+    };
     if let Ok(model) = &mut result {
         match derive(model) {
             Err(d) => structure.push(format!(
@@ -102,6 +122,7 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                 // From here on `check` needs only the coordinates, names and units: the
                 // expanded components (half the memory of a million-coordinate chain) go.
                 model.components = Vec::new();
+                diagnostics.extend(sulky_mech::unused_inputs(model, &eq));
                 let a = eq.assemble();
                 let numeric = eq
                     .numeric(&a)
@@ -149,7 +170,7 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
             };
             crate::outln!(
                 "{}",
-                json!({"valid": ok, "diagnostics": list, "structure": structure, "stability": stability})
+                json!({"valid": ok, "diagnostics": list, "structure": structure, "stability": stability, "gravity": gravity})
             );
         }
         Format::Text | Format::Latex => {
@@ -181,6 +202,9 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                     count(m.parameters.len(), "parameter"),
                     count(warnings, "warning")
                 );
+                for g in &gravity {
+                    crate::outln!("gravity: {g}");
+                }
                 match &stability {
                     Some(Ok(r)) => crate::outln!("stability: {}", r.verdict_line()),
                     Some(Err(why)) => crate::outln!("stability: not judged ({why})"),
@@ -199,10 +223,38 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
         Ok(())
     } else {
         Err(Failure {
-            code: EXIT_CHECK_FAILED,
+            code: if blames_set(&diagnostics) {
+                crate::output::EXIT_USAGE
+            } else {
+                EXIT_CHECK_FAILED
+            },
             message: String::new(),
         })
     }
+}
+
+/// Which way each `gravity` component pulls, in words: its `direction` is easy to misread.
+fn gravity_in_words(model: &Model) -> Vec<String> {
+    model
+        .components
+        .iter()
+        .filter_map(|c| match &c.kind {
+            sulky_model::ComponentKind::Gravity { g, direction, .. } => {
+                let dir = direction.text.trim();
+                let pull = match dir {
+                    "1" | "1.0" => "toward decreasing values of each mass's point (direction 1, the default: the coordinates point up); write `direction: -1` if they point down".to_string(),
+                    "-1" | "-1.0" => "toward increasing values of each mass's point (direction -1: the coordinates point down)".to_string(),
+                    _ => format!("toward decreasing ({dir})·p for each mass's point p"),
+                };
+                Some(format!(
+                    "`{}` (g = {}) adds V = m·g·({dir})·p per mass and pulls {pull}",
+                    c.name,
+                    g.text.trim()
+                ))
+            }
+            _ => None,
+        })
+        .collect()
 }
 
 pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
@@ -255,6 +307,7 @@ pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
                         .collect::<Vec<_>>()
                 );
                 out["static_residual"] = json!(l.static_residual);
+                out["accelerations"] = json!(l.accelerations);
             }
             crate::outln!("{out}");
         }
@@ -525,7 +578,7 @@ pub(crate) fn operating_point(at: &[String]) -> Result<Vec<(String, f64)>, Failu
                 .and_then(|(n, v)| Some((n.trim().to_string(), v.trim().parse::<f64>().ok()?)));
             parsed.ok_or_else(|| {
                 Failure::error(format!(
-                    "error: `--at {s}` is not COORDINATE=NUMBER\n  = help: write e.g. --at theta=0.1 (SI units)"
+                    "error: `--at {s}` is not COORDINATE=NUMBER or COORDINATE'=NUMBER\n  = help: write e.g. --at theta=0.1 or --at \"theta'=0\" (SI units)"
                 ))
             })
         })
@@ -562,10 +615,21 @@ fn linearised_text(l: &sulky_mech::Linearised) -> String {
     }
     let worst = l.static_residual.iter().fold(0.0f64, |a, r| a.max(r.abs()));
     if worst > 1e-9 {
-        out += &format!(
-            "note: this point is not an equilibrium (largest static residual {}); the linear model describes motion about an accelerating state\n",
-            short_number(worst)
-        );
+        out += &match &l.accelerations {
+            Some(a) => format!(
+                "note: this point is not an equilibrium (largest static residual {}); M, C, K are the Jacobians at the accelerations the equations give there ({}), so they describe small deviations from an accelerating motion\n",
+                short_number(worst),
+                l.at.iter()
+                    .zip(a)
+                    .map(|((c, _, _), a)| format!("{c}'' = {}", short_number(*a)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            None => format!(
+                "note: this point is not an equilibrium (largest static residual {}), and its accelerations could not be solved for: M, C, K are taken at rest\n",
+                short_number(worst)
+            ),
+        };
     }
     out
 }

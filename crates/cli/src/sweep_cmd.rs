@@ -777,12 +777,22 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
         out.push('\n');
     }
     write(&args.output, &out)?;
-    crate::outln!(
-        "merged {} cases from {} files into {}",
-        total,
-        args.parts.len(),
-        args.output.display()
-    );
+    match args.format {
+        Format::Json => crate::outln!(
+            "{}",
+            serde_json::json!({
+                "cases": total,
+                "files": args.parts.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+                "output": args.output.display().to_string(),
+            })
+        ),
+        Format::Text | Format::Latex => crate::outln!(
+            "merged {} cases from {} files into {}",
+            total,
+            args.parts.len(),
+            args.output.display()
+        ),
+    }
     Ok(())
 }
 

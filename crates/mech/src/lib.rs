@@ -36,4 +36,4 @@ pub use derive::derive;
 pub use equations::{Equations, Formulation};
 pub use linearise::Linearised;
 pub use stamp::{NotStampable, stamp};
-pub use structure::structure_diagnostics;
+pub use structure::{structure_diagnostics, unused_inputs};

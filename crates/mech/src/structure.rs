@@ -71,3 +71,47 @@ pub fn structure_diagnostics(model: &Model, matrices: &NumericMatrices) -> Vec<D
     }
     out
 }
+
+/// A warning for each input that no equation of motion contains (directly, or through
+/// another input's definition): it is defined but drives nothing, which is usually a
+/// component written against the wrong name.
+pub fn unused_inputs(model: &Model, eq: &crate::Equations) -> Vec<Diagnostic> {
+    use std::collections::HashSet;
+    let mut used: HashSet<&str> = HashSet::new();
+    let mut roots = eq.residuals.clone();
+    while !roots.is_empty() {
+        let mut next = Vec::new();
+        for leaf in eq.pool.leaves(&roots) {
+            if let sulky_expr::Leaf::Sym(n, _) = leaf {
+                let name = eq.pool.name_str(n);
+                if used.insert(name)
+                    && let Some(i) = eq.inputs.iter().position(|u| u == name)
+                    && let Some(&definition) = eq.input_definitions.get(i)
+                {
+                    // An input defined from another uses it.
+                    next.push(definition);
+                }
+            }
+        }
+        roots = next;
+    }
+    model
+        .inputs
+        .iter()
+        .filter(|input| !used.contains(input.name.as_str()))
+        .map(|input| {
+            Diagnostic::warning(
+                format!(
+                    "input `{}` is defined but no equation of motion contains it, so it drives nothing",
+                    input.name
+                ),
+                input.expr.file_span(),
+            )
+            .with_label("defined here")
+            .with_help(format!(
+                "connect it (a spring or damper `between: [x, {}]`, a force's `value`) or remove it from `inputs:`",
+                input.name
+            ))
+        })
+        .collect()
+}

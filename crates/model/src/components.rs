@@ -8,7 +8,7 @@ use sulky_units::Dim;
 
 use crate::ctx::{Ctx, join, list};
 use crate::forloop::{Loop, member, parse_loop};
-use crate::model::{Component, ComponentKind, Expression};
+use crate::model::{Component, ComponentKind, Expression, UnitSystem};
 use crate::names::{Allowed, Sym, Symbols, is_identifier, is_reserved, over};
 use crate::params::is_zero_literal;
 use crate::raw::Yaml;
@@ -401,6 +401,24 @@ impl Template {
                         &|_| None,
                     );
                     positive(cx, syms, &inertia, &what("moment of inertia"));
+                }
+                // The wheel's coordinate is its centre's travel; an angle would pass a bare
+                // check, since radians are dimensionless, and make T = ½·I·(θ'/r)² wrong.
+                if c_ok
+                    && cx.units == UnitSystem::Si
+                    && let Some(found) = cx.dim_of(&c, syms, &|_| None)
+                    && found != Dim::LENGTH
+                {
+                    cx.error(
+                        c.file_span(),
+                        &c.path,
+                        format!(
+                            "a wheel's coordinate is the distance its centre rolls, a length; `{}` is {}",
+                            c.text.trim(),
+                            if found == Dim::ANGLE { "an angle".to_string() } else { format!("in {found}") }
+                        ),
+                        "give the wheel the coordinate of its centre's travel (in m): it adds ½·I·(x'/r)²; the rotation of an angle coordinate is an `inertia` component",
+                    );
                 }
                 let coordinate = coordinate_name(cx, syms, &c, c_ok)?;
                 ComponentKind::Wheel {

@@ -45,7 +45,10 @@ pub(crate) fn parameters(
         let path = format!("parameters.{name}");
         let given = overrides.iter().rev().find(|(n, _)| n == name);
         let e = match given {
-            Some((_, text)) => override_expr(cx, text, value.text_span(), &path),
+            Some((_, text)) => {
+                let written = written_unit(&value.text);
+                override_expr(cx, name, text, value.text_span(), &path, written.as_ref())
+            }
             None => cx.expr(value, &path),
         };
         if let Some(e) = e {
@@ -120,8 +123,32 @@ pub(crate) fn parameters(
     out
 }
 
-/// The expression of `--set NAME=text`; its diagnostics point at the value it replaces.
-fn override_expr(cx: &mut Ctx, text: &str, replaces: Span, path: &str) -> Option<Expression> {
+/// The unit a parameter's value is written in and its dimension, when the value is a literal:
+/// `4200 [lbf/ft]` gives `lbf/ft`, `0.05` gives no unit (dimensionless); an expression of
+/// other parameters gives `None`.
+fn written_unit(text: &str) -> Option<(String, Dim)> {
+    let ast = sulky_expr::parse(text).ok()?;
+    let unit = match &ast.kind {
+        AstKind::Quantity { unit, .. } => text.get(unit.span.start..unit.span.end)?.to_string(),
+        AstKind::Number(_) => String::new(),
+        _ => return None,
+    };
+    let dim = sulky_units::dimension_of(&ast, &|_| None).ok()?;
+    Some((unit, dim))
+}
+
+/// The expression of `--set NAME=text`; its diagnostics point at the value it replaces. Under
+/// `units: si` a bare number is read in the unit the model writes the parameter in (said in a
+/// warning), and a literal of another dimension than the model's value is an error: a value on
+/// the command line must mean what the model means.
+fn override_expr(
+    cx: &mut Ctx,
+    name: &str,
+    text: &str,
+    replaces: Span,
+    path: &str,
+    written: Option<&(String, Dim)>,
+) -> Option<Expression> {
     let path = format!("{path} (from --set)");
     match sulky_expr::parse(text) {
         Ok(ast) => {
@@ -134,8 +161,56 @@ fn override_expr(cx: &mut Ctx, text: &str, replaces: Span, path: &str) -> Option
                 );
                 return None;
             }
+            let mut text = text.to_string();
+            let mut ast = ast;
+            if cx.units == UnitSystem::Si
+                && let Some((unit, dim)) = written
+            {
+                if matches!(ast.kind, AstKind::Number(_)) && !unit.is_empty() {
+                    let with_unit = format!("{} [{unit}]", text.trim());
+                    if let Ok(parsed) = sulky_expr::parse(&with_unit) {
+                        cx.warning(
+                            replaces,
+                            &path,
+                            format!(
+                                "--set {name}={}: a number without a unit is read as {with_unit}, the unit the model writes `{name}` in",
+                                text.trim()
+                            ),
+                            &format!("write the unit to say so: --set \"{name}={with_unit}\""),
+                        );
+                        text = with_unit;
+                        ast = parsed;
+                    }
+                } else if ast.identifiers().is_empty()
+                    && let Ok(found) = sulky_units::dimension_of(&ast, &|_| None)
+                    && found != *dim
+                {
+                    let expected = if unit.is_empty() {
+                        "a plain number (dimensionless)".to_string()
+                    } else {
+                        format!("in [{unit}], dimension {dim}")
+                    };
+                    cx.error(
+                        replaces,
+                        &path,
+                        format!(
+                            "--set {name}={}: `{name}` is {expected}, but the value has dimension {found}",
+                            text.trim()
+                        ),
+                        &format!(
+                            "give `{name}` a value of its own dimension{}",
+                            if unit.is_empty() {
+                                String::new()
+                            } else {
+                                format!(", such as --set \"{name}=1 [{unit}]\"")
+                            }
+                        ),
+                    );
+                    return None;
+                }
+            }
             Some(Expression {
-                text: text.to_string(),
+                text,
                 ast,
                 offset: replaces.start,
                 path,

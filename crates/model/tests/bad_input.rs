@@ -583,3 +583,23 @@ fn reader_limits_are_explained_in_the_users_terms() {
         "{r}"
     );
 }
+
+#[test]
+fn a_wheel_on_an_angle_is_an_error() {
+    let r = fails(
+        "sulky: 1\ncoordinates:\n  theta: {unit: rad}\ncomponents:\n  - {type: inertia, coordinate: theta, value: \"2 [kg*m^2]\"}\n  - {type: wheel, coordinate: theta, radius: \"0.3 [m]\", inertia: \"0.1 [kg*m^2]\"}\n",
+    );
+    has(
+        &r,
+        "6:31",
+        "a wheel's coordinate is the distance its centre rolls",
+    );
+    assert!(
+        r.contains("an angle") && r.contains("centre's travel"),
+        "{r}"
+    );
+    // Along a length it is accepted.
+    ok(
+        "sulky: 1\ncoordinates:\n  x: {unit: m}\ncomponents:\n  - {type: mass, coordinate: x, value: \"2 [kg]\"}\n  - {type: wheel, coordinate: x, radius: \"0.3 [m]\", inertia: \"0.1 [kg*m^2]\"}\n",
+    );
+}
