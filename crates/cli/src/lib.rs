@@ -43,6 +43,7 @@ pub(crate) use {out, outln};
 mod args;
 mod expr_cmd;
 mod frf_cmd;
+mod merge_cmd;
 mod model_cmd;
 mod modes_cmd;
 mod optimize_cmd;
@@ -70,7 +71,7 @@ pub fn main() -> ExitCode {
         Command::Eom(a) => model_cmd::eom(&a),
         Command::Simulate(a) => simulate_cmd::run(&a),
         Command::Sweep(a) => sweep_cmd::sweep(&a),
-        Command::Merge(a) => sweep_cmd::merge(&a),
+        Command::Merge(a) => merge_cmd::merge(&a),
         Command::Optimize(a) => optimize_cmd::optimize(&a),
         Command::Compare(a) => model_cmd::compare(&a),
         Command::Modes(a) => modes_cmd::modes(&a),

@@ -38,6 +38,9 @@ use crate::hash::{FastMap, FastSet};
 use crate::func::Func;
 use crate::order::{compare, compare_terms};
 
+mod groups;
+use groups::Groups;
+
 /// A handle to a node of a [`Pool`]. Equal handles are equal expressions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Expr(pub(crate) u32);
@@ -756,63 +759,6 @@ fn folded(values: &[f64]) -> SmallVec<[f64; 2]> {
         smallvec::smallvec![sum]
     } else {
         values.iter().copied().collect()
-    }
-}
-
-/// Values grouped by a key, the groups in order of their key's first appearance: a linear
-/// scan while they are few (the usual sum or product has two or three), a hash index beyond.
-struct Groups<V> {
-    keys: SmallVec<[Expr; 8]>,
-    values: SmallVec<[SmallVec<[V; 2]>; 8]>,
-    index: Option<FastMap<Expr, usize>>,
-}
-
-impl<V> Default for Groups<V> {
-    fn default() -> Self {
-        Groups {
-            keys: SmallVec::new(),
-            values: SmallVec::new(),
-            index: None,
-        }
-    }
-}
-
-/// The most groups found by scanning before [`Groups`] builds its index.
-const SCAN_GROUPS: usize = 16;
-
-impl<V> Groups<V> {
-    fn push(&mut self, key: Expr, value: V) {
-        let found = match &self.index {
-            Some(index) => index.get(&key).copied(),
-            None => self.keys.iter().position(|&k| k == key),
-        };
-        match found {
-            Some(i) => self.values[i].push(value),
-            None => {
-                let i = self.keys.len();
-                self.keys.push(key);
-                self.values.push(smallvec::smallvec![value]);
-                match &mut self.index {
-                    Some(index) => {
-                        index.insert(key, i);
-                    }
-                    None if i >= SCAN_GROUPS => {
-                        self.index =
-                            Some(self.keys.iter().enumerate().map(|(i, &k)| (k, i)).collect());
-                    }
-                    None => {}
-                }
-            }
-        }
-    }
-
-    fn len(&self) -> usize {
-        self.keys.len()
-    }
-
-    /// The groups in order: (key, its values).
-    fn into_iter(self) -> impl Iterator<Item = (Expr, SmallVec<[V; 2]>)> {
-        self.keys.into_iter().zip(self.values)
     }
 }
 

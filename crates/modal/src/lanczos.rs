@@ -24,7 +24,9 @@ use faer::sparse::{SparseColMat, Triplet};
 use sulky_mech::NumericMatrix;
 
 use crate::error::ModalError;
-use crate::modes::Settings;
+use crate::modes::{
+    Analysis, Class, Method, Mode, Settings, finish, normalised, real_mode, rigid_mode,
+};
 use crate::system::System;
 use crate::undamped::UndampedModes;
 
@@ -286,4 +288,85 @@ pub(crate) fn lowest_modes(
         beta.push(b);
         basis.push(w.iter().map(|x| x / b).collect());
     }
+}
+
+/// ω² at or below this many units of roundoff of ‖K‖/‖M‖ is a rigid-body mode in the sparse
+/// analysis (computed rigid-body modes come out at a few units).
+const SPARSE_ZERO: f64 = 1e3;
+
+/// Above the dense limit: the lowest undamped modes by shift-invert Lanczos.
+pub(crate) fn sparse_analysis(
+    system: &System,
+    settings: &Settings,
+) -> Result<Analysis, ModalError> {
+    let found = lowest_modes(system, settings.count, settings)?;
+    let n = system.len();
+    let biggest = found
+        .omega_squared
+        .iter()
+        .fold(0.0f64, |a, &w| a.max(w.abs()));
+    let mut modes = Vec::new();
+    for (j, &w2) in found.omega_squared.iter().enumerate() {
+        let shape = normalised(
+            (0..n)
+                .map(|i| c64::new(found.shapes[(i, j)], 0.0))
+                .collect(),
+        );
+        // Zero to within the shift-invert solve's roundoff. The rank tolerance (1e-9 of the
+        // scale) would call a slow but real oscillation rigid: a fixed 100,000-mass chain's
+        // first mode has ω² at 5e-10 of ‖K‖/‖M‖, while a true rigid-body mode comes out near
+        // ε·‖K‖/‖M‖.
+        if w2.abs() <= SPARSE_ZERO * f64::EPSILON * found.scale {
+            let mut m = rigid_mode(
+                Mat::from_fn(n, 1, |i, _| shape[i].re).as_ref(),
+                0,
+                true,
+                (Vec::new(), false),
+                2,
+            );
+            m.shape = shape;
+            modes.push(m);
+        } else if w2 > 0.0 {
+            let w = w2.sqrt();
+            modes.push(Mode {
+                class: Class::Undamped,
+                eigenvalue: Some(c64::new(0.0, w)),
+                natural_frequency: Some(w),
+                damping_ratio: Some(0.0),
+                growth_rate: None,
+                doubling_time: None,
+                shape,
+                multiplicity: 2,
+                jordan: false,
+                forced_by: Vec::new(),
+                loaded: false,
+            });
+        } else {
+            let s = (-w2).sqrt();
+            modes.push(real_mode(s, shape.clone()));
+            modes.push(real_mode(-s, shape));
+        }
+    }
+    let mut notes = vec![format!(
+        "{} coordinates is above the dense limit ({}): only the lowest {} modes of Kφ = ω²Mφ were computed",
+        n,
+        settings.dense_limit,
+        found.omega_squared.len()
+    )];
+    notes.extend(system.notes.iter().cloned());
+    if !system.undamped() {
+        notes.push(
+            "the model is damped, but the sparse analysis finds undamped modes (C is left out)"
+                .into(),
+        );
+    }
+    let mut a = finish(
+        system,
+        modes,
+        Method::Lanczos,
+        biggest.sqrt().max(f64::MIN_POSITIVE),
+        notes,
+    )?;
+    a.partial = true;
+    Ok(a)
 }

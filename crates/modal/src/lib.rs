@@ -37,8 +37,9 @@ mod report;
 mod structure;
 mod system;
 mod undamped;
+mod words;
 
-pub use blame::{Diagnosis, Severity, describe, diagnose, dominant};
+pub use blame::{Diagnosis, Severity, diagnose};
 pub use error::ModalError;
 pub use faer::c64;
 pub use frf::{FrequencyResponse, FrfSolver, Grid, frequency_response};
@@ -46,3 +47,4 @@ pub use modes::{Analysis, Class, Eigenvalue, Method, Mode, Settings, Verdict, an
 pub use report::Report;
 pub use system::{Origin, System};
 pub use undamped::{UndampedModes, lowest_undamped_modes, undamped_modes};
+pub use words::{describe, dominant};

@@ -16,7 +16,6 @@ use faer::{Mat, MatRef, c64};
 
 use crate::eigen::{RawEigen, normalise, pencil_eigen, state_eigen, symmetric_eigen};
 use crate::error::ModalError;
-use crate::lanczos::lowest_modes;
 use crate::linalg::{asymmetry, canonical, null_split};
 use crate::structure::{ZeroStructure, zero_structure};
 use crate::system::{Dense, System};
@@ -256,7 +255,7 @@ impl Analysis {
 pub fn analyse(system: &System, settings: &Settings) -> Result<Analysis, ModalError> {
     settings.validate()?;
     if system.len() > settings.dense_limit {
-        return sparse(system, settings);
+        return crate::lanczos::sparse_analysis(system, settings);
     }
     let d = system.dense();
     check_determined(system, &d)?;
@@ -367,7 +366,7 @@ fn symmetric_analysis(
 }
 
 /// The mode of a real eigenvalue λ ≠ 0.
-fn real_mode(lambda: f64, shape: Vec<c64>) -> Mode {
+pub(crate) fn real_mode(lambda: f64, shape: Vec<c64>) -> Mode {
     let unstable = lambda > 0.0;
     Mode {
         class: if unstable {
@@ -388,7 +387,7 @@ fn real_mode(lambda: f64, shape: Vec<c64>) -> Mode {
     }
 }
 
-fn rigid_mode(
+pub(crate) fn rigid_mode(
     directions: MatRef<'_, f64>,
     j: usize,
     jordan: bool,
@@ -680,7 +679,7 @@ pub(crate) fn normalised(mut v: Vec<c64>) -> Vec<c64> {
 }
 
 /// Orders the modes (rigid-body, then by |λ|, infinite last) and lists the eigenvalues.
-fn finish(
+pub(crate) fn finish(
     system: &System,
     mut modes: Vec<Mode>,
     method: Method,
@@ -729,82 +728,4 @@ fn finish(
         partial: false,
         notes,
     })
-}
-
-/// ω² at or below this many units of roundoff of ‖K‖/‖M‖ is a rigid-body mode in the sparse
-/// analysis (computed rigid-body modes come out at a few units).
-const SPARSE_ZERO: f64 = 1e3;
-
-/// Above the dense limit: the lowest undamped modes by shift-invert Lanczos.
-fn sparse(system: &System, settings: &Settings) -> Result<Analysis, ModalError> {
-    let found = lowest_modes(system, settings.count, settings)?;
-    let n = system.len();
-    let biggest = found
-        .omega_squared
-        .iter()
-        .fold(0.0f64, |a, &w| a.max(w.abs()));
-    let mut modes = Vec::new();
-    for (j, &w2) in found.omega_squared.iter().enumerate() {
-        let shape = normalised(
-            (0..n)
-                .map(|i| c64::new(found.shapes[(i, j)], 0.0))
-                .collect(),
-        );
-        // Zero to within the shift-invert solve's roundoff. The rank tolerance (1e-9 of the
-        // scale) would call a slow but real oscillation rigid: a fixed 100,000-mass chain's
-        // first mode has ω² at 5e-10 of ‖K‖/‖M‖, while a true rigid-body mode comes out near
-        // ε·‖K‖/‖M‖.
-        if w2.abs() <= SPARSE_ZERO * f64::EPSILON * found.scale {
-            let mut m = rigid_mode(
-                Mat::from_fn(n, 1, |i, _| shape[i].re).as_ref(),
-                0,
-                true,
-                (Vec::new(), false),
-                2,
-            );
-            m.shape = shape;
-            modes.push(m);
-        } else if w2 > 0.0 {
-            let w = w2.sqrt();
-            modes.push(Mode {
-                class: Class::Undamped,
-                eigenvalue: Some(c64::new(0.0, w)),
-                natural_frequency: Some(w),
-                damping_ratio: Some(0.0),
-                growth_rate: None,
-                doubling_time: None,
-                shape,
-                multiplicity: 2,
-                jordan: false,
-                forced_by: Vec::new(),
-                loaded: false,
-            });
-        } else {
-            let s = (-w2).sqrt();
-            modes.push(real_mode(s, shape.clone()));
-            modes.push(real_mode(-s, shape));
-        }
-    }
-    let mut notes = vec![format!(
-        "{} coordinates is above the dense limit ({}): only the lowest {} modes of Kφ = ω²Mφ were computed",
-        n,
-        settings.dense_limit,
-        found.omega_squared.len()
-    )];
-    notes.extend(system.notes.iter().cloned());
-    if !system.undamped() {
-        notes.push(
-            "the model is damped, but the sparse analysis finds undamped modes (C is left out)"
-                .into(),
-        );
-    }
-    let mut a = finish(
-        system,
-        modes,
-        Method::Lanczos,
-        biggest.sqrt().max(f64::MIN_POSITIVE),
-        notes,
-    )?;
-    a.partial = true;
-    Ok(a)
 }

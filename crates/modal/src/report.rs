@@ -4,10 +4,11 @@
 use faer::c64;
 use serde_json::{Value, json};
 
-use crate::blame::{Diagnosis, diagnose, dominant, num};
+use crate::blame::{Diagnosis, diagnose};
 use crate::error::ModalError;
 use crate::modes::{Analysis, Class, Mode, Settings, analyse};
 use crate::system::{Origin, System};
+use crate::words::{dominant, num};
 
 /// Above this many coordinates, only the lowest modes are shown unless asked otherwise.
 const SHOW_ALL: usize = 100;
