@@ -315,3 +315,48 @@ fn check_adds_the_stability_verdict() {
     );
     assert!(!stderr(&o).contains("is unstable"));
 }
+
+#[test]
+fn frf_of_a_nonlinear_model_is_that_of_its_linearisation_and_says_about_which_point() {
+    // A torque-driven damped pendulum: m l² θ'' + c θ' + m g l sin θ = τ. About θ₀ its
+    // linearisation has H(iω) = 1 / (m g l cos θ₀ − m l² ω² + i c ω).
+    let dir = common::scratch("frf-nonlinear");
+    let path = dir.join("pendulum.yaml");
+    std::fs::write(
+        &path,
+        "sulky: 1\nunits: none\nname: driven\nparameters: {m: 2, l: 0.5, g: 9.81, c: 0.3}\ncoordinates: {theta: {initial: 0}}\ninputs:\n  tau: 0.1*sin(2*t)\nlagrangian:\n  kinetic: 1/2*m*l^2*theta'^2\n  potential: -m*g*l*cos(theta)\n  dissipation: 1/2*c*theta'^2\n  forces: {theta: tau}\n",
+    )
+    .unwrap();
+    let p = path.display().to_string();
+    let (m, l, g, c) = (2.0, 0.5, 9.81, 0.3);
+    for (at, theta0) in [(None, 0.0f64), (Some("theta=0.5"), 0.5)] {
+        let mut args = vec![
+            "frf", &p, "--input", "tau", "--output", "theta", "--points", "40", "--format", "json",
+        ];
+        if let Some(a) = at {
+            args.extend(["--at", a]);
+        }
+        let o = sulky(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains(&format!("linearisation about theta = {theta0}, theta' = 0")),
+            "{}",
+            stderr(&o)
+        );
+        let j = json(&o);
+        let f = j["freq_hz"].as_array().unwrap();
+        assert_eq!(f.len(), 40);
+        for (k, fk) in f.iter().enumerate() {
+            let w = 2.0 * std::f64::consts::PI * fk.as_f64().unwrap();
+            // 1/(a + ib) = (a − ib)/(a² + b²)
+            let (a, b) = (m * g * l * theta0.cos() - m * l * l * w * w, c * w);
+            let (re, im) = (a / (a * a + b * b), -b / (a * a + b * b));
+            let (got_re, got_im) = (j["re"][k].as_f64().unwrap(), j["im"][k].as_f64().unwrap());
+            let scale = (re * re + im * im).sqrt();
+            assert!(
+                (got_re - re).abs() <= 1e-9 * scale && (got_im - im).abs() <= 1e-9 * scale,
+                "θ₀ = {theta0}, {w} rad/s: {got_re} + {got_im}i against {re} + {im}i"
+            );
+        }
+    }
+}

@@ -45,6 +45,10 @@ pub struct FrfArgs {
     /// Override a parameter: --set k=60 (repeatable; units allowed).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
+    /// Linearise a nonlinear model about this coordinate value or rate (SI), the others at
+    /// their initial values: --at theta=0 --at "theta'=0" (repeatable).
+    #[arg(long = "at", value_name = "COORDINATE[']=VALUE")]
+    pub at: Vec<String>,
     /// Write the CSV (or JSON) to this file instead of stdout.
     #[arg(short = 'o', long = "out", value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -72,8 +76,27 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     )?;
     let model = load(&args.model, &args.set, crate::EXIT_ERROR)?;
     print_warnings(&model);
+    let at = crate::model_cmd::operating_point(&args.at)?;
     let system =
-        System::from_model(&model, &[]).map_err(|e| Failure::error(format!("error: {e}")))?;
+        System::from_model(&model, &at).map_err(|e| Failure::error(format!("error: {e}")))?;
+    if let sulky_modal::Origin::Linearised { at, .. } = &system.origin {
+        let point: Vec<String> = at
+            .iter()
+            .map(|(c, q, v)| {
+                format!(
+                    "{c} = {}, {c}' = {}",
+                    sulky_expr::shortest(*q),
+                    sulky_expr::shortest(*v)
+                )
+            })
+            .collect();
+        eprintln!(
+            "note: the model is nonlinear: this is the frequency response of its linearisation about {} (inputs and t at 0; --at moves the point)",
+            point.join(", ")
+        );
+    } else if !at.is_empty() {
+        eprintln!("note: the model is linear; it needs no operating point, so --at is ignored");
+    }
     let response = response(&system, args)?;
     emit(&response, args)?;
     if let Some(path) = &args.plot {

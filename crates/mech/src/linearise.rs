@@ -15,7 +15,7 @@ use std::collections::HashMap;
 
 use sulky_expr::{Expr, Leaf};
 
-use crate::assemble::{NumericMatrices, NumericMatrix};
+use crate::assemble::{InputColumns, NumericMatrices, NumericMatrix};
 use crate::equations::Equations;
 
 /// Matrix entries as (row, column, value).
@@ -36,6 +36,9 @@ pub struct Linearised {
     /// (M singular on the coordinates with mass, or more than [`ACCELERATION_LIMIT`]
     /// coordinates), and the matrices are then taken at q'' = 0.
     pub accelerations: Option<Vec<f64>>,
+    /// How each input enters the linearised equations, F = Σ B_k u⁽ᵏ⁾ with
+    /// B_k = −∂r/∂u⁽ᵏ⁾ at the point (the same columns a linear model's forcing gives).
+    pub inputs: Vec<InputColumns>,
 }
 
 /// The most coordinates for which the operating point's accelerations are solved (one dense
@@ -77,6 +80,7 @@ impl Equations {
             self.solve_accelerations(&residuals, &mut values, &index)?
         };
         let entries = self.jacobian_entries(&residuals, &values, &index)?;
+        let inputs = self.input_columns_at(&residuals, &values)?;
         for (which, list) in entries.into_iter().enumerate() {
             for (i, j, v) in list {
                 rows[which][i].push((j, v));
@@ -88,7 +92,38 @@ impl Equations {
             matrices: NumericMatrices { m, c, k },
             static_residual,
             accelerations,
+            inputs,
         })
+    }
+
+    /// −∂r/∂u, −∂r/∂u', −∂r/∂u'' of every input at the point in `values`.
+    fn input_columns_at(
+        &mut self,
+        residuals: &[(usize, Expr)],
+        values: &HashMap<Leaf, f64>,
+    ) -> Result<Vec<InputColumns>, String> {
+        let n = self.coordinates.len();
+        let mut out = Vec::new();
+        for name in self.inputs.clone() {
+            let mut columns: [Vec<f64>; 3] = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+            for (order, column) in columns.iter_mut().enumerate() {
+                let leaf = self.pool.sym_leaf(&name, order as u8);
+                for &(i, r) in residuals {
+                    if !self.pool.leaves(&[r]).contains(&leaf) {
+                        continue;
+                    }
+                    let d = self.pool.diff(r, leaf);
+                    column[i] -= self
+                        .at_point(d, values)
+                        .map_err(|e| format!("input `{name}`: {e}"))?;
+                }
+            }
+            out.push(InputColumns {
+                input: name,
+                columns,
+            });
+        }
+        Ok(out)
     }
 
     /// The accelerations q'' with r(q*, q*', q'') = 0 at the point in `values`, by Newton's

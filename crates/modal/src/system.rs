@@ -99,6 +99,7 @@ impl System {
         at: &[(String, f64)],
     ) -> Result<System, ModalError> {
         let n = eq.coordinates.len();
+        let mut linearised_inputs = None;
         let (matrices, origin, constant_load) = match eq.numeric(assembled) {
             Ok(m) => {
                 let load = eq.constant_load(assembled).unwrap_or_else(|_| vec![0.0; n]);
@@ -109,6 +110,7 @@ impl System {
                     .linearise(at)
                     .map_err(|why| ModalError::Matrices(bad_entry(eq, assembled).unwrap_or(why)))?;
                 let load = lin.static_residual.iter().map(|r| -r).collect();
+                linearised_inputs = Some(lin.inputs);
                 (
                     lin.matrices,
                     Origin::Linearised {
@@ -120,10 +122,14 @@ impl System {
                 )
             }
         };
-        let inputs = if assembled.linear {
-            eq.input_matrices(assembled)
-        } else {
-            Err("the model is nonlinear; a frequency response needs a linear model".to_string())
+        // A nonlinear model's inputs enter its linearisation through −∂r/∂u at the point.
+        let inputs = match linearised_inputs {
+            Some(columns) => Ok(columns),
+            None if assembled.linear => eq.input_matrices(assembled),
+            None => Err(
+                "the inputs do not enter with constant coefficients; a frequency response needs them to"
+                    .to_string(),
+            ),
         };
         let components = if eq.coordinates.len() <= COMPONENT_LIMIT {
             let accelerations = match &origin {
