@@ -25,7 +25,7 @@ use sulky_mech::NumericMatrix;
 
 use crate::error::ModalError;
 use crate::modes::{
-    Analysis, Class, Method, Mode, Settings, finish, normalised, real_mode, rigid_mode,
+    Analysis, Method, Settings, finish, normalised, real_mode, rigid_mode, undamped_mode,
 };
 use crate::system::System;
 use crate::undamped::UndampedModes;
@@ -328,19 +328,7 @@ pub(crate) fn sparse_analysis(
             modes.push(m);
         } else if w2 > 0.0 {
             let w = w2.sqrt();
-            modes.push(Mode {
-                class: Class::Undamped,
-                eigenvalue: Some(c64::new(0.0, w)),
-                natural_frequency: Some(w),
-                damping_ratio: Some(0.0),
-                growth_rate: None,
-                doubling_time: None,
-                shape,
-                multiplicity: 2,
-                jordan: false,
-                forced_by: Vec::new(),
-                loaded: false,
-            });
+            modes.push(undamped_mode(w, shape));
         } else {
             let s = (-w2).sqrt();
             modes.push(real_mode(s, shape.clone()));

@@ -337,19 +337,7 @@ fn symmetric_analysis(
         let shape = normalised((0..n).map(|i| c64::new(phi[(i, j)], 0.0)).collect());
         if mu[j] > 0.0 {
             let w = mu[j].sqrt() * omega0;
-            modes.push(Mode {
-                class: Class::Undamped,
-                eigenvalue: Some(c64::new(0.0, w)),
-                natural_frequency: Some(w),
-                damping_ratio: Some(0.0),
-                growth_rate: None,
-                doubling_time: None,
-                shape,
-                multiplicity: 2,
-                jordan: false,
-                forced_by: Vec::new(),
-                loaded: false,
-            });
+            modes.push(undamped_mode(w, shape));
         } else {
             let s = (-mu[j]).sqrt() * omega0;
             modes.push(real_mode(s, shape.clone()));
@@ -363,6 +351,23 @@ fn symmetric_analysis(
         (biggest.sqrt() * omega0).max(f64::MIN_POSITIVE),
         system.notes.clone(),
     )
+}
+
+/// An undamped oscillation at ω = `w` rad/s: the pair ±iω.
+pub(crate) fn undamped_mode(w: f64, shape: Vec<c64>) -> Mode {
+    Mode {
+        class: Class::Undamped,
+        eigenvalue: Some(c64::new(0.0, w)),
+        natural_frequency: Some(w),
+        damping_ratio: Some(0.0),
+        growth_rate: None,
+        doubling_time: None,
+        shape,
+        multiplicity: 2,
+        jordan: false,
+        forced_by: Vec::new(),
+        loaded: false,
+    }
 }
 
 /// The mode of a real eigenvalue λ ≠ 0.

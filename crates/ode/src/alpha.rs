@@ -417,6 +417,7 @@ impl Stepper for AlphaMethod {
         self.lu = Factor::new();
         self.factored_for = f64::NAN;
         self.stats = Stats::default();
+        // Invariant: `start` refused a system without a second-order form before this point.
         let so = sys.second_order().expect("checked above");
         self.initial_acceleration(so)?;
         Ok(())

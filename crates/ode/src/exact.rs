@@ -89,6 +89,7 @@ impl Exact {
 
     /// Φ for step h.
     fn discretise(&mut self, h: f64) -> Result<(), SolveError> {
+        // Invariant: `start` sets `lti` before `discretise` or `derivative` can run.
         let lti = self.lti.as_ref().expect("started");
         let d = lti.a.n();
         let m = lti.b.cols;
@@ -156,6 +157,7 @@ impl Exact {
     /// (then in `self.basis`, for the next step's start); with a first-order hold from g(t),
     /// read into `self.g` (the next step's start).
     fn derivative(&mut self, sys: &mut dyn System, t: f64) -> Result<(), SolveError> {
+        // Invariant: as in `discretise`.
         let lti = self.lti.as_ref().expect("started");
         lti.a.mul_vec(&self.x, &mut self.dx);
         match &self.hold {

@@ -367,6 +367,7 @@ impl Mechanical {
                     self.tangent_out[k]
                 ));
             }
+            // Invariant: this branch runs only when the affine form exists (tested before it).
             let affine = self.affine.as_mut().expect("checked above");
             affine.set_coefficients(
                 &self.tangent_entries,

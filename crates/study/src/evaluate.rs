@@ -576,6 +576,7 @@ impl Evaluator {
     /// One batch (at most [`LANES`] cases, the first of them row `first`) through the
     /// specialised frequency response.
     fn evaluate_batch(&mut self, batch: &[f64], lanes: usize, first: usize, rows: &mut Rows) {
+        // Invariant: the family path is chosen only when `family` was built; it is put back below.
         let mut family = self.family.take().expect("called with a family");
         let mut failed = std::mem::take(&mut self.failed_lanes);
         self.fill_lanes(&mut family, batch, lanes, &mut failed);
@@ -621,6 +622,7 @@ impl Evaluator {
         first: usize,
         rows: &mut Rows,
     ) {
+        // Invariant: the transient path is chosen only when it was built; it is put back below.
         let (mut family, transient) = self.transient.take().expect("called with a transient path");
         let mut failed = std::mem::take(&mut self.failed_lanes);
         self.fill_lanes(&mut family, batch, lanes, &mut failed);

@@ -576,6 +576,7 @@ where
         }
     }
     let grid_best = {
+        // Invariant: every range has at least one value, so the grid has at least one point.
         let best = values
             .iter()
             .min_by(|a, b| order(a, b))
@@ -621,6 +622,7 @@ where
         }
         runs.push(start);
     }
+    // Invariant: the starts are the best points of a non-empty grid.
     let winner = runs
         .iter()
         .enumerate()

@@ -502,6 +502,7 @@ impl Accumulator {
 
 /// `v` as a whole block.
 fn block(v: &[f64]) -> &[f64; BLOCK] {
+    // Invariant: callers pass `chunks_exact(BLOCK)` slices.
     v.try_into().expect("a whole block")
 }
 

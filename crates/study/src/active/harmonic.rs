@@ -65,6 +65,7 @@ impl Setup<'_> {
     }
 
     pub(super) fn harmonic(mut self) -> Result<Active, ActiveError> {
+        // Invariant: `frequency(true)` returns an error, never `None`, when no frequency is found.
         let w0 = self.frequency(true)?.expect("required");
         let t1 = self
             .problem
