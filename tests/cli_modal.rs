@@ -329,7 +329,10 @@ fn frf_of_a_nonlinear_model_is_that_of_its_linearisation_and_says_about_which_po
     .unwrap();
     let p = path.display().to_string();
     let (m, l, g, c) = (2.0, 0.5, 9.81, 0.3);
-    for (at, theta0) in [(None, 0.0f64), (Some("theta=0.5"), 0.5)] {
+    for (at, theta0, words) in [
+        (None, 0.0f64, "the static equilibrium "),
+        (Some("theta=0.5"), 0.5, ""),
+    ] {
         let mut args = vec![
             "frf", &p, "--input", "tau", "--output", "theta", "--points", "40", "--format", "json",
         ];
@@ -339,7 +342,9 @@ fn frf_of_a_nonlinear_model_is_that_of_its_linearisation_and_says_about_which_po
         let o = sulky(&args);
         assert!(o.status.success(), "{}", stderr(&o));
         assert!(
-            stderr(&o).contains(&format!("linearisation about theta = {theta0}, theta' = 0")),
+            stderr(&o).contains(&format!(
+                "linearisation about {words}theta = {theta0}, theta' = 0"
+            )),
             "{}",
             stderr(&o)
         );
@@ -358,5 +363,93 @@ fn frf_of_a_nonlinear_model_is_that_of_its_linearisation_and_says_about_which_po
                 "θ₀ = {theta0}, {w} rad/s: {got_re} + {got_im}i against {re} + {im}i"
             );
         }
+    }
+}
+
+/// An elastic pendulum (spring stretch r, angle theta), started away from rest.
+const ELASTIC_PENDULUM: &str = "sulky: 1\nname: elastic-pendulum\nparameters:\n  m: 2 [kg]\n  k: 50 [N/m]\n  l0: 1 [m]\n  g: 9.80665 [m/s^2]\ncoordinates:\n  r: {unit: m, initial: 0}\n  theta: {unit: rad, initial: 0.4}\nlagrangian:\n  kinetic: 1/2*m*(r'^2 + (l0 + r)^2*theta'^2)\n  potential: 1/2*k*r^2 - m*g*(l0 + r)*cos(theta)\n";
+
+#[test]
+fn equilibrium_hangs_a_spring_pendulum_at_m_g_over_k_and_modes_use_it() {
+    let dir = scratch("equilibrium");
+    let file = dir.join("ep.yaml");
+    std::fs::write(&file, ELASTIC_PENDULUM).unwrap();
+    let f = file.to_str().unwrap();
+    let o = sulky(&["equilibrium", f, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    let r = v["coordinates"][0]["value"].as_f64().unwrap();
+    assert!((r - 2.0 * 9.80665 / 50.0).abs() < 1e-14, "{v}");
+    assert_eq!(v["coordinates"][1]["value"].as_f64(), Some(0.0));
+    assert_eq!(v["stiff"], true);
+    let text = stdout(&sulky(&["equilibrium", f]));
+    assert!(text.contains("r     = 0.392266 m"), "{text}");
+    // From near the top, Newton finds the inverted equilibrium, and says it is unstable.
+    let text = stdout(&sulky(&["equilibrium", f, "--at", "theta=3"]));
+    assert!(text.contains("theta = 3.14159265359 rad"), "{text}");
+    assert!(text.contains("unstable equilibrium"), "{text}");
+
+    // modes defaults to the equilibrium: ω = √(k/m) = 5 rad/s for r, √(g/(l0 + m·g/k)) for θ.
+    let v = json(&sulky(&["modes", f, "--format", "json"]));
+    assert_eq!(v["operating_point"], "equilibrium", "{v}");
+    let mut omegas: Vec<f64> = v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["natural_frequency"].as_f64().unwrap())
+        .collect();
+    omegas.sort_by(f64::total_cmp);
+    let pendulum = (9.80665f64 / (1.0 + 2.0 * 9.80665 / 50.0)).sqrt();
+    assert!((omegas[0] - pendulum).abs() < 1e-12, "{omegas:?}");
+    assert!((omegas[1] - 5.0).abs() < 1e-12, "{omegas:?}");
+    // --at initial keeps the old point, and says it is not an equilibrium.
+    let v = json(&sulky(&["modes", f, "--at", "initial", "--format", "json"]));
+    assert_eq!(v["operating_point"], "given");
+    assert_eq!(v["linearised_at"][1]["value"].as_f64(), Some(0.4));
+    // A rate with --at equilibrium is a contradiction.
+    let o = sulky(&["modes", f, "--at", "equilibrium", "--at", "r'=1"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("its rates are zero"), "{}", stderr(&o));
+
+    // simulate --from equilibrium stays at rest (no drop).
+    let o = sulky(&[
+        "simulate",
+        f,
+        "--from",
+        "equilibrium",
+        "--t-end",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("at rest at the static equilibrium"));
+    let v = json(&o);
+    for x in v["states"]["r"].as_array().unwrap() {
+        assert!((x.as_f64().unwrap() - r).abs() < 1e-12, "{x}");
+    }
+}
+
+#[test]
+fn a_constant_force_on_a_free_mass_has_no_equilibrium_and_says_why() {
+    let dir = scratch("no-equilibrium");
+    let file = dir.join("pushed.yaml");
+    std::fs::write(
+        &file,
+        "sulky: 1\nname: pushed\nparameters:\n  m: 2 [kg]\n  F: 3 [N]\ncoordinates: {x: {initial: 0}}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: force, name: push, at: x, value: F}\n",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    for args in [
+        vec!["equilibrium", f],
+        vec!["simulate", f, "--from", "equilibrium", "--t-end", "1"],
+    ] {
+        let o = sulky(&args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let e = stderr(&o);
+        assert!(
+            e.contains("no static equilibrium: nothing holds `x` against a static force of 3"),
+            "{e}"
+        );
     }
 }

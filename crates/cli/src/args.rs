@@ -42,6 +42,8 @@ pub enum Command {
     Compare(CompareArgs),
     /// Eigenvalues, frequencies, damping ratios, mode shapes, stability classes, diagnosis.
     Modes(crate::modes_cmd::ModesArgs),
+    /// The static equilibrium: where the model rests under its constant loads (gravity).
+    Equilibrium(crate::equilibrium_cmd::EquilibriumArgs),
     /// Frequency response / transmissibility from an input to a coordinate, as CSV.
     Frf(crate::frf_cmd::FrfArgs),
     /// Print the JSON Schema (draft-07) of the model format.
@@ -131,6 +133,10 @@ pub struct SimulateArgs {
     /// Override a parameter: --set k=60 (repeatable; units allowed).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
+    /// Where the motion starts: the model's initial state, or at rest at its static
+    /// equilibrium (no drop under gravity at t = 0).
+    #[arg(long, value_enum, default_value_t = Start::Initial)]
+    pub from: Start,
     /// Write to this file instead of stdout.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -217,6 +223,16 @@ pub(crate) fn seconds(text: &str) -> Result<f64, String> {
     }
 }
 
+/// Where `simulate` starts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum Start {
+    /// The initial values and rates the model gives.
+    #[default]
+    Initial,
+    /// At rest at the static equilibrium (searched for from the initial positions).
+    Equilibrium,
+}
+
 /// Output formats of `simulate`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SimFormat {
@@ -247,9 +263,10 @@ pub struct EomArgs {
     /// Override a parameter: --set k=60 (repeatable; units allowed).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Linearise a nonlinear model about this coordinate value or rate (SI), the others at
-    /// their initial values: --at theta=0.1 --at "theta'=0" (repeatable).
-    #[arg(long = "at", value_name = "COORDINATE[']=VALUE")]
+    /// Where to linearise a nonlinear model: `equilibrium` (the default, where one is found),
+    /// `initial`, or a coordinate value or rate (SI) with the others at their initial values:
+    /// --at theta=0.1 --at "theta'=0" (repeatable; with `equilibrium`, where its search starts).
+    #[arg(long = "at", value_name = "POINT")]
     pub at: Vec<String>,
     /// Text, JSON or LaTeX output.
     #[arg(long, value_enum, default_value_t = Format::Text)]

@@ -45,9 +45,10 @@ pub struct FrfArgs {
     /// Override a parameter: --set k=60 (repeatable; units allowed).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Linearise a nonlinear model about this coordinate value or rate (SI), the others at
-    /// their initial values: --at theta=0 --at "theta'=0" (repeatable).
-    #[arg(long = "at", value_name = "COORDINATE[']=VALUE")]
+    /// Where to linearise a nonlinear model: `equilibrium` (the default, where one is found),
+    /// `initial`, or a coordinate value or rate (SI) with the others at their initial values:
+    /// --at theta=0.1 --at "theta'=0" (repeatable; with `equilibrium`, where its search starts).
+    #[arg(long = "at", value_name = "POINT")]
     pub at: Vec<String>,
     /// Write the CSV (or JSON) to this file instead of stdout.
     #[arg(short = 'o', long = "out", value_name = "FILE")]
@@ -78,8 +79,8 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     print_warnings(&model);
     let at = crate::model_cmd::operating_point(&args.at)?;
     let system =
-        System::from_model(&model, &at).map_err(|e| Failure::error(format!("error: {e}")))?;
-    if let sulky_modal::Origin::Linearised { at, .. } = &system.origin {
+        System::from_model_at(&model, &at).map_err(|e| Failure::error(format!("error: {e}")))?;
+    if let sulky_modal::Origin::Linearised { at, chosen, .. } = &system.origin {
         let point: Vec<String> = at
             .iter()
             .map(|(c, q, v)| {
@@ -91,10 +92,14 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
             })
             .collect();
         eprintln!(
-            "note: the model is nonlinear: this is the frequency response of its linearisation about {} (inputs and t at 0; --at moves the point)",
+            "note: the model is nonlinear: this is the frequency response of its linearisation about {}{} (inputs and t at 0; --at moves the point)",
+            crate::model_cmd::chosen_words(chosen),
             point.join(", ")
         );
-    } else if !at.is_empty() {
+        if let sulky_modal::Chosen::NoEquilibrium(why) = chosen {
+            eprintln!("note: no static equilibrium: {why}");
+        }
+    } else if at != sulky_modal::OperatingPoint::Default {
         eprintln!("note: the model is linear; it needs no operating point, so --at is ignored");
     }
     let response = response(&system, args)?;

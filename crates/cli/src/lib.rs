@@ -41,6 +41,7 @@ macro_rules! out {
 pub(crate) use {out, outln};
 
 mod args;
+mod equilibrium_cmd;
 mod expr_cmd;
 mod frf_cmd;
 mod merge_cmd;
@@ -75,6 +76,7 @@ pub fn main() -> ExitCode {
         Command::Optimize(a) => optimize_cmd::optimize(&a),
         Command::Compare(a) => model_cmd::compare(&a),
         Command::Modes(a) => modes_cmd::modes(&a),
+        Command::Equilibrium(a) => equilibrium_cmd::equilibrium(&a),
         Command::Frf(a) => frf_cmd::frf(&a),
         Command::Schema(_) => {
             out!("{}", sulky_model::schema::schema_text());

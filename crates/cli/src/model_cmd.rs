@@ -4,8 +4,8 @@ use std::path::Path;
 
 use serde_json::{Value, json};
 use sulky_mech::{
-    Assembled, Comparison, Equations, NumericMatrices, NumericMatrix, SymbolicMatrix,
-    compare as compare_equations, derive,
+    Assembled, Comparison, Equations, NumericMatrices, NumericMatrix, OperatingPoint,
+    SymbolicMatrix, compare as compare_equations, derive,
 };
 use sulky_model::{Model, load_file_limited};
 
@@ -267,7 +267,7 @@ pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
     // A nonlinear model (or one whose matrices are not constant) gets numbers by linearising.
     let linearised = match &numeric {
         Ok(_) => {
-            if !at.is_empty() {
+            if at != OperatingPoint::Default {
                 eprintln!(
                     "note: the model is linear; it needs no operating point, so --at is ignored"
                 );
@@ -275,7 +275,7 @@ pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
             None
         }
         Err(_) => Some(
-            eq.linearise(&at)
+            eq.linearise_at(&at)
                 .map_err(|e| Failure::error(format!("error: {e}")))?,
         ),
     };
@@ -569,20 +569,55 @@ fn compare_text(a: &Model, b: &Model, r: &Comparison) -> String {
     out
 }
 
-/// `--at NAME=VALUE` as pairs (SI numbers).
-pub(crate) fn operating_point(at: &[String]) -> Result<Vec<(String, f64)>, Failure> {
-    at.iter()
-        .map(|s| {
-            let parsed = s
-                .split_once('=')
-                .and_then(|(n, v)| Some((n.trim().to_string(), v.trim().parse::<f64>().ok()?)));
-            parsed.ok_or_else(|| {
-                Failure::error(format!(
-                    "error: `--at {s}` is not COORDINATE=NUMBER or COORDINATE'=NUMBER\n  = help: write e.g. --at theta=0.1 or --at \"theta'=0\" (SI units)"
-                ))
-            })
-        })
-        .collect()
+/// The operating point `--at` gives: `equilibrium` (the static equilibrium, searched for from
+/// the initial positions with the other `--at` values moved), `initial` (the initial state),
+/// `NAME=VALUE` and `NAME'=VALUE` pairs (SI numbers: the initial state with those moved); none
+/// is the default (the equilibrium where one is found).
+pub(crate) fn operating_point(at: &[String]) -> Result<OperatingPoint, Failure> {
+    let mut pairs = Vec::new();
+    let (mut equilibrium, mut initial) = (false, false);
+    for s in at {
+        match s.trim() {
+            "equilibrium" => equilibrium = true,
+            "initial" => initial = true,
+            _ => {
+                let parsed = s
+                    .split_once('=')
+                    .and_then(|(n, v)| Some((n.trim().to_string(), v.trim().parse::<f64>().ok()?)));
+                pairs.push(parsed.ok_or_else(|| {
+                    Failure::error(format!(
+                        "error: `--at {s}` is not COORDINATE=NUMBER, COORDINATE'=NUMBER, `equilibrium` or `initial`\n  = help: write e.g. --at theta=0.1, --at \"theta'=0\" (SI units) or --at equilibrium"
+                    ))
+                })?);
+            }
+        }
+    }
+    if equilibrium && initial {
+        return Err(Failure::error(
+            "error: --at equilibrium and --at initial are two different points\n  = help: give one of them",
+        ));
+    }
+    if equilibrium {
+        if let Some((rate, _)) = pairs.iter().find(|(n, _)| n.ends_with('\'')) {
+            return Err(Failure::error(format!(
+                "error: --at {rate}=…: an equilibrium is at rest, its rates are zero\n  = help: with --at equilibrium, --at gives only coordinates, where the search starts"
+            )));
+        }
+        return Ok(OperatingPoint::Equilibrium(pairs));
+    }
+    if initial || !pairs.is_empty() {
+        return Ok(OperatingPoint::Given(pairs));
+    }
+    Ok(OperatingPoint::Default)
+}
+
+/// The words for how a linearisation's point was chosen, before the point itself.
+pub(crate) fn chosen_words(chosen: &sulky_mech::Chosen) -> &'static str {
+    match chosen {
+        sulky_mech::Chosen::Equilibrium => "the static equilibrium ",
+        sulky_mech::Chosen::NoEquilibrium(_) => "the initial state ",
+        sulky_mech::Chosen::Given => "",
+    }
 }
 
 fn linearised_text(l: &sulky_mech::Linearised) -> String {
@@ -591,9 +626,13 @@ fn linearised_text(l: &sulky_mech::Linearised) -> String {
             .map(|(c, q, v)| format!("{c} = {}, {c}' = {}", short_number(*q), short_number(*v)))
             .collect();
     let mut out = format!(
-        "\nLinearised about {} (inputs and t at 0):\n",
+        "\nLinearised about {}{} (inputs and t at 0):\n",
+        chosen_words(&l.chosen),
         point.join("; ")
     );
+    if let sulky_mech::Chosen::NoEquilibrium(why) = &l.chosen {
+        out += &format!("note: no static equilibrium: {why}\n");
+    }
     if l.matrices.m.n <= TEXT_LIMIT {
         for (name, m) in [
             ("M", &l.matrices.m),

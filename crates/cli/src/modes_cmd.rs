@@ -22,9 +22,10 @@ pub struct ModesArgs {
     /// Override a parameter: --set k=60 (repeatable; units allowed).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Linearise a nonlinear model about this coordinate value or rate (SI), the others at
-    /// their initial values: --at theta=0.1 --at "theta'=0" (repeatable).
-    #[arg(long = "at", value_name = "COORDINATE[']=VALUE")]
+    /// Where to linearise a nonlinear model: `equilibrium` (the default, where one is found),
+    /// `initial`, or a coordinate value or rate (SI) with the others at their initial values:
+    /// --at theta=0.1 --at "theta'=0" (repeatable; with `equilibrium`, where its search starts).
+    #[arg(long = "at", value_name = "POINT")]
     pub at: Vec<String>,
     /// How many modes to show (all up to 100 coordinates, else 20); above 3,000 coordinates,
     /// how many of the lowest modes to compute (default 10).
@@ -43,8 +44,8 @@ pub struct ModesArgs {
 pub(crate) fn system(model: &Model, at: &[String]) -> Result<System, Failure> {
     let at = operating_point(at)?;
     let system =
-        System::from_model(model, &at).map_err(|e| Failure::error(format!("error: {e}")))?;
-    if !at.is_empty() && system.origin == sulky_modal::Origin::Linear {
+        System::from_model_at(model, &at).map_err(|e| Failure::error(format!("error: {e}")))?;
+    if at != sulky_modal::OperatingPoint::Default && system.origin == sulky_modal::Origin::Linear {
         eprintln!("note: the model is linear; it needs no operating point, so --at is ignored");
     }
     Ok(system)

@@ -9,7 +9,7 @@ use sulky_model::Model;
 use sulky_ode::{Mechanical, Method, Settings, Simulation, Stopped, simulate_partial};
 
 use crate::Failure;
-use crate::args::{SimFormat, SimulateArgs, SolverArgs};
+use crate::args::{SimFormat, SimulateArgs, SolverArgs, Start};
 
 /// Exit code: the solver failed.
 pub const EXIT_SOLVER: u8 = 4;
@@ -92,9 +92,27 @@ impl From<Failure> for SimFailure {
     }
 }
 
-/// Derives, compiles and simulates, with a progress line on stderr after the first second.
-pub(crate) fn run_simulation(model: &Model, settings: &Settings) -> Result<Simulation, SimFailure> {
+/// Derives, compiles and simulates, with a progress line on stderr after the first second;
+/// from the static equilibrium at rest when `start` says so (and a note with it).
+pub(crate) fn run_simulation(
+    model: &Model,
+    settings: &Settings,
+    start: Start,
+) -> Result<Simulation, SimFailure> {
     let mut eqs = derive(model).map_err(|d| Failure::error(model.source.render(&d)))?;
+    if start == Start::Equilibrium {
+        let e = crate::equilibrium_cmd::solve(&mut eqs, &[])?;
+        eqs.initial = e.positions.iter().map(|&(_, q)| (q, 0.0)).collect();
+        let at: Vec<String> = e
+            .positions
+            .iter()
+            .map(|(c, q)| format!("{c} = {}", sulky_expr::shortest(*q)))
+            .collect();
+        eprintln!(
+            "note: starting at rest at the static equilibrium ({}; `sulky equilibrium` prints it)",
+            at.join(", ")
+        );
+    }
     let mut mech = Mechanical::new(&mut eqs).map_err(|e| Failure::error(format!("error: {e}")))?;
     let started = Instant::now();
     let mut last = started;
@@ -212,7 +230,7 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
         eprint!("{}", model.source.render_one(w));
     }
     let settings = settings(&model, &args.solver, None)?;
-    let (sim, failure) = match run_simulation(&model, &settings) {
+    let (sim, failure) = match run_simulation(&model, &settings, args.from) {
         Ok(sim) => (sim, None),
         Err(SimFailure {
             failure,

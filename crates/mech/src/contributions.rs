@@ -106,6 +106,7 @@ pub fn component_matrices(
             .iter()
             .map(|p| (p.name.clone(), p.value))
             .collect(),
+        parameter_definitions: sulky_model::ParameterDefinitions::of(model),
         initial: model
             .coordinates
             .iter()

@@ -104,6 +104,7 @@ pub fn derive(model: &Model) -> Result<Equations, Diagnostics> {
             .iter()
             .map(|p| (p.name.clone(), p.value))
             .collect(),
+        parameter_definitions: sulky_model::ParameterDefinitions::of(model),
         initial: model
             .coordinates
             .iter()

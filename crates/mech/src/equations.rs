@@ -26,6 +26,8 @@ pub struct Equations {
     pub input_definitions: Vec<Expr>,
     /// Parameter names and SI values, in dependency order.
     pub parameters: Vec<(String, f64)>,
+    /// How the parameters follow from one another (same order as `parameters`).
+    pub parameter_definitions: sulky_model::ParameterDefinitions,
     /// Initial value and rate of each coordinate (SI), the default operating point.
     pub initial: Vec<(f64, f64)>,
     /// One residual per coordinate.

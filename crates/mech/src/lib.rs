@@ -21,6 +21,7 @@ mod component;
 mod contributions;
 mod derive;
 mod equations;
+mod equilibrium;
 mod linearise;
 mod stamp;
 mod structure;
@@ -34,6 +35,9 @@ pub use compile::Compiled;
 pub use contributions::{ComponentMatrices, component_matrices};
 pub use derive::derive;
 pub use equations::{Equations, Formulation};
+pub use equilibrium::{
+    Chosen, DEFAULT_SEARCH_LIMIT, Equilibrium, EquilibriumError, OperatingPoint,
+};
 pub use linearise::Linearised;
 pub use stamp::{NotStampable, stamp};
 pub use structure::{structure_diagnostics, unused_inputs};

@@ -39,6 +39,8 @@ pub struct Linearised {
     /// How each input enters the linearised equations, F = Σ B_k u⁽ᵏ⁾ with
     /// B_k = −∂r/∂u⁽ᵏ⁾ at the point (the same columns a linear model's forcing gives).
     pub inputs: Vec<InputColumns>,
+    /// How the point was chosen (given, or the static equilibrium).
+    pub chosen: crate::Chosen,
 }
 
 /// The most coordinates for which the operating point's accelerations are solved (one dense
@@ -93,6 +95,7 @@ impl Equations {
             static_residual,
             accelerations,
             inputs,
+            chosen: crate::Chosen::Given,
         })
     }
 

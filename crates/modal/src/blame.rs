@@ -15,6 +15,7 @@
 //! massless coordinates, and coordinates that nothing holds in place.
 
 use faer::{Mat, c64};
+use sulky_mech::Chosen;
 
 use crate::linalg::asymmetry;
 use crate::modes::{Analysis, Class, Mode, list};
@@ -63,12 +64,14 @@ pub fn diagnose(system: &System, analysis: &Analysis) -> Vec<Diagnosis> {
         at,
         static_residual,
         accelerations,
+        chosen,
     } = &system.origin
     {
         out.push(linearisation_note(
             at,
             static_residual,
             accelerations.as_deref(),
+            chosen,
         ));
     }
     if analysis.partial {
@@ -147,6 +150,7 @@ fn linearisation_note(
     at: &[(String, f64, f64)],
     residual: &[f64],
     accelerations: Option<&[f64]>,
+    chosen: &Chosen,
 ) -> Diagnosis {
     let point: Vec<String> = at
         .iter()
@@ -158,10 +162,20 @@ fn linearisation_note(
         .fold((0usize, 0.0f64), |a, (i, r)| {
             if r.abs() > a.1 { (i, r.abs()) } else { a }
         });
-    let mut message = format!(
-        "The model is nonlinear: these are the modes of its linearisation about {} (inputs and t at 0).",
-        point.join(", ")
-    );
+    let mut message = match chosen {
+        Chosen::Equilibrium => format!(
+            "The model is nonlinear: these are the modes of its linearisation about its static equilibrium, {} (inputs and t at 0).",
+            point.join(", ")
+        ),
+        Chosen::Given => format!(
+            "The model is nonlinear: these are the modes of its linearisation about {} (inputs and t at 0).",
+            point.join(", ")
+        ),
+        Chosen::NoEquilibrium(why) => format!(
+            "The model is nonlinear: these are the modes of its linearisation about its initial state, {} (inputs and t at 0), because no static equilibrium was found: {why}.",
+            point.join(", ")
+        ),
+    };
     if worst.1 > 1e-9 {
         message += &format!(
             " That point is not an equilibrium (the equation of `{}` is off by {} at rest there), ",
@@ -170,14 +184,14 @@ fn linearisation_note(
         );
         message += &match accelerations {
             Some(a) => format!(
-                "so M, C and K are taken at the accelerations the equations give there ({}): the modes describe small deviations from a motion that is itself accelerating, and hold only briefly. Fix: choose an equilibrium with --at.",
+                "so M, C and K are taken at the accelerations the equations give there ({}): the modes describe small deviations from a motion that is itself accelerating, and hold only briefly. Fix: linearise about an equilibrium (--at equilibrium, or choose one with --at).",
                 at.iter()
                     .zip(a)
                     .map(|((c, _, _), a)| format!("{c}'' = {}", num(*a)))
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
-            None => "and its accelerations could not be solved for (M is singular, or the model too large), so M, C and K are taken at rest: they are not the Jacobian of the motion there. Fix: choose an equilibrium with --at.".to_string(),
+            None => "and its accelerations could not be solved for (M is singular, or the model too large), so M, C and K are taken at rest: they are not the Jacobian of the motion there. Fix: linearise about an equilibrium (--at equilibrium, or choose one with --at).".to_string(),
         };
     }
     Diagnosis {

@@ -45,6 +45,7 @@ pub use faer::c64;
 pub use frf::{FrequencyResponse, FrfSolver, Grid, frequency_response};
 pub use modes::{Analysis, Class, Eigenvalue, Method, Mode, Settings, Verdict, analyse};
 pub use report::Report;
+pub use sulky_mech::{Chosen, OperatingPoint};
 pub use system::{Origin, System};
 pub use undamped::{UndampedModes, lowest_undamped_modes, undamped_modes};
 pub use words::{describe, dominant};

@@ -134,13 +134,20 @@ impl Report {
             count_phrase(a),
             self.units
         )];
-        if let Origin::Linearised { at, .. } = &self.origin {
+        if let Origin::Linearised { at, chosen, .. } = &self.origin {
             let point: Vec<String> = at
                 .iter()
                 .map(|(c, q, v)| format!("{c} = {}, {c}' = {}", num(*q), num(*v)))
                 .collect();
+            let which = match chosen {
+                sulky_mech::Chosen::Equilibrium => "the static equilibrium ",
+                sulky_mech::Chosen::NoEquilibrium(_) => {
+                    "the initial state (no static equilibrium) "
+                }
+                sulky_mech::Chosen::Given => "",
+            };
             lines.push(format!(
-                "linearised about {} (the model is nonlinear)",
+                "linearised about {which}{} (the model is nonlinear)",
                 point.join(", ")
             ));
         }
@@ -317,6 +324,16 @@ impl Report {
             "model": self.model,
             "coordinates": a.coordinates,
             "method": a.method.describe(),
+            "operating_point": match &self.origin {
+                Origin::Linearised { chosen: sulky_mech::Chosen::Equilibrium, .. } => json!("equilibrium"),
+                Origin::Linearised { chosen: sulky_mech::Chosen::Given, .. } => json!("given"),
+                Origin::Linearised { chosen: sulky_mech::Chosen::NoEquilibrium(_), .. } => json!("initial"),
+                _ => Value::Null,
+            },
+            "no_equilibrium": match &self.origin {
+                Origin::Linearised { chosen: sulky_mech::Chosen::NoEquilibrium(why), .. } => json!(why),
+                _ => Value::Null,
+            },
             "linearised_at": match &self.origin {
                 Origin::Linearised { at, accelerations, .. } => json!(at.iter().enumerate().map(|(i, (c, q, v))| json!({"coordinate": c, "value": q, "rate": v, "acceleration": accelerations.as_ref().map(|a| a[i])})).collect::<Vec<_>>()),
                 _ => Value::Null,

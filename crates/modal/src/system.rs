@@ -3,7 +3,8 @@
 
 use faer::Mat;
 use sulky_mech::{
-    ComponentMatrices, InputColumns, NumericMatrices, NumericMatrix, component_matrices, derive,
+    ComponentMatrices, InputColumns, NumericMatrices, NumericMatrix, OperatingPoint,
+    component_matrices, derive,
 };
 use sulky_model::{Model, UnitSystem};
 
@@ -27,6 +28,8 @@ pub enum Origin {
         /// The accelerations the equations give there, about which M, C, K were taken
         /// (`None`: not solvable, taken at q'' = 0).
         accelerations: Option<Vec<f64>>,
+        /// How the point was chosen (given, or the static equilibrium).
+        chosen: sulky_mech::Chosen,
     },
     /// Matrices given directly (not from a model file).
     Given,
@@ -64,6 +67,15 @@ pub(crate) struct Dense {
     pub k: Mat<f64>,
 }
 
+/// An empty list of moved coordinates is the default point (the equilibrium where found).
+fn given_or_default(at: &[(String, f64)]) -> OperatingPoint {
+    if at.is_empty() {
+        OperatingPoint::Default
+    } else {
+        OperatingPoint::Given(at.to_vec())
+    }
+}
+
 /// The first entry of M, C or K that cannot be evaluated (a division by zero), named by its
 /// row and column, with the fix.
 fn bad_entry(eq: &sulky_mech::Equations, a: &sulky_mech::Assembled) -> Option<String> {
@@ -84,11 +96,18 @@ fn bad_entry(eq: &sulky_mech::Equations, a: &sulky_mech::Assembled) -> Option<St
 
 impl System {
     /// The system of a model file: its constant M, C, K when it is linear, otherwise its
-    /// linearisation about the initial state with the coordinates in `at` moved (SI values).
+    /// linearisation about the initial state with the coordinates and rates in `at` moved (SI
+    /// values), or, when `at` is empty, about the static equilibrium where one is found
+    /// ([`OperatingPoint::Default`]).
     pub fn from_model(model: &Model, at: &[(String, f64)]) -> Result<System, ModalError> {
+        System::from_model_at(model, &given_or_default(at))
+    }
+
+    /// [`System::from_model`] with the operating point of a nonlinear model chosen by `point`.
+    pub fn from_model_at(model: &Model, point: &OperatingPoint) -> Result<System, ModalError> {
         let mut eq = derive(model).map_err(|d| ModalError::Derive(model.source.render(&d)))?;
         let assembled = eq.assemble();
-        System::from_equations(model, &mut eq, &assembled, at)
+        System::from_equations_at(model, &mut eq, &assembled, point)
     }
 
     /// [`System::from_model`] from equations already derived from `model` and assembled.
@@ -97,6 +116,16 @@ impl System {
         eq: &mut sulky_mech::Equations,
         assembled: &sulky_mech::Assembled,
         at: &[(String, f64)],
+    ) -> Result<System, ModalError> {
+        System::from_equations_at(model, eq, assembled, &given_or_default(at))
+    }
+
+    /// [`System::from_model_at`] from equations already derived from `model` and assembled.
+    pub fn from_equations_at(
+        model: &Model,
+        eq: &mut sulky_mech::Equations,
+        assembled: &sulky_mech::Assembled,
+        point: &OperatingPoint,
     ) -> Result<System, ModalError> {
         let n = eq.coordinates.len();
         let mut linearised_inputs = None;
@@ -107,7 +136,7 @@ impl System {
             }
             Err(_) => {
                 let lin = eq
-                    .linearise(at)
+                    .linearise_at(point)
                     .map_err(|why| ModalError::Matrices(bad_entry(eq, assembled).unwrap_or(why)))?;
                 let load = lin.static_residual.iter().map(|r| -r).collect();
                 linearised_inputs = Some(lin.inputs);
@@ -117,6 +146,7 @@ impl System {
                         at: lin.at,
                         static_residual: lin.static_residual,
                         accelerations: lin.accelerations,
+                        chosen: lin.chosen,
                     },
                     load,
                 )
@@ -132,11 +162,19 @@ impl System {
             ),
         };
         let components = if eq.coordinates.len() <= COMPONENT_LIMIT {
-            let accelerations = match &origin {
-                Origin::Linearised { accelerations, .. } => accelerations.as_deref(),
-                _ => None,
+            // The components' shares at the point the whole model was linearised about.
+            let (at, accelerations): (Vec<(String, f64)>, _) = match &origin {
+                Origin::Linearised {
+                    at, accelerations, ..
+                } => (
+                    at.iter()
+                        .flat_map(|(c, q, v)| [(c.clone(), *q), (format!("{c}'"), *v)])
+                        .collect(),
+                    accelerations.as_deref(),
+                ),
+                _ => (Vec::new(), None),
             };
-            component_matrices(model, at, accelerations).map_err(ModalError::Matrices)?
+            component_matrices(model, &at, accelerations).map_err(ModalError::Matrices)?
         } else {
             Vec::new()
         };

@@ -18,6 +18,7 @@
 mod components;
 mod coords;
 mod ctx;
+mod dependents;
 mod forloop;
 mod formulation;
 mod load;
@@ -29,6 +30,7 @@ pub mod schema;
 pub mod simulate;
 mod validate;
 
+pub use dependents::ParameterDefinitions;
 pub use load::{
     LoadError, MAX_MODEL_BYTES, ReadError, load_file, load_file_limited, load_str, read_text,
 };

@@ -520,6 +520,29 @@ mod tests {
     }
 
     #[test]
+    fn setting_a_parameter_recomputes_those_defined_from_it() {
+        // c = 2·ζ·√(k·m): setting ζ must move c as loading the model with that ζ does, and a
+        // parameter set by name keeps its value when what it was defined from changes.
+        let model = "sulky: 1\nunits: none\nparameters: {m: 2, k: 8, zeta: 0.05, c: 2*zeta*sqrt(k*m)}\n\
+            coordinates: {x: {initial: 1}}\n\
+            lagrangian: {kinetic: 1/2*m*x'^2, potential: 1/2*k*x^2, dissipation: 1/2*c*x'^2}\n";
+        let mut fast = compiled(model, &[]);
+        fast.set_parameter("zeta", 0.5).unwrap();
+        let (_, c, _) = fast.matrices().unwrap();
+        let (_, reference, _) = compiled(model, &[("zeta", "0.5")]).matrices().unwrap();
+        assert_eq!(c[(0, 0)].to_bits(), reference[(0, 0)].to_bits());
+        assert_eq!(c[(0, 0)].to_bits(), 4f64.to_bits(), "2·0.5·√(8·2)");
+        fast.set_parameter("c", 1.5).unwrap();
+        fast.set_parameter("zeta", 0.25).unwrap();
+        assert_eq!(fast.matrices().unwrap().1[(0, 0)].to_bits(), 1.5f64.to_bits());
+        // A derived value that cannot be computed changes nothing.
+        let mut fast = compiled(model, &[]);
+        let err = fast.set_parameter("k", -8.0).unwrap_err();
+        assert!(err.contains("`c`") && err.contains("k = -8"), "{err}");
+        assert_eq!(fast.parameters()[1].1.to_bits(), 8f64.to_bits());
+    }
+
+    #[test]
     fn no_affine_form_when_a_coefficient_varies() {
         // Nonlinear, and linear with a stiffness that varies in time.
         assert!(!compiled("examples/pendulum.yaml", &[]).has_affine_form());

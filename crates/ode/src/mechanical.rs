@@ -32,6 +32,7 @@
 
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
 use sulky_mech::Equations;
+use sulky_model::ParameterDefinitions;
 
 use crate::affine::Affine;
 use crate::error::EvalError;
@@ -67,6 +68,10 @@ pub struct Mechanical {
     /// `[q, q', q'', u, u', u'', t, parameters]`.
     slots: Vec<f64>,
     parameter_names: Vec<String>,
+    /// The parameters' definitions, to recompute those derived from one that is set.
+    definitions: ParameterDefinitions,
+    /// Parameters set by name: they keep their value and no longer follow their definition.
+    pinned: Vec<usize>,
     parameter_leaves: Vec<Leaf>,
     input_names: Vec<String>,
     /// The residuals and input definitions (for finding the input frequencies).
@@ -275,6 +280,8 @@ impl Mechanical {
             slots,
             parameter_leaves: leaves[t_slot + 1..].to_vec(),
             parameter_names,
+            definitions: eqs.parameter_definitions.clone(),
+            pinned: Vec::new(),
             input_names: eqs.inputs.clone(),
             roots: eqs
                 .residuals
@@ -420,15 +427,22 @@ impl Mechanical {
         self.affine.as_ref().is_some_and(Affine::is_sinusoidal)
     }
 
-    /// Sets a parameter by name (for sweeps); the equations are not re-derived.
+    /// Sets a parameter by name; the parameters the model defines from it (such as
+    /// `c: 2*zeta*sqrt(k*m)` when `zeta` is set) are recomputed, and the equations are not
+    /// re-derived.
     pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
         self.set_parameters(&[(name, value)])
     }
 
-    /// Sets several parameters at once (what depends on them is re-evaluated once). A parameter
-    /// defined from others in the model is not recomputed here: the caller sets it too.
+    /// Sets several parameters at once (what depends on them is evaluated once). Every
+    /// parameter the model defines from them is recomputed from its definition, except those
+    /// set here or earlier by name: a parameter set by name keeps its value from then on. An
+    /// unknown name or a derived value that cannot be computed changes nothing.
     pub fn set_parameters(&mut self, values: &[(&str, f64)]) -> Result<(), String> {
         let t_slot = 3 * self.n + 3 * self.n_inputs;
+        let np = self.parameter_names.len();
+        let mut current = self.slots[t_slot + 1..t_slot + 1 + np].to_vec();
+        let mut set = Vec::with_capacity(values.len());
         for &(name, value) in values {
             let k = self
                 .parameter_names
@@ -440,9 +454,28 @@ impl Mechanical {
                         self.parameter_names.join(", ")
                     )
                 })?;
-            self.slots[t_slot + 1 + k] = value;
+            current[k] = value;
+            set.push(k);
         }
+        let mut pinned = self.pinned.clone();
+        pinned.extend(&set);
+        pinned.sort_unstable();
+        pinned.dedup();
+        let which = self.definitions.dependents(&set, &pinned);
+        self.definitions.recompute(&which, &mut current)?;
+        self.pinned = pinned;
+        self.slots[t_slot + 1..t_slot + 1 + np].copy_from_slice(&current);
         self.prepare()
+    }
+
+    /// The current value of every parameter, in the model's order.
+    pub fn parameters(&self) -> Vec<(&str, f64)> {
+        let t_slot = 3 * self.n + 3 * self.n_inputs;
+        self.parameter_names
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.as_str(), self.slots[t_slot + 1 + k]))
+            .collect()
     }
 
     /// The coordinate names.

@@ -11,11 +11,9 @@
 //!   models, with the sinusoids in the state: one matrix exponential per case), EXPR compiled to
 //!   a tape over [q, q', t, parameters] and reduced over the output points with t ≥ settle.
 
-use std::cell::RefCell;
-
-use sulky_expr::{Ast, NoUnits, Scope, Tape, TapeWorkspace, UnitResolver};
+use sulky_expr::{NoUnits, Scope, Tape, TapeWorkspace};
 use sulky_mech::Equations;
-use sulky_model::{Model, UnitSystem};
+use sulky_model::{Model, ParameterDefinitions};
 use sulky_ode::{Mechanical, Settings, simulate};
 
 use crate::family::{self, Family, LANES, NOT_HARMONIC};
@@ -91,8 +89,8 @@ pub struct Evaluator {
     swept: Vec<usize>,
     /// Parameters the model defines from swept ones (such as c = 2*zeta*sqrt(k*m) when zeta
     /// is swept), in dependency order: recomputed every case.
-    derived: Vec<(usize, Ast)>,
-    si: bool,
+    derived: Vec<usize>,
+    definitions: ParameterDefinitions,
     reductions: Vec<Option<Reduction>>,
     amplitude_of: Vec<Option<usize>>,
     slots: Vec<f64>,
@@ -169,33 +167,12 @@ impl Evaluator {
                     .ok_or_else(|| format!("`{s}` is not a parameter of the model"))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        // Which parameters follow from the swept ones: evaluate each definition once with a
-        // lookup that records the names it reads.
-        let mut affected: Vec<String> = names.to_vec();
-        let mut derived = Vec::new();
-        let si = model.units == UnitSystem::Si;
-        for p in &model.parameters {
-            if names.contains(&p.name) {
-                continue;
-            }
-            let read = RefCell::new(Vec::new());
-            let lookup = |n: &str| {
-                read.borrow_mut().push(n.to_string());
-                model.parameter(n).map(|q| q.value)
-            };
-            let units: &dyn UnitResolver = if si { &sulky_units::SiUnits } else { &NoUnits };
-            let _ = p.expr.ast.eval(&lookup, units);
-            if read.borrow().iter().any(|n| affected.contains(n)) {
-                let k = parameters
-                    .iter()
-                    .position(|(q, _)| q == &p.name)
-                    .ok_or_else(|| {
-                        format!("parameter `{}` is missing from the equations", p.name)
-                    })?;
-                derived.push((k, p.expr.ast.clone()));
-                affected.push(p.name.clone());
-            }
+        // The parameters that follow from the swept ones, recomputed every case.
+        let definitions = ParameterDefinitions::of(model);
+        if definitions.names().len() != parameters.len() {
+            return Err("the model's parameters differ from those of its equations".into());
         }
+        let derived = definitions.dependents(&swept, &[]);
         let mut leaves = eqs.coordinate_leaves(0);
         leaves.extend(eqs.coordinate_leaves(1));
         leaves.push(sulky_expr::Leaf::Time);
@@ -293,11 +270,7 @@ impl Evaluator {
         needed.sort_unstable();
         needed.dedup();
         let family = if amplitude_only {
-            let varying: Vec<usize> = swept
-                .iter()
-                .chain(derived.iter().map(|(k, _)| k))
-                .copied()
-                .collect();
+            let varying: Vec<usize> = swept.iter().chain(&derived).copied().collect();
             Family::new(eqs, &varying, &needed)
         } else {
             None
@@ -310,11 +283,7 @@ impl Evaluator {
             sulky_ode::Method::Auto | sulky_ode::Method::Exact
         );
         let transient = if time_only && exact && mech.is_linear() {
-            let varying: Vec<usize> = swept
-                .iter()
-                .chain(derived.iter().map(|(k, _)| k))
-                .copied()
-                .collect();
+            let varying: Vec<usize> = swept.iter().chain(&derived).copied().collect();
             let fixed = family::fixed_parameters(&mut eqs.pool, &parameters, &varying);
             let mut states = eqs.coordinate_leaves(0);
             states.extend(eqs.coordinate_leaves(1));
@@ -362,7 +331,7 @@ impl Evaluator {
             parameters,
             swept,
             derived,
-            si,
+            definitions,
             reductions,
             amplitude_of,
             path: if any_time {
@@ -647,21 +616,15 @@ impl Evaluator {
         for (&k, &v) in self.swept.iter().zip(values) {
             self.parameters[k].1 = v;
         }
-        for (k, ast) in &self.derived {
-            let params = &self.parameters;
-            let lookup = |n: &str| params.iter().find(|(p, _)| p == n).map(|&(_, v)| v);
-            let units: &dyn UnitResolver = if self.si {
-                &sulky_units::SiUnits
-            } else {
-                &NoUnits
-            };
-            let v = ast.eval(&lookup, units).map_err(|d| {
-                format!(
-                    "parameter `{}` cannot be evaluated for this case: {}",
-                    self.parameters[*k].0, d.0[0].message
-                )
-            })?;
-            self.parameters[*k].1 = v;
+        if self.derived.is_empty() {
+            return Ok(());
+        }
+        let mut current: Vec<f64> = self.parameters.iter().map(|p| p.1).collect();
+        self.definitions
+            .recompute(&self.derived, &mut current)
+            .map_err(|e| format!("{e} for this case"))?;
+        for &k in &self.derived {
+            self.parameters[k].1 = current[k];
         }
         Ok(())
     }

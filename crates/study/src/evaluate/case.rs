@@ -11,7 +11,7 @@ impl Evaluator {
         let changed: Vec<(&str, f64)> = self
             .swept
             .iter()
-            .chain(self.derived.iter().map(|(k, _)| k))
+            .chain(&self.derived)
             .map(|&k| (self.parameters[k].0.as_str(), self.parameters[k].1))
             .collect();
         self.mech.set_parameters(&changed)?;
