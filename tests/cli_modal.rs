@@ -453,3 +453,28 @@ fn a_constant_force_on_a_free_mass_has_no_equilibrium_and_says_why() {
         );
     }
 }
+
+#[test]
+fn a_sign_error_in_one_equation_is_blamed_on_that_equation_alone() {
+    // The damper's terms have the wrong sign in the equation of x2 only: the advice must not
+    // touch the equation of x1, which is right.
+    let dir = scratch("one-row");
+    let file = dir.join("damper-sign.yaml");
+    std::fs::write(
+        &file,
+        "sulky: 1\nname: damper-sign\nunits: none\nparameters: {m1: 1, m2: 2, k1: 100, k: 50, c: 3}\ncoordinates: {x1: {initial: 0.01}, x2: {initial: 0}}\nequations:\n  x1: m1*x1'' + c*(x1' - x2') + k*(x1 - x2) + k1*x1 = 0\n  x2: m2*x2'' - c*(x2' - x1') + k*(x2 - x1) = 0\n",
+    )
+    .unwrap();
+    let text = stdout(&sulky(&["modes", file.to_str().unwrap()]));
+    assert!(
+        text.contains("enters the equation of `x2` with the wrong sign"),
+        "{text}"
+    );
+    assert!(text.contains("The equation of `x1` has it right"), "{text}");
+    assert!(
+        text.contains("Fix: change the sign of the damping terms in the equation of `x2` only."),
+        "{text}"
+    );
+    assert!(!text.contains("in the equations of `x1` and `x2`"), "{text}");
+    assert!(text.contains("The equation of `x2` is the likely culprit"), "{text}");
+}

@@ -442,22 +442,41 @@ fn culprit(
                 (&d.c, "damping", "a damper D = ½c(")
             };
             let label = if kind == "potential" { "K" } else { "C" };
-            let sign_wrong = m[(i, j)] > 0.0 || m[(j, i)] > 0.0;
+            // A row whose entry beside the diagonal is positive has the link with the wrong
+            // sign (the law gives −k there); a row with it negative is right and is left alone.
+            let wrong: Vec<(&String, &String, usize, usize)> = [(a, b, i, j), (b, a, j, i)]
+                .into_iter()
+                .filter(|&(_, _, r, c)| m[(r, c)] > 0.0)
+                .collect();
             let mut s = format!("{lead}the {what} between `{a}` and `{b}` ");
-            if sign_wrong {
-                s += &format!(
-                    "enters with the wrong sign: {label}[{a}][{a}] = {}, {label}[{a}][{b}] = {}, {label}[{b}][{b}] = {}, {label}[{b}][{a}] = {}, where {law}{b} − {a})² gives +{} on the diagonal and −{} beside it. {share} Fix: change the sign of the {what} terms between `{a}` and `{b}` in the equations of `{a}` and `{b}`.",
-                    num(m[(i, i)]),
-                    signed(m[(i, j)]),
-                    num(m[(j, j)]),
-                    signed(m[(j, i)]),
-                    label.to_lowercase(),
-                    label.to_lowercase()
-                );
-            } else {
-                s += &format!(
-                    "pushes them apart. {share} Fix: check the {what} terms between `{a}` and `{b}`."
-                );
+            let entries = |r: usize, c: usize, x: &str, y: &str| {
+                format!(
+                    "{label}[{x}][{x}] = {}, {label}[{x}][{y}] = {}",
+                    num(m[(r, r)]),
+                    signed(m[(r, c)])
+                )
+            };
+            let k = label.to_lowercase();
+            match wrong.as_slice() {
+                [(x, y, r, c)] => {
+                    s += &format!(
+                        "enters the equation of `{x}` with the wrong sign: {}, where {law}{b} − {a})² gives +{k} on the diagonal and −{k} beside it. The equation of `{y}` has it right ({}). {share} Fix: change the sign of the {what} terms in the equation of `{x}` only.",
+                        entries(*r, *c, x, y),
+                        entries(*c, *r, y, x),
+                    );
+                }
+                [_, _] => {
+                    s += &format!(
+                        "enters with the wrong sign in both equations: {}, {}, where {law}{b} − {a})² gives +{k} on the diagonal and −{k} beside it. {share} Fix: change the sign of the {what} terms between `{a}` and `{b}` in the equations of `{a}` and `{b}`.",
+                        entries(i, j, a, b),
+                        entries(j, i, b, a),
+                    );
+                }
+                _ => {
+                    s += &format!(
+                        "pushes them apart. {share} Fix: check the {what} terms between `{a}` and `{b}`."
+                    );
+                }
             }
             s
         }
@@ -674,10 +693,23 @@ fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis
             ),
         ] {
             if let Some((i, j, _)) = asymmetry(a.as_ref(), 1e-9) {
+                // Entries of opposite signs: the one that is positive beside the diagonal is
+                // not what a spring, damper or mass between the two gives (they give −k).
+                let suspect = match (a[(i, j)] > 0.0, a[(j, i)] > 0.0) {
+                    (true, false) if a[(j, i)] < 0.0 => Some((i, j)),
+                    (false, true) if a[(i, j)] < 0.0 => Some((j, i)),
+                    _ => None,
+                };
+                let row = suspect.map_or(String::new(), |(r, c)| {
+                    format!(
+                        " The equation of `{}` is the likely culprit: an element between `{}` and `{}` gives a negative {label}[{}][{}].",
+                        names[r], names[r], names[c], names[r], names[c]
+                    )
+                });
                 out.push(Diagnosis {
                     severity: Severity::Warning,
                     message: format!(
-                        "{label} is not symmetric: {label}[{}][{}] = {} but {label}[{}][{}] = {}. {what} between `{}` and `{}`.",
+                        "{label} is not symmetric: {label}[{}][{}] = {} but {label}[{}][{}] = {}. {what} between `{}` and `{}`.{row}",
                         names[i],
                         names[j],
                         num(a[(i, j)]),
