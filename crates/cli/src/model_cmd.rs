@@ -491,7 +491,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
     let result =
         compare_equations(&mut a, &mut b).map_err(|e| Failure::error(format!("error: {e}")))?;
     match args.format {
-        Format::Json => crate::outln!("{}", compare_json(&result)),
+        Format::Json => crate::outln!("{}", compare_json(&result, &a.coordinates)),
         Format::Text | Format::Latex => crate::out!("{}", compare_text(&ma, &mb, &result)),
     }
     if result.equivalent {
@@ -501,21 +501,47 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
     }
 }
 
-fn compare_json(r: &Comparison) -> Value {
+fn compare_json(r: &Comparison, coordinates: &[String]) -> Value {
     json!({
         "equivalent": r.equivalent,
         "states": r.states,
         "max_difference": r.max_difference,
         "row_by_row": r.row_by_row,
+        "rows_combined": r.rows_combined,
         "differences": r.differences.iter().map(|d| json!({
             "coordinate": d.coordinate,
             "variable": d.variable.text(),
+            "kind": term_kind(d, coordinates),
+            "measure": match d.measure {
+                sulky_mech::Measure::Coefficient => "coefficient",
+                sulky_mech::Measure::Effect => "effect",
+            },
             "a": d.values[0],
             "b": d.values[1],
             "term_a": d.terms[0],
             "term_b": d.terms[1],
         })).collect::<Vec<_>>(),
     })
+}
+
+/// What a differing term is: `inertial` (a q''), `constant` (the free term), `input`, `time`
+/// or `state` (a coordinate or rate).
+fn term_kind(d: &sulky_mech::Difference, coordinates: &[String]) -> &'static str {
+    if d.variable.name == "1" {
+        "constant"
+    } else if d.variable.name == "t" {
+        "time"
+    } else if !coordinates.contains(&d.variable.name) {
+        "input"
+    } else if d.variable.order == 2 {
+        "inertial"
+    } else {
+        "state"
+    }
+}
+
+fn coordinate_names(model: &Model) -> Vec<String> {
+    model.coordinates.iter().map(|c| c.name.clone()).collect()
 }
 
 fn compare_text(a: &Model, b: &Model, r: &Comparison) -> String {
@@ -525,6 +551,9 @@ fn compare_text(a: &Model, b: &Model, r: &Comparison) -> String {
         out += "a mass matrix is singular (massless coordinates), so there are no accelerations to compare: the equations are compared row by row, each up to a factor\n";
     }
     if r.equivalent {
+        if r.rows_combined {
+            out += "the equations differ row by row, but B's are combinations of A's (B = T·A with T invertible at every state)\n";
+        }
         out += &format!(
             "equivalent: they agree at {} random states (largest relative difference {:.1e})\n",
             r.states, r.max_difference
@@ -534,7 +563,7 @@ fn compare_text(a: &Model, b: &Model, r: &Comparison) -> String {
     out += if r.row_by_row {
         "not equivalent: these terms differ.\n"
     } else {
-        "not equivalent: the accelerations differ.\n"
+        "not equivalent: the accelerations differ; the terms that make them differ:\n"
     };
     let mut current = "";
     for d in &r.differences {
@@ -542,16 +571,17 @@ fn compare_text(a: &Model, b: &Model, r: &Comparison) -> String {
             current = &d.coordinate;
             out += &format!("\nin the equation of `{}`:\n", d.coordinate);
         }
-        let what = if d.variable.name == "1" {
-            "the free term".to_string()
-        } else {
-            format!("the term in `{}`", d.variable.text())
+        let what = match term_kind(d, &coordinate_names(a)) {
+            "constant" => "the constant term (gravity, constant loads)".to_string(),
+            "inertial" => format!("the inertial term in `{}`", d.variable.text()),
+            _ => format!("the term in `{}`", d.variable.text()),
         };
-        let effect = if r.row_by_row {
+        let effect = if d.measure == sulky_mech::Measure::Coefficient {
             format!(
-                "coefficient {} in A, {} in B scaled to A",
+                "coefficient {} in A, {} in B{}",
                 short_number(d.values[0]),
-                short_number(d.values[1])
+                short_number(d.values[1]),
+                if r.row_by_row { " scaled to A" } else { "" }
             )
         } else {
             format!(

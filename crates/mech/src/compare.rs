@@ -38,17 +38,31 @@ impl Variable {
     }
 }
 
+/// What the numbers of a [`Difference`] are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Measure {
+    /// The coefficient ∂r/∂variable in each model's equation of the coordinate, B's equation
+    /// scaled to A's (the factor under which most of their coefficients agree).
+    Coefficient,
+    /// The effect on the acceleration, ∂q''/∂variable = −M⁻¹ ∂r/∂v (when the equations are
+    /// combinations of each other's rows and cannot be matched term by term).
+    Effect,
+}
+
 /// A term that differs between the two models.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Difference {
-    /// The coordinate whose acceleration differs.
+    /// The coordinate whose equation (or acceleration) differs.
     pub coordinate: String,
-    /// The variable whose coefficient differs.
+    /// The variable whose coefficient differs: a coordinate, rate or acceleration (`x''`, an
+    /// inertial term), an input, `t`, or `1` for the constant term (gravity, constant loads).
     pub variable: Variable,
-    /// ∂q''/∂variable in model A and in model B, at the first state where they differ.
+    /// Model A's and model B's number, at the first state where they differ (see `measure`).
     pub values: [f64; 2],
     /// The term of each model's residual, ∂r/∂variable, as text (`0` when absent).
     pub terms: [String; 2],
+    /// What `values` are.
+    pub measure: Measure,
 }
 
 /// The outcome of a comparison.
@@ -66,6 +80,9 @@ pub struct Comparison {
     /// no accelerations to compare); `values` are then residual coefficients, B's row scaled to
     /// A's.
     pub row_by_row: bool,
+    /// Whether, row by row, B's equations are combinations of A's (B = T·A with T invertible at
+    /// every state, as when one model adds an equation to another) rather than multiples.
+    pub rows_combined: bool,
 }
 
 /// Why two models cannot be compared.
@@ -147,6 +164,7 @@ pub fn compare(a: &mut Equations, b: &mut Equations) -> Result<Comparison, Compa
         max_difference: 0.0,
         differences: Vec::new(),
         row_by_row: false,
+        rows_combined: false,
     };
     for _ in 0..STATES {
         let state: HashMap<Variable, f64> = variables
@@ -167,16 +185,17 @@ pub fn compare(a: &mut Equations, b: &mut Equations) -> Result<Comparison, Compa
             let d = (x - y).abs() / (1.0 + x.abs().max(y.abs()));
             result.max_difference = result.max_difference.max(d);
             if d > 1e-9 && first {
-                // Explain every equation that differs at the first state where any does.
+                // Explain every equation that differs at the first state where any does: term
+                // by term when the two equations match up to a factor but for a few terms,
+                // else by the terms' effects on the acceleration (rows combined differently).
                 result.equivalent = false;
-                result.differences.extend(differences(
-                    &pa,
-                    &pb,
-                    &order,
-                    &state,
-                    (&acc_a, &acc_b),
-                    i,
-                )?);
+                let by_effect = differences(&pa, &pb, &order, &state, (&acc_a, &acc_b), i)?;
+                let (by_term, _) = row_differences(&pa, &pb, &order, &variables, &state, i)?;
+                let terms_explain = !by_term.is_empty()
+                    && (by_effect.is_empty() || by_term.len() <= by_effect.len());
+                result
+                    .differences
+                    .extend(if terms_explain { by_term } else { by_effect });
             }
         }
     }
@@ -365,10 +384,36 @@ fn differences(
                 variable: v.clone(),
                 values: [va, vb],
                 terms: [ta, tb],
+                measure: Measure::Effect,
             });
         }
     }
+    // The constant part: the acceleration with every variable at zero (gravity, constant
+    // loads), which no sensitivity sees.
+    let zero: HashMap<Variable, f64> = HashMap::new();
+    let fa = accelerations(pa, order, &zero, 'A')?[i];
+    let fb = accelerations(pb, order, &zero, 'B')?[i];
+    if (fa - fb).abs() > 1e-9 * (1.0 + fa.abs().max(fb.abs())) {
+        out.push(Difference {
+            coordinate: order[i].clone(),
+            variable: constant(),
+            values: [fa, fb],
+            terms: [
+                pa.eq.pool.to_text(pa.free[i]),
+                pb.eq.pool.to_text(pb.free[i]),
+            ],
+            measure: Measure::Effect,
+        });
+    }
     Ok(out)
+}
+
+/// The variable `1`: the constant term.
+fn constant() -> Variable {
+    Variable {
+        name: "1".to_string(),
+        order: 0,
+    }
 }
 
 /// Compares the equations row by row when accelerations cannot be solved for (a singular mass
@@ -388,11 +433,113 @@ fn rows(
         max_difference: 0.0,
         differences: Vec::new(),
         row_by_row: true,
+        rows_combined: false,
     };
-    let constant = Variable {
-        name: "1".to_string(),
-        order: 0,
-    };
+    for _ in 0..STATES {
+        let state: HashMap<Variable, f64> = variables
+            .iter()
+            .map(|v| (v.clone(), rng.uniform(-1.0, 1.0)))
+            .collect();
+        for i in 0..order.len() {
+            let (found, largest) = row_differences(pa, pb, order, variables, &state, i)?;
+            result.max_difference = result.max_difference.max(largest);
+            for d in found {
+                let known = result
+                    .differences
+                    .iter()
+                    .any(|x| x.coordinate == d.coordinate && x.variable == d.variable);
+                if !known {
+                    result.equivalent = false;
+                    result.differences.push(d);
+                }
+            }
+        }
+    }
+    if !result.equivalent && combinations(pa, pb, order, variables)? {
+        result.equivalent = true;
+        result.rows_combined = true;
+        result.differences.clear();
+    }
+    Ok(result)
+}
+
+/// Whether B's equations are combinations of A's at every test state: with J the coefficients
+/// of each equation (q'', the variables, the free term) at a state, J_B = T·J_A for
+/// T = J_B·J_Aᵀ·(J_A·J_Aᵀ)⁻¹, to rounding, and T invertible.
+fn combinations(
+    pa: &Prepared,
+    pb: &Prepared,
+    order: &[String],
+    variables: &[Variable],
+) -> Result<bool, CompareError> {
+    let n = order.len();
+    let mut rng = SplitMix(0xc0_b1e5);
+    let zero: HashMap<Variable, f64> = HashMap::new();
+    for _ in 0..STATES {
+        let state: HashMap<Variable, f64> = variables
+            .iter()
+            .map(|v| (v.clone(), rng.uniform(-1.0, 1.0)))
+            .collect();
+        let coefficients = |p: &Prepared, model: char| -> Result<Vec<Vec<f64>>, CompareError> {
+            (0..n)
+                .map(|i| {
+                    let mut row = Vec::with_capacity(n + variables.len() + 1);
+                    for j in 0..n {
+                        row.push(value(p, p.mass[i][j], &state, None, model)?);
+                    }
+                    for v in variables {
+                        row.push(value(p, p.sensitivity[v][i], &state, None, model)?);
+                    }
+                    row.push(value(p, p.free[i], &zero, None, model)?);
+                    Ok(row)
+                })
+                .collect()
+        };
+        let ja = coefficients(pa, 'A')?;
+        let jb = coefficients(pb, 'B')?;
+        let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>();
+        let gram: Vec<Vec<f64>> = ja
+            .iter()
+            .map(|x| ja.iter().map(|y| dot(x, y)).collect())
+            .collect();
+        // T's row k solves Gram·t = J_A·(J_B row k) (Gram is symmetric).
+        let mut t = Vec::with_capacity(n);
+        for row_b in &jb {
+            let rhs: Vec<f64> = ja.iter().map(|x| dot(x, row_b)).collect();
+            match solve(gram.clone(), rhs) {
+                Some(x) => t.push(x),
+                None => return Ok(false),
+            }
+        }
+        let size = jb.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (row_t, row_b) in t.iter().zip(&jb) {
+            for (col, &b) in row_b.iter().enumerate() {
+                let fit: f64 = row_t.iter().zip(&ja).map(|(w, x)| w * x[col]).sum();
+                if (fit - b).abs() > 1e-9 * (1.0 + size) {
+                    return Ok(false);
+                }
+            }
+        }
+        if solve(t, vec![0.0; n]).is_none() {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
+/// The terms of equation `i` that differ between the models at `state`, B's equation scaled to
+/// A's by the factor under which the most coefficients agree (so one wrong term does not flip
+/// the whole row, and a row written times a constant is not a difference): every q'' (the
+/// inertial terms), every variable and the free term. Terms that agree are not listed. Also the
+/// largest relative difference seen.
+fn row_differences(
+    pa: &Prepared,
+    pb: &Prepared,
+    order: &[String],
+    variables: &[Variable],
+    state: &HashMap<Variable, f64>,
+    i: usize,
+) -> Result<(Vec<Difference>, f64), CompareError> {
     let zero: HashMap<Variable, f64> = HashMap::new();
     let mut all: Vec<Variable> = order
         .iter()
@@ -402,63 +549,51 @@ fn rows(
         })
         .collect();
     all.extend(variables.iter().cloned());
-    for _ in 0..STATES {
-        let state: HashMap<Variable, f64> = variables
+    let mut entries = Vec::with_capacity(all.len() + 1);
+    for v in &all {
+        let pick = |p: &Prepared, model: char| -> Result<(f64, String), CompareError> {
+            let e = match order.iter().position(|c| *c == v.name) {
+                Some(j) if v.order == 2 => p.mass[i][j],
+                _ => p.sensitivity[v][i],
+            };
+            Ok((value(p, e, state, None, model)?, p.eq.pool.to_text(e)))
+        };
+        entries.push((v.clone(), pick(pa, 'A')?, pick(pb, 'B')?));
+    }
+    let free = |p: &Prepared, model: char| -> Result<(f64, String), CompareError> {
+        let e = p.free[i];
+        Ok((value(p, e, &zero, None, model)?, p.eq.pool.to_text(e)))
+    };
+    entries.push((constant(), free(pa, 'A')?, free(pb, 'B')?));
+    let size = entries.iter().fold(0.0f64, |m, (_, a, _)| m.max(a.0.abs()));
+    let agree = |scale: f64| {
+        entries
             .iter()
-            .map(|v| (v.clone(), rng.uniform(-1.0, 1.0)))
-            .collect();
-        for (i, coordinate) in order.iter().enumerate() {
-            let mut entries = Vec::with_capacity(all.len());
-            for v in &all {
-                let pick = |p: &Prepared, model: char| -> Result<(f64, String), CompareError> {
-                    let e = match order.iter().position(|c| *c == v.name) {
-                        Some(j) if v.order == 2 => p.mass[i][j],
-                        _ => p.sensitivity[v][i],
-                    };
-                    Ok((value(p, e, &state, None, model)?, p.eq.pool.to_text(e)))
-                };
-                entries.push((v, pick(pa, 'A')?, pick(pb, 'B')?));
-            }
-            let free = |p: &Prepared, model: char| -> Result<(f64, String), CompareError> {
-                let e = p.free[i];
-                Ok((value(p, e, &zero, None, model)?, p.eq.pool.to_text(e)))
-            };
-            entries.push((&constant, free(pa, 'A')?, free(pb, 'B')?));
-            // The factor between the rows: of the ratios of nonzero pairs, the one under which the
-            // most entries agree (so one wrong term does not flip the whole row).
-            let size = entries.iter().fold(0.0f64, |m, (_, a, _)| m.max(a.0.abs()));
-            let agree = |scale: f64| {
-                entries
-                    .iter()
-                    .filter(|(_, a, b)| (a.0 - scale * b.0).abs() <= 1e-9 * (1.0 + size))
-                    .count()
-            };
-            let scale = entries
-                .iter()
-                .filter(|(_, a, b)| a.0 != 0.0 && b.0 != 0.0)
-                .map(|(_, a, b)| a.0 / b.0)
-                .max_by_key(|&r| agree(r))
-                .unwrap_or(1.0);
-            for (v, a, b) in &entries {
-                let d = (a.0 - scale * b.0).abs() / (1.0 + size);
-                result.max_difference = result.max_difference.max(d);
-                let known = result
-                    .differences
-                    .iter()
-                    .any(|x| x.coordinate == *coordinate && x.variable == **v);
-                if d > 1e-9 && !known {
-                    result.equivalent = false;
-                    result.differences.push(Difference {
-                        coordinate: coordinate.clone(),
-                        variable: (*v).clone(),
-                        values: [a.0, scale * b.0],
-                        terms: [a.1.clone(), b.1.clone()],
-                    });
-                }
-            }
+            .filter(|(_, a, b)| (a.0 - scale * b.0).abs() <= 1e-9 * (1.0 + size))
+            .count()
+    };
+    let scale = entries
+        .iter()
+        .filter(|(_, a, b)| a.0 != 0.0 && b.0 != 0.0)
+        .map(|(_, a, b)| a.0 / b.0)
+        .max_by_key(|&r| agree(r))
+        .unwrap_or(1.0);
+    let mut out = Vec::new();
+    let mut largest = 0.0f64;
+    for (v, a, b) in entries {
+        let d = (a.0 - scale * b.0).abs() / (1.0 + size);
+        largest = largest.max(d);
+        if d > 1e-9 {
+            out.push(Difference {
+                coordinate: order[i].clone(),
+                variable: v,
+                values: [a.0, scale * b.0],
+                terms: [a.1, b.1],
+                measure: Measure::Coefficient,
+            });
         }
     }
-    Ok(result)
+    Ok((out, largest))
 }
 
 /// Solves `m x = b` by Gaussian elimination with partial pivoting; `None` when singular.

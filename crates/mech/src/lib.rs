@@ -30,7 +30,7 @@ pub use assemble::{
     Assembled, Dynamics, InputColumns, MASS_RTOL, NumericMatrices, NumericMatrix, SymbolicMatrix,
     negligible_mass,
 };
-pub use compare::{CompareError, Comparison, Difference, Variable, compare};
+pub use compare::{CompareError, Comparison, Difference, Measure, Variable, compare};
 pub use compile::Compiled;
 pub use contributions::{ComponentMatrices, component_matrices};
 pub use derive::derive;

@@ -52,8 +52,11 @@ fn thesis_disk_equations_differ_in_the_body_equation() {
         .find(|d| d.variable.text() == "theta")
         .unwrap();
     assert_eq!(theta.terms, ["-R*k".to_string(), "0".to_string()]);
-    // Effect on x2'': R*k/m = (14/12)*55/52.5 in the Newtonian form, nothing from the energies.
-    assert!((theta.values[0] - 14.0 / 12.0 * 55.0 / 52.5).abs() < 1e-12);
+    // The two body equations match up to a factor but for these terms, so they are named by
+    // their coefficients: −R·k = −(14/12)·55 in the Newtonian form, nothing from the energies.
+    assert_eq!(theta.measure, sulky_mech::Measure::Coefficient);
+    assert!((theta.values[0] + 14.0 / 12.0 * 55.0).abs() < 1e-12);
+    assert!(theta.values[1].abs() < 1e-15);
     assert!(r.differences.iter().any(|d| d.variable.text() == "x1"));
 }
 
@@ -119,4 +122,72 @@ fn printed_eight_dof_differs_in_every_term_the_thesis_got_wrong() {
     let mut same = file("thesis/eight-dof-wheels.yaml");
     let r = compare(&mut again, &mut same).unwrap();
     assert!(r.row_by_row && r.equivalent);
+}
+
+const TWO_MASSES: &str = "sulky: 1\nunits: none\nparameters: {m1: 1, m2: 2, k1: 100, k2: 50, g: 9.81}\ncoordinates: {x1: {initial: 0}, x2: {initial: 0}}\ninputs: {u: 0.1*sin(3*t)}\n";
+
+fn two_masses_lagrange() -> Equations {
+    text(&format!(
+        "{TWO_MASSES}lagrangian:\n  kinetic: 1/2*m1*x1'^2 + 1/2*m2*x2'^2\n  potential: 1/2*k1*(x1 - u)^2 + 1/2*k2*(x2 - x1)^2 + m1*g*x1 + m2*g*x2\n"
+    ))
+}
+
+#[test]
+fn a_flipped_gravity_is_named_as_the_constant_term_with_both_coefficients() {
+    let mut a = two_masses_lagrange();
+    let mut b = text(&format!(
+        "{TWO_MASSES}equations:\n  x1: m1*x1'' = -k1*(x1 - u) + k2*(x2 - x1) - m1*g\n  x2: m2*x2'' = -k2*(x2 - x1) + m2*g\n"
+    ));
+    let r = compare(&mut a, &mut b).unwrap();
+    assert!(!r.equivalent);
+    assert_eq!(r.differences.len(), 1, "{r:?}");
+    let d = &r.differences[0];
+    assert_eq!(
+        (d.coordinate.as_str(), d.variable.name.as_str()),
+        ("x2", "1")
+    );
+    // m2·g = 19.62 in A's residual; B's residual has −m2·g.
+    assert!((d.values[0] - 19.62).abs() < 1e-12 && (d.values[1] + 19.62).abs() < 1e-12);
+    assert_eq!(d.terms, ["g*m2".to_string(), "-g*m2".to_string()]);
+}
+
+#[test]
+fn a_wrong_mass_is_named_and_identical_terms_are_not_listed() {
+    let mut a = two_masses_lagrange();
+    let mut b = text(&format!(
+        "{TWO_MASSES}equations:\n  x1: m1*x1'' = -k1*(x1 - u) + k2*(x2 - x1) - m1*g\n  x2: m1*x2'' = -k2*(x2 - x1) - m2*g\n"
+    ));
+    let r = compare(&mut a, &mut b).unwrap();
+    assert_eq!(r.differences.len(), 1, "{r:?}");
+    let d = &r.differences[0];
+    assert_eq!((d.variable.name.as_str(), d.variable.order), ("x2", 2));
+    assert_eq!(d.terms, ["m2".to_string(), "m1".to_string()]);
+    assert!((d.values[0] - 2.0).abs() < 1e-12 && (d.values[1] - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn equations_that_combine_rows_are_equivalent_also_with_a_massless_coordinate() {
+    // B's first equation is the sum of both: the same motion.
+    let mut a = two_masses_lagrange();
+    let mut b = text(&format!(
+        "{TWO_MASSES}equations:\n  x1: m1*x1'' + m2*x2'' = -k1*(x1 - u) - m1*g - m2*g\n  x2: m2*x2'' = -k2*(x2 - x1) - m2*g\n"
+    ));
+    assert!(compare(&mut a, &mut b).unwrap().equivalent);
+    // A massless node y between a spring k and a damper c to a mass x: M is singular, and B
+    // adds the node's equation to the mass's. Row by row they differ; combined they agree.
+    let head = "sulky: 1\nunits: none\nparameters: {m: 1, k: 10, c: 2, k0: 5}\ncoordinates: {x: {initial: 0.1}, y: {initial: 0}}\nequations:\n";
+    let mut a = text(&format!(
+        "{head}  x: m*x'' + k0*x + k*(x - y) = 0\n  y: c*y' - k*(x - y) = 0\n"
+    ));
+    let mut b = text(&format!(
+        "{head}  x: m*x'' + k0*x + c*y' = 0\n  y: c*y' - k*(x - y) = 0\n"
+    ));
+    let r = compare(&mut a, &mut b).unwrap();
+    assert!(r.row_by_row && r.rows_combined && r.equivalent, "{r:?}");
+    // A wrong sign is still a difference, with or without combining.
+    let mut wrong = text(&format!(
+        "{head}  x: m*x'' + k0*x - c*y' = 0\n  y: c*y' - k*(x - y) = 0\n"
+    ));
+    let r = compare(&mut a, &mut wrong).unwrap();
+    assert!(!r.equivalent && !r.differences.is_empty(), "{r:?}");
 }
