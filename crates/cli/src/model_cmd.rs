@@ -285,7 +285,7 @@ pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
         .or(linearised.as_ref().map(|l| &l.matrices));
     match args.format {
         Format::Json => {
-            let mut out = eom_json(&model, &eq, &assembled, matrices);
+            let mut out = eom_json(&model, &mut eq, &assembled, matrices);
             if assembled.linear && eq.coordinates.len() <= DENSE_LIMIT {
                 // How each input enters: F = Σ B_k u^(k); null when not constant.
                 out["input_matrices"] = match eq.input_matrices(&assembled) {
@@ -311,9 +311,9 @@ pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
             }
             crate::outln!("{out}");
         }
-        Format::Latex => crate::out!("{}", eom_latex(&eq, &assembled)),
+        Format::Latex => crate::out!("{}", eom_latex(&mut eq, &assembled)),
         Format::Text => {
-            crate::out!("{}", eom_text(&model, &eq, &assembled, &numeric));
+            crate::out!("{}", eom_text(&model, &mut eq, &assembled, &numeric));
             if let Some(l) = &linearised {
                 crate::out!("{}", linearised_text(l));
             }
@@ -355,7 +355,7 @@ fn numbers_json(m: &NumericMatrix) -> Value {
 
 pub(crate) fn eom_json(
     model: &Model,
-    eq: &Equations,
+    eq: &mut Equations,
     a: &Assembled,
     n: Option<&NumericMatrices>,
 ) -> Value {
@@ -364,7 +364,7 @@ pub(crate) fn eom_json(
         "coordinates": eq.coordinates,
         "inputs": eq.inputs,
         "linear": a.linear,
-        "equations": (0..eq.residuals.len()).map(|i| eq.residual_text(i)).collect::<Vec<_>>(),
+        "equations": (0..eq.residuals.len()).map(|i| eq.collected_text(i, a)).collect::<Vec<_>>(),
         "M": n.map(|n| numbers_json(&n.m)),
         "C": n.map(|n| numbers_json(&n.c)),
         "K": n.map(|n| numbers_json(&n.k)),
@@ -377,7 +377,7 @@ pub(crate) fn eom_json(
 
 pub(crate) fn eom_text(
     model: &Model,
-    eq: &Equations,
+    eq: &mut Equations,
     a: &Assembled,
     n: &Result<NumericMatrices, String>,
 ) -> String {
@@ -393,8 +393,9 @@ pub(crate) fn eom_text(
         },
         if a.linear { "linear" } else { "nonlinear" },
     );
-    for (c, &r) in eq.coordinates.iter().zip(&eq.residuals) {
-        out += &format!("  {c}: {} = 0\n", eq.pool.to_text(r));
+    for i in 0..eq.coordinates.len() {
+        let text = eq.collected_text(i, a);
+        out += &format!("  {}: {text}\n", eq.coordinates[i]);
     }
     if eq.coordinates.len() > TEXT_LIMIT {
         out += &format!(
@@ -452,9 +453,10 @@ pub(crate) fn eom_text(
     out
 }
 
-fn eom_latex(eq: &Equations, _a: &Assembled) -> String {
+fn eom_latex(eq: &mut Equations, a: &Assembled) -> String {
     let mut out = String::from("\\begin{aligned}\n");
-    for &r in &eq.residuals {
+    for i in 0..eq.residuals.len() {
+        let r = eq.collected_residual(i, a);
         out += &format!("  {} &= 0 \\\\\n", eq.pool.to_latex(r));
     }
     out += "\\end{aligned}\n";

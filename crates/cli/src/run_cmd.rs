@@ -83,7 +83,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         Ok(n) => n.structure_warnings(&eq.coordinates),
         Err(_) => Vec::new(),
     };
-    let equations = eom_text(&model, &eq, &assembled, &numeric);
+    let equations = eom_text(&model, &mut eq, &assembled, &numeric);
     let free = no_restoring_force(&eq, &assembled);
 
     let target = args
@@ -186,7 +186,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
 
     match args.format {
         Format::Json => {
-            let mut out = eom_json(&model, &eq, &assembled, numeric.as_ref().ok());
+            let mut out = eom_json(&model, &mut eq, &assembled, numeric.as_ref().ok());
             out["no_restoring_force"] = json!(free);
             out["files"] = json!(
                 files

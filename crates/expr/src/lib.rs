@@ -35,6 +35,7 @@ pub use func::Func;
 pub use parse::parse;
 pub mod diff;
 pub mod eval;
+mod expand;
 pub mod lower;
 pub mod order;
 pub mod poly;
@@ -44,6 +45,7 @@ pub mod sinusoid;
 pub mod tape;
 
 pub use eval::EvalError;
+pub use expand::EXPAND_BUDGET;
 pub use lower::Scope;
 pub use poly::{Linear, NotPolynomial, Quadratic};
 pub use pool::{Expr, Leaf, Name, Node, Pool};

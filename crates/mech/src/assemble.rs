@@ -91,6 +91,71 @@ pub struct NumericMatrices {
 }
 
 impl Equations {
+    /// The residual of coordinate `i` collected the way M, C and K are, to be read against a
+    /// hand derivation: each acceleration with its coefficient (a row of M), then for a linear
+    /// model each rate and coordinate with theirs (rows of C and K) and minus the forcing, for a
+    /// nonlinear one the rest of the residual with its products multiplied out and like terms
+    /// merged (so terms that cancel vanish). Where that expansion would be too large, the rest is
+    /// kept as derived.
+    pub fn collected_residual(&mut self, i: usize, a: &Assembled) -> Expr {
+        let terms = self.collected_terms(i, a);
+        self.pool.add(terms)
+    }
+
+    /// The terms of [`Equations::collected_residual`] in reading order: accelerations, rates,
+    /// coordinates (each in coordinate order), then the rest.
+    pub fn collected_terms(&mut self, i: usize, a: &Assembled) -> Vec<Expr> {
+        let r = self.residuals[i];
+        let accelerations = self.coordinate_leaves(2);
+        if !matches!(self.pool.degree(r, &accelerations), Ok(0 | 1)) {
+            let e = self.pool.expand(r).unwrap_or(r);
+            return self.pool.terms(e);
+        }
+        let mut terms = Vec::new();
+        let mut by = |pool: &mut sulky_expr::Pool, m: &SymbolicMatrix, leaves: &[Leaf]| {
+            for &(j, coefficient) in &m.rows[i] {
+                let v = pool.leaf(leaves[j]);
+                terms.push(pool.mul([coefficient, v]));
+            }
+        };
+        by(&mut self.pool, &a.m, &accelerations);
+        let rest = if a.linear {
+            let rates = self.coordinate_leaves(1);
+            let positions = self.coordinate_leaves(0);
+            by(&mut self.pool, &a.c, &rates);
+            by(&mut self.pool, &a.k, &positions);
+            let minus_f = self.pool.neg(a.forcing[i]);
+            self.pool.expand(minus_f).unwrap_or(minus_f)
+        } else {
+            let free = self.pool.at_zero(r, &accelerations);
+            self.pool.expand(free).unwrap_or(free)
+        };
+        if !self.pool.is_num(rest, 0.0) || terms.is_empty() {
+            terms.extend(self.pool.terms(rest));
+        }
+        terms
+    }
+
+    /// The collected residual of coordinate `i` as text in reading order, `... = 0`.
+    pub fn collected_text(&mut self, i: usize, a: &Assembled) -> String {
+        let mut out = String::new();
+        for (k, term) in self.collected_terms(i, a).into_iter().enumerate() {
+            let text = self.pool.to_text(term);
+            match (k, text.strip_prefix('-')) {
+                (0, _) => out += &text,
+                (_, Some(positive)) => {
+                    out += " - ";
+                    out += positive;
+                }
+                (_, None) => {
+                    out += " + ";
+                    out += &text;
+                }
+            }
+        }
+        out + " = 0"
+    }
+
     /// Extracts M, C, K and the forcing.
     pub fn assemble(&mut self) -> Assembled {
         let n = self.coordinates.len();
