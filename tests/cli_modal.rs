@@ -475,6 +475,12 @@ fn a_sign_error_in_one_equation_is_blamed_on_that_equation_alone() {
         text.contains("Fix: change the sign of the damping terms in the equation of `x2` only."),
         "{text}"
     );
-    assert!(!text.contains("in the equations of `x1` and `x2`"), "{text}");
-    assert!(text.contains("The equation of `x2` is the likely culprit"), "{text}");
+    assert!(
+        !text.contains("in the equations of `x1` and `x2`"),
+        "{text}"
+    );
+    assert!(
+        text.contains("The equation of `x2` is the likely culprit"),
+        "{text}"
+    );
 }

@@ -78,6 +78,15 @@ pub struct Parameter {
     pub dim: Dim,
 }
 
+impl Parameter {
+    /// The unit its value is written in and its dimension, when the value is a literal
+    /// (`4200 [lbf/ft]` gives `lbf/ft`; `0.05` gives `""`, dimensionless); `None` for a value
+    /// defined by an expression of other parameters.
+    pub fn written_unit(&self) -> Option<(String, Dim)> {
+        crate::params::written_unit(&self.expr.text)
+    }
+}
+
 /// A generalised coordinate (`coordinates:`), one per member of a family.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Coordinate {

@@ -126,7 +126,7 @@ pub(crate) fn parameters(
 /// The unit a parameter's value is written in and its dimension, when the value is a literal:
 /// `4200 [lbf/ft]` gives `lbf/ft`, `0.05` gives no unit (dimensionless); an expression of
 /// other parameters gives `None`.
-fn written_unit(text: &str) -> Option<(String, Dim)> {
+pub(crate) fn written_unit(text: &str) -> Option<(String, Dim)> {
     let ast = sulky_expr::parse(text).ok()?;
     let unit = match &ast.kind {
         AstKind::Quantity { unit, .. } => text.get(unit.span.start..unit.span.end)?.to_string(),

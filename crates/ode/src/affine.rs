@@ -534,7 +534,10 @@ mod tests {
         assert_eq!(c[(0, 0)].to_bits(), 4f64.to_bits(), "2·0.5·√(8·2)");
         fast.set_parameter("c", 1.5).unwrap();
         fast.set_parameter("zeta", 0.25).unwrap();
-        assert_eq!(fast.matrices().unwrap().1[(0, 0)].to_bits(), 1.5f64.to_bits());
+        assert_eq!(
+            fast.matrices().unwrap().1[(0, 0)].to_bits(),
+            1.5f64.to_bits()
+        );
         // A derived value that cannot be computed changes nothing.
         let mut fast = compiled(model, &[]);
         let err = fast.set_parameter("k", -8.0).unwrap_err();

@@ -1,12 +1,14 @@
 //! sulky parameter studies.
 
 pub mod active;
+pub mod comfort;
 mod conic;
 pub mod evaluate;
 mod family;
 pub mod grid;
 pub mod metric;
 pub mod optimize;
+pub mod quantity;
 pub mod range;
 pub mod sweep;
 pub mod table;

@@ -108,6 +108,39 @@ impl Bound {
     }
 }
 
+impl Bound {
+    /// Applies the rule for values on the command line ([`crate::quantity`]) to both bounds:
+    /// each must have the parameter's dimension, and a bare number is read in the unit the
+    /// model writes the parameter in. Returns the notes to print.
+    pub fn read_units(&mut self, model: &sulky_model::Model) -> Result<Vec<String>, BoundError> {
+        let mut notes = Vec::new();
+        let name = self.name.clone();
+        for (ast, which) in [
+            (&mut self.lower, "the lower bound"),
+            (&mut self.upper, "the upper bound"),
+        ] {
+            match crate::quantity::as_parameter(model, "--vary", &name, ast, which).map_err(
+                |message| BoundError {
+                    text: self.text.clone(),
+                    message,
+                },
+            )? {
+                crate::quantity::Reading::AsGiven => {}
+                crate::quantity::Reading::InUnit {
+                    ast: with_unit,
+                    note,
+                } => {
+                    *ast = with_unit;
+                    if !notes.contains(&note) {
+                        notes.push(note);
+                    }
+                }
+            }
+        }
+        Ok(notes)
+    }
+}
+
 /// A variable's lower and upper bound at one point.
 pub type Interval = (f64, f64);
 

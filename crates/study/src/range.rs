@@ -4,6 +4,9 @@
 //! range.
 
 use sulky_expr::{Ast, Diagnostics, UnitResolver, parse};
+use sulky_model::{Model, UnitSystem};
+
+use crate::quantity;
 
 /// The most values one range may produce.
 pub const MAX_VALUES: usize = 100_000_000;
@@ -17,6 +20,9 @@ pub struct Range {
     pub kind: Kind,
     /// The text as given (for messages and hashes).
     pub text: String,
+    /// What `logspace`'s powers of ten are multiplied by: the SI value of the parameter's
+    /// written unit once [`Range::read_units`] has run (1 before).
+    pub scale: f64,
 }
 
 /// The forms of a range.
@@ -114,7 +120,79 @@ impl Range {
             name: name.to_string(),
             kind,
             text: text.to_string(),
+            scale: 1.0,
         })
+    }
+
+    /// Applies the rule for values on the command line ([`crate::quantity`]): every value
+    /// argument (the ends and step of a range, the listed values) must have the parameter's
+    /// dimension, a bare number is read in the unit the model writes it in, and `logspace`'s
+    /// exponents and every count are plain numbers. Returns the notes to print (one per
+    /// assumption).
+    pub fn read_units(&mut self, model: &Model) -> Result<Vec<String>, RangeError> {
+        let err = |message: String| RangeError {
+            text: self.text.clone(),
+            message,
+        };
+        let name = self.name.clone();
+        let mut notes = Vec::new();
+        let mut read = |ast: &mut Ast, what: &str| -> Result<(), RangeError> {
+            match quantity::as_parameter(model, "--vary", &name, ast, what).map_err(err)? {
+                quantity::Reading::AsGiven => {}
+                quantity::Reading::InUnit {
+                    ast: with_unit,
+                    note,
+                } => {
+                    *ast = with_unit;
+                    if !notes.contains(&note) {
+                        notes.push(note);
+                    }
+                }
+            }
+            Ok(())
+        };
+        let plain = |ast: &Ast, what: &str| -> Result<(), RangeError> {
+            let dims = |n: &str| model.parameter(n).map(|q| q.dim);
+            match sulky_units::dimension_of(ast, &dims) {
+                Ok(d) if !d.is_dimensionless() && model.units == UnitSystem::Si => Err(err(
+                    format!("{what} must be a plain number, not a quantity of dimension {d}"),
+                )),
+                _ => Ok(()),
+            }
+        };
+        match &mut self.kind {
+            Kind::Linspace(a, b, n) => {
+                read(a, "the first value")?;
+                read(b, "the last value")?;
+                plain(n, "the number of values")?;
+            }
+            Kind::Range(a, b, s) => {
+                read(a, "the first value")?;
+                read(b, "the last value")?;
+                read(s, "the step")?;
+            }
+            Kind::Logspace(a, b, n) => {
+                plain(a, "logspace's first exponent")?;
+                plain(b, "logspace's last exponent")?;
+                plain(n, "the number of values")?;
+                self.scale = quantity::unit_factor(model, &name);
+                if let Some(p) = model.parameter(&name)
+                    && let Some((unit, _)) = p.written_unit()
+                    && !unit.is_empty()
+                    && model.units == UnitSystem::Si
+                {
+                    notes.push(format!(
+                        "--vary {name}: logspace's values are powers of ten in [{unit}], the unit the model writes `{name}` in"
+                    ));
+                }
+            }
+            Kind::List(items) => {
+                for (k, item) in items.iter_mut().enumerate() {
+                    read(item, &format!("value {}", k + 1))?;
+                }
+            }
+        }
+        Ok(notes)
     }
 
     /// How many values [`Range::values`] gives, without making them.
@@ -216,7 +294,7 @@ impl Range {
             Kind::Linspace(a, b, n) => Ok(spaced(eval(a)?, eval(b)?, count(n)?)),
             Kind::Logspace(a, b, n) => Ok(spaced(eval(a)?, eval(b)?, count(n)?)
                 .into_iter()
-                .map(|e| 10f64.powf(e))
+                .map(|e| self.scale * 10f64.powf(e))
                 .collect()),
             Kind::Range(a, _, s) => {
                 let (a, s) = (eval(a)?, eval(s)?);
