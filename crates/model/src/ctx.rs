@@ -14,6 +14,10 @@ pub(crate) struct Ctx<'a> {
     pub diags: Vec<Diagnostic>,
     /// `units:`.
     pub units: UnitSystem,
+    /// Every name read by an expression outside `parameters:` (components, energies,
+    /// equations, inputs, initial values and rates, loop bounds, settings), including those
+    /// evaluated away at load: what makes a parameter used.
+    pub read: std::collections::HashSet<String>,
 }
 
 /// The entries of a YAML map that passed the shape checks: known keys, no duplicates.
@@ -267,6 +271,13 @@ impl<'a> Ctx<'a> {
     pub fn expr_text(&mut self, text: &str, offset: usize, path: &str) -> Option<Expression> {
         match sulky_expr::parse(text) {
             Ok(ast) => {
+                if !path.starts_with("parameters.") {
+                    for (name, _) in ast.identifiers() {
+                        if !self.read.contains(name) {
+                            self.read.insert(name.to_string());
+                        }
+                    }
+                }
                 let e = Expression {
                     text: text.to_string(),
                     ast,

@@ -36,6 +36,7 @@ pub(crate) fn validate(
         src: &source.text,
         diags: Vec::new(),
         units: UnitSystem::Si,
+        read: Default::default(),
     };
     let model = build(&mut cx, source, root, overrides);
     (model, cx.diags)
@@ -150,6 +151,7 @@ fn build(
     let simulate = top
         .get("simulate")
         .and_then(|n| crate::simulate::simulate(cx, n, &syms));
+    unused_parameters(cx, &parameters);
     let warnings = cx
         .diags
         .iter()
@@ -171,6 +173,37 @@ fn build(
         simulate,
         warnings,
     })
+}
+
+/// A parameter that nothing reads, directly or through the parameters defined from it, is a
+/// warning: a value that changes nothing is usually a misspelt name or a leftover.
+fn unused_parameters(cx: &mut Ctx, parameters: &[crate::model::Parameter]) {
+    if cx.error_count() > 0 {
+        return;
+    }
+    let mut used: std::collections::HashSet<&str> =
+        cx.read.iter().map(String::as_str).collect();
+    // Definitions read what they are defined from: walk them from the last (dependency order).
+    for p in parameters.iter().rev() {
+        if used.contains(p.name.as_str()) {
+            for (name, _) in p.expr.ast.identifiers() {
+                used.insert(name);
+            }
+        }
+    }
+    let unused: Vec<(String, Span)> = parameters
+        .iter()
+        .filter(|p| !used.contains(p.name.as_str()))
+        .map(|p| (p.name.clone(), p.expr.file_span()))
+        .collect();
+    for (name, span) in unused {
+        cx.warning(
+            span,
+            &format!("parameters.{name}"),
+            format!("parameter `{name}` is defined but nothing in the model uses it, so it changes nothing"),
+            "use it in a component, an energy or an equation, or remove it (a sweep or optimisation over it would find no effect)",
+        );
+    }
 }
 
 fn version(cx: &mut Ctx, top: &Fields) {
