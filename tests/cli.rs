@@ -471,6 +471,107 @@ fn frf_draws_a_bode_plot() {
     assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
 }
 
+/// The width and height of a PNG file, read from its header, after checking the signature;
+/// and its length, which tells a drawn chart (tens of KiB) from a blank image (about 2 KiB).
+fn png_size(path: &std::path::Path) -> (u32, u32, usize) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    (be(16), be(20), bytes.len())
+}
+
+#[test]
+fn simulate_plots_each_coordinate_in_its_unit() {
+    let dir = scratch("simulate-plot");
+    let png = dir.join("response.png");
+    let csv = dir.join("response.csv");
+    let o = sulky(&[
+        "simulate",
+        &model("examples/cart-pendulum.yaml"),
+        "--t-end",
+        "2",
+        "-o",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("wrote"), "{}", stderr(&o));
+    // x [m] and theta [rad] in two panels of the default 1000 x 600 image.
+    let (w, h, bytes) = png_size(&png);
+    assert_eq!((w, h), (1000, 600));
+    assert!(bytes > 10_000, "{bytes} bytes: blank?");
+    assert!(
+        std::fs::read_to_string(&csv)
+            .unwrap()
+            .starts_with("t,x,theta")
+    );
+    // No temporary file is left beside it.
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+
+    // The plot may not overwrite the model.
+    let copy = dir.join("model.yaml");
+    std::fs::copy(model("examples/cart-pendulum.yaml"), &copy).unwrap();
+    let o = sulky(&[
+        "simulate",
+        copy.to_str().unwrap(),
+        "--t-end",
+        "1",
+        "--plot",
+        copy.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--plot"), "{}", stderr(&o));
+    assert!(
+        std::fs::read_to_string(&copy)
+            .unwrap()
+            .starts_with("sulky: 1")
+    );
+}
+
+#[test]
+fn a_failed_simulation_plots_what_it_computed_beside_the_plot() {
+    let dir = scratch("simulate-plot-partial");
+    let png = dir.join("response.png");
+    std::fs::write(&png, b"previous").unwrap();
+    let o = sulky(&[
+        "simulate",
+        &model("examples/cart-pendulum.yaml"),
+        "--t-end",
+        "10",
+        "--max-steps",
+        "60",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    let partial = dir.join("response.partial.png");
+    assert!(
+        err.contains(&format!(
+            "the plot of those rows is in {}",
+            partial.display()
+        )),
+        "{err}"
+    );
+    let (w, h, bytes) = png_size(&partial);
+    assert_eq!((w, h), (1000, 600));
+    assert!(bytes > 10_000, "{bytes} bytes: blank?");
+    // The plot it would have replaced is left as it was.
+    assert_eq!(std::fs::read(&png).unwrap(), b"previous");
+}
+
 #[test]
 fn run_reports_modes_and_the_appendix_b_diagnosis() {
     let dir = scratch("run-appendix-b");

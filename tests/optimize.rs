@@ -156,6 +156,55 @@ fn harmonic_actuator_reports_the_closed_form_and_the_thesis_comparison() {
     assert!(f(&c["out_of_phase"]["difference"]) > 0.1 * f(&c["optimal"]));
 }
 
+/// The width and height of a PNG file, read from its header, after checking the signature;
+/// and its length, which tells a drawn chart (tens of KiB) from a blank image (about 2 KiB).
+fn png_size(path: &std::path::Path) -> (u32, u32, usize) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    (be(16), be(20), bytes.len())
+}
+
+#[test]
+fn the_actuator_plot_overlays_the_responses_on_one_axis() {
+    // Two panels, the force over the response, in the default 1000 x 600 image (the labels
+    // and legend names are unit-tested in optimize_cmd.rs).
+    let dir = scratch("optimize-plot");
+    let png = dir.join("force.png");
+    let a = json(&sulky(&[
+        "optimize",
+        &model("smart-sulky.yaml"),
+        "--set",
+        "c=5 [lbf*s/ft]",
+        "--actuator",
+        "F",
+        "--limit",
+        "abs(F) <= 10 [lbf]",
+        "--minimize",
+        "peak(abs(theta))",
+        "--plot",
+        png.to_str().unwrap(),
+        "--format",
+        "json",
+    ]));
+    assert_eq!(a["files"][0], png.to_str().unwrap());
+    let (w, h, bytes) = png_size(&png);
+    assert_eq!((w, h), (1000, 600));
+    assert!(bytes > 10_000, "{bytes} bytes: blank?");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "a temporary file is left: {left:?}");
+}
+
 #[test]
 fn piecewise_linear_actuator_is_checked_by_simulation() {
     let disk = model("thesis/disk-newton.yaml");

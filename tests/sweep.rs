@@ -140,7 +140,56 @@ fn time_domain_metrics_and_the_heat_map() {
         // After settling, the peak of the simulation is the steady-state amplitude.
         assert!(((f[3] - f[4]) / f[4]).abs() < 1e-5, "{row}");
     }
-    assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
+    let (w, h, _) = png_size(&png);
+    assert_eq!((w, h), (1000, 600));
+}
+
+/// The width and height of a PNG file, read from its header, after checking the signature;
+/// and its length, which tells a drawn chart (tens of KiB) from a blank image (about 2 KiB).
+fn png_size(path: &std::path::Path) -> (u32, u32, usize) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    (be(16), be(20), bytes.len())
+}
+
+#[test]
+fn the_heat_map_of_a_resonance_is_drawn_on_a_log_scale() {
+    // amplitude(theta) of the SI model spans four decades over k and c: the map is coloured
+    // by log10 (the labels and ticks are unit-tested in sulky-plot and sweep_cmd.rs).
+    let dir = scratch("heat-log");
+    let png = dir.join("heat.png");
+    let model = format!("{}/models/smart-sulky.yaml", env!("CARGO_MANIFEST_DIR"));
+    let o = sulky(&[
+        "sweep",
+        &model,
+        "--vary",
+        "k=linspace(10, 2000, 30)",
+        "--vary",
+        "c=linspace(0, 100, 20)",
+        "--metric",
+        "amplitude(theta)",
+        "--plot",
+        png.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w, h, bytes) = png_size(&png);
+    assert_eq!((w, h), (1000, 600));
+    assert!(bytes > 10_000, "{bytes} bytes: blank?");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "a temporary file is left: {left:?}");
 }
 
 #[test]
@@ -180,4 +229,92 @@ fn bad_sweeps_say_why() {
         assert_eq!(o.status.code(), Some(code), "{a:?}");
         assert!(stderr(&o).contains(needle), "{a:?}: {}", stderr(&o));
     }
+}
+
+#[test]
+fn vary_values_take_the_parameter_unit_and_dimension() {
+    // A stiffness given in kg or in seconds is a usage error naming --vary (exit 2); a bare
+    // number is read in the unit the model writes the parameter in (k: 55 [lbf/ft]).
+    let tmd = "models/examples/tuned-mass-damper.yaml";
+    for (command, flag) in [
+        (
+            vec![
+                "sweep",
+                tmd,
+                "--vary",
+                "ka=[20000 [kg]]",
+                "--metric",
+                "amplitude(x)",
+            ],
+            "ka=[20000 [kg]]",
+        ),
+        (
+            vec![
+                "optimize",
+                tmd,
+                "--vary",
+                "ka=5 [kg]..60 [s]",
+                "--minimize",
+                "amplitude(x)",
+            ],
+            "ka=5 [kg]..60 [s]",
+        ),
+    ] {
+        let o = sulky(&command);
+        assert_eq!(o.status.code(), Some(2), "{command:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains(&format!("--vary '{flag}'")) && e.contains("has dimension kg"),
+            "{e}"
+        );
+    }
+    let o = sulky(&[
+        "sweep",
+        "models/smart-sulky.yaml",
+        "--vary",
+        "k=[10, 10 [lbf/ft], 145.939 [N/m]]",
+        "--metric",
+        "amplitude(theta)",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("numbers without a unit are read in [lbf/ft]"),
+        "{}",
+        stderr(&o)
+    );
+    let lbf_per_ft = 4.4482216152605 / 0.3048;
+    let k: Vec<f64> = stdout(&o)
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert!((k[0] - 10.0 * lbf_per_ft).abs() < 1e-9, "{k:?}");
+    assert_eq!(k[0].to_bits(), k[1].to_bits());
+    assert!((k[2] - 145.939).abs() < 1e-12);
+    // logspace's powers of ten are in the written unit too; its exponents are plain numbers.
+    let o = sulky(&[
+        "sweep",
+        "models/smart-sulky.yaml",
+        "--vary",
+        "k=logspace(1, 1, 1)",
+        "--metric",
+        "amplitude(theta)",
+    ]);
+    let row = stdout(&o).lines().nth(1).unwrap().to_string();
+    let k: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
+    assert!((k - 10.0 * lbf_per_ft).abs() < 1e-9, "{row}");
+    let o = sulky(&[
+        "sweep",
+        "models/smart-sulky.yaml",
+        "--vary",
+        "k=logspace(1 [m], 2, 2)",
+        "--metric",
+        "amplitude(theta)",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("exponent must be a plain number"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -140,6 +140,10 @@ pub struct SimulateArgs {
     /// Write to this file instead of stdout.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Also draw the response into this PNG: each coordinate against t in its unit, one panel
+    /// per dimension (per coordinate under `units: none`).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
     /// CSV or JSON.
     #[arg(long, value_enum, default_value_t = SimFormat::Csv)]
     pub format: SimFormat,

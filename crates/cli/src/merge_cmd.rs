@@ -222,11 +222,13 @@ fn grid_of(part: &Path, m: &Value) -> Result<Grid, Failure> {
             e.source.render(&e.diagnostics)
         ))
     })?;
-    let ranges: Vec<Range> = strings(&m["definition"]["vary"])
+    let mut ranges: Vec<Range> = strings(&m["definition"]["vary"])
         .iter()
         .map(|v| Range::parse(v))
         .collect::<Result<_, _>>()
         .map_err(fail)?;
+    // The same reading of units as the sweep that wrote the shard (its notes were printed then).
+    crate::sweep_cmd::read_units(&mut ranges, &model)?;
     expand(&model, &ranges)
 }
 

@@ -146,7 +146,8 @@ pub(crate) fn optimize(args: &OptimizeArgs) -> Result<(), Failure> {
         let mut r = active_json(&model.name, &a, args);
         r["compute_s"] = json!(started.elapsed().as_secs_f64());
         if let Some(path) = &args.plot {
-            plot(path, &model.name, &a)?;
+            plot(path, &model, &a)?;
+            eprintln!("wrote {}", path.display());
             r["files"] = json!([path.display().to_string()]);
         }
         let t = active_text(&r, &a);
@@ -183,12 +184,21 @@ fn run_passive(
     model: &sulky_model::Model,
     args: &OptimizeArgs,
 ) -> Result<(Optimum, String), Failure> {
-    let bounds: Vec<Bound> = args
+    let mut bounds: Vec<Bound> = args
         .vary
         .iter()
         .map(|v| Bound::parse(v))
         .collect::<Result<_, _>>()
         .map_err(fail)?;
+    for b in &mut bounds {
+        let notes = b.read_units(model).map_err(|e| Failure {
+            code: crate::output::EXIT_USAGE,
+            message: format!("error: {e}"),
+        })?;
+        for note in notes {
+            eprintln!("note: {note}");
+        }
+    }
     let metric =
         Metric::parse(&args.minimize).map_err(|e| fail(e.replacen("--metric", "--minimize", 1)))?;
     let params = |n: &str| model.parameter(n).map(|p| p.value);
@@ -600,14 +610,88 @@ fn active_text(r: &Value, a: &Active) -> String {
     out
 }
 
-/// The force and the objective's signal: passive, optimal and out of phase.
-fn plot(path: &std::path::Path, model: &str, a: &Active) -> Result<(), Failure> {
-    let signal = a
-        .objective
-        .split_once('(')
-        .map(|(_, r)| r.trim_end_matches(')').trim_start_matches("abs("))
-        .unwrap_or("response")
-        .to_string();
+/// The names, colours and y labels of the active-mode plot: the force (optimal, and the
+/// thesis's out of phase) over the objective's signal (passive, with each force), every
+/// signal on one axis so that they compare at one scale. Colours follow the force: the
+/// optimal one and the response to it in blue, out of phase in orange, passive in grey.
+pub(crate) struct PlotLabels {
+    /// The force panel's y description: `F [N]` (`F, optimal [N]` when it is alone).
+    pub force: String,
+    /// The response panel's: `theta [rad]`.
+    pub response: String,
+    /// Legend names of the forces: optimal, out of phase.
+    pub forces: [String; 2],
+    /// Legend names of the responses: passive, optimal, out of phase.
+    pub responses: [String; 3],
+    /// The force's unit (empty where none is known), for the bound in the title.
+    pub force_unit: String,
+}
+
+/// Colours of the active-mode plot's lines (palette indices): optimal, out of phase,
+/// passive.
+const OPTIMAL: usize = 0;
+const OUT_OF_PHASE: usize = 1;
+const PASSIVE: usize = 7;
+
+/// The labels of the plot of `actuator` minimising `objective` (its text), with units from
+/// the model; `out_of_phase` when the thesis's force is drawn too.
+pub(crate) fn plot_labels(
+    model: &sulky_model::Model,
+    actuator: &str,
+    objective: &str,
+    out_of_phase: bool,
+) -> PlotLabels {
+    let names: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
+    let objective = active::Objective::parse(objective, &names).ok();
+    let signal = objective
+        .as_ref()
+        .map_or_else(|| "response".to_string(), |o| o.signal.clone());
+    let signal_dim = objective.as_ref().map(|o| {
+        let d = model.coordinates[o.coordinate].dim;
+        if o.rate {
+            d.checked_div(sulky_units::Dim::TIME).unwrap_or(d)
+        } else {
+            d
+        }
+    });
+    let unit = |d: Option<sulky_units::Dim>| {
+        d.map_or(String::new(), |d| crate::simulate_cmd::unit_text(model, d))
+    };
+    let with_unit = |name: &str, unit: String| {
+        if unit.is_empty() {
+            name.to_string()
+        } else {
+            format!("{name} [{unit}]")
+        }
+    };
+    let force_unit = unit(
+        model
+            .inputs
+            .iter()
+            .find(|i| i.name == actuator)
+            .map(|i| i.dim),
+    );
+    let f = actuator;
+    PlotLabels {
+        force: if out_of_phase {
+            with_unit(f, force_unit.clone())
+        } else {
+            with_unit(&format!("{f}, optimal"), force_unit.clone())
+        },
+        response: with_unit(&signal, unit(signal_dim)),
+        forces: [format!("optimal {f}"), format!("{f} out of phase (thesis)")],
+        responses: [
+            format!("passive ({f} as in the model)"),
+            format!("with the optimal {f}"),
+            format!("with {f} out of phase"),
+        ],
+        force_unit,
+    }
+}
+
+/// The force and the objective's signal: passive, optimal and out of phase, the signals
+/// overlaid on one axis.
+fn plot(path: &std::path::Path, model: &sulky_model::Model, a: &Active) -> Result<(), Failure> {
     let (t, force, passive, optimal, oop) = match (&a.series, a.frequency) {
         (Some(s), _) => (
             s.t.clone(),
@@ -638,24 +722,81 @@ fn plot(path: &std::path::Path, model: &str, a: &Active) -> Result<(), Failure> 
         }
         (None, None) => return Err(fail("--plot: nothing to draw")),
     };
-    let force_name = format!("{} (optimal)", a.actuator);
-    let passive_name = format!("{signal}, passive");
-    let optimal_name = format!("{signal}, optimal force");
-    let oop_name = format!("{signal}, out of phase");
-    let mut series = vec![
-        sulky_plot::Series::new(&force_name, "", &t, &force),
-        sulky_plot::Series::new(&passive_name, "", &t, &passive),
-        sulky_plot::Series::new(&optimal_name, "", &t, &optimal),
+    // The thesis's force itself, beside the optimal one.
+    let oop_force: Option<Vec<f64>> = match (&a.out_of_phase, a.frequency, &oop) {
+        (Some(o), Some(w), Some(_)) => Some(
+            t.iter()
+                .map(|&t| o.force.sin * (w * t).sin() + o.force.cos * (w * t).cos())
+                .collect(),
+        ),
+        _ => None,
+    };
+    let labels = plot_labels(model, &a.actuator, &a.objective, oop_force.is_some());
+    let mut forces =
+        vec![sulky_plot::Series::new(&labels.forces[0], "", &t, &force).with_colour(OPTIMAL)];
+    if let Some(q) = &oop_force {
+        forces
+            .push(sulky_plot::Series::new(&labels.forces[1], "", &t, q).with_colour(OUT_OF_PHASE));
+    }
+    let mut responses = vec![
+        sulky_plot::Series::new(&labels.responses[0], "", &t, &passive).with_colour(PASSIVE),
+        sulky_plot::Series::new(&labels.responses[1], "", &t, &optimal).with_colour(OPTIMAL),
     ];
     if let Some(o) = &oop {
-        series.push(sulky_plot::Series::new(&oop_name, "", &t, o));
+        responses.push(
+            sulky_plot::Series::new(&labels.responses[2], "", &t, o).with_colour(OUT_OF_PHASE),
+        );
     }
+    let groups = [
+        sulky_plot::Group::labelled(labels.force.clone(), forces),
+        sulky_plot::Group::labelled(labels.response.clone(), responses),
+    ];
+    let bound = match labels.force_unit.as_str() {
+        "" => num(a.bound),
+        unit => format!("{} {unit}", num(a.bound)),
+    };
     let title = format!(
-        "{model}: {} by {} (|{}| <= {})",
-        a.objective, a.actuator, a.actuator, a.bound
+        "{}: {} by {} (|{}| <= {bound})",
+        model.name, a.objective, a.actuator, a.actuator
     );
     crate::output::write_via(path, |tmp| {
-        sulky_plot::time_series(tmp, &title, "t [s]", &series).map(|_| ())
+        sulky_plot::time_series_groups(tmp, &title, "t [s]", &groups).map(|_| ())
     })?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(path: &str) -> sulky_model::Model {
+        let path = format!("{}/../../models/{path}", env!("CARGO_MANIFEST_DIR"));
+        sulky_model::load_file(std::path::Path::new(&path), &[]).unwrap_or_else(|e| panic!("{e:?}"))
+    }
+
+    #[test]
+    fn the_active_plot_is_labelled_with_units() {
+        let si = model("smart-sulky.yaml");
+        let l = plot_labels(&si, "F", "peak(abs(theta))", true);
+        assert_eq!(l.force, "F [N]");
+        assert_eq!(l.response, "theta [rad]");
+        assert_eq!(l.force_unit, "N");
+        assert_eq!(l.forces, ["optimal F", "F out of phase (thesis)"]);
+        assert_eq!(
+            l.responses,
+            [
+                "passive (F as in the model)",
+                "with the optimal F",
+                "with F out of phase"
+            ]
+        );
+        // A rate, and the optimal force alone.
+        let l = plot_labels(&si, "F", "rms(x2')", false);
+        assert_eq!(l.response, "x2' [m/s]");
+        assert_eq!(l.force, "F, optimal [N]");
+        // No units to give under `units: none`.
+        let none = model("thesis/disk-newton.yaml");
+        let l = plot_labels(&none, "F", "peak(abs(theta))", true);
+        assert_eq!((l.force.as_str(), l.response.as_str()), ("F", "theta"));
+    }
 }

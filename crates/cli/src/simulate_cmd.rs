@@ -224,7 +224,13 @@ pub(crate) fn summary(sim: &Simulation) -> String {
 }
 
 pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
-    crate::output::refuse_overwriting_inputs(&[("-o", args.output.as_deref())], &[&args.model])?;
+    crate::output::refuse_overwriting_inputs(
+        &[
+            ("-o", args.output.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[&args.model],
+    )?;
     let model = crate::model_cmd::load(&args.model, &args.set, crate::EXIT_ERROR)?;
     for w in &model.warnings {
         eprint!("{}", model.source.render_one(w));
@@ -280,11 +286,261 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
         }
     };
     eprint!("{}", summary(&sim));
+    // The plot of a failed run goes beside the plot it would have replaced, as the rows do;
+    // if it cannot be drawn, the solver's failure is still what is reported.
+    let mut kept = kept;
+    if let Some(path) = &args.plot {
+        match &failure {
+            None => {
+                plot(path, &model, &sim, None)?;
+                eprintln!("wrote {}", path.display());
+            }
+            Some(_) => {
+                let partial = partial_path(path);
+                kept.push_str(&match plot(&partial, &model, &sim, Some(settings.t_end)) {
+                    Ok(()) => format!(
+                        "  = note: the plot of those rows is in {}; {} is left as it was\n",
+                        partial.display(),
+                        path.display()
+                    ),
+                    Err(e) => format!(
+                        "  = note: no plot: {}\n",
+                        e.message.trim_end().trim_start_matches("error: ")
+                    ),
+                });
+            }
+        }
+    }
     match failure {
         Some(f) => Err(Failure {
             code: f.code,
             message: format!("{}{kept}", f.message),
         }),
         None => Ok(()),
+    }
+}
+
+/// The most panels of `simulate --plot`, and the most lines in one (one per line colour, so
+/// that the legend is never ambiguous).
+const PLOT_PANELS: usize = 8;
+const PLOT_LINES: usize = 8;
+
+/// The unit a plot labels a quantity of dimension `dim` with: SI unit text (`m`, `rad`,
+/// `kg*m^2`), the derived units of force and what is built on it where they read better
+/// (`N`, `N/m`, `N*s/m`, `N*m`, `Pa`, `W`); nothing for a pure number, nor under
+/// `units: none`, where no unit is known.
+pub(crate) fn unit_text(model: &Model, dim: sulky_units::Dim) -> String {
+    use sulky_units::Dim;
+    if model.units != sulky_model::UnitSystem::Si || dim.is_dimensionless() {
+        return String::new();
+    }
+    let derived = [
+        (Dim::FORCE, "N"),
+        (Dim::STIFFNESS, "N/m"),
+        (Dim::DAMPING, "N*s/m"),
+        // Torque and energy share a dimension; N*m reads right for both.
+        (Dim::ENERGY, "N*m"),
+        (Dim::TORSIONAL_STIFFNESS, "N*m/rad"),
+        (Dim::TORSIONAL_DAMPING, "N*m*s/rad"),
+        (Dim::PRESSURE, "Pa"),
+        (Dim::POWER, "W"),
+    ];
+    match derived.iter().find(|(d, _)| *d == dim) {
+        Some((_, unit)) => (*unit).to_string(),
+        None => dim.to_string(),
+    }
+}
+
+/// A time to four significant digits, for a title: `2.218`, `0.0001235`, `10`.
+fn seconds(t: f64) -> String {
+    if t == 0.0 || !t.is_finite() {
+        return sulky_expr::shortest(t);
+    }
+    let decimals = (3 - t.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{t:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// The dimension of each coordinate by name, looked up in a map built once (a model may have
+/// a million coordinates); a pure number for a name the model does not have.
+fn dims(model: &Model) -> impl Fn(&str) -> sulky_units::Dim + '_ {
+    let map: std::collections::HashMap<&str, sulky_units::Dim> = model
+        .coordinates
+        .iter()
+        .map(|c| (c.name.as_str(), c.dim))
+        .collect();
+    move |name| {
+        map.get(name)
+            .copied()
+            .unwrap_or(sulky_units::Dim::DIMENSIONLESS)
+    }
+}
+
+/// Which coordinates (by index) share which panel: those of one dimension together, up to
+/// [`PLOT_LINES`] a panel, in the order they first appear; each alone under `units: none`,
+/// whose coordinates may be in any units. At most [`PLOT_PANELS`] panels; returns how many
+/// coordinates are left out.
+pub(crate) fn plot_panels(model: &Model, names: &[String]) -> (Vec<Vec<usize>>, usize) {
+    let dim = dims(model);
+    let together = model.units == sulky_model::UnitSystem::Si;
+    let mut panels: Vec<(sulky_units::Dim, Vec<usize>)> = Vec::new();
+    let mut left_out = 0;
+    for (i, name) in names.iter().enumerate() {
+        let d = dim(name);
+        let open = panels
+            .iter()
+            .rposition(|(pd, members)| together && *pd == d && members.len() < PLOT_LINES);
+        match open {
+            Some(k) => panels[k].1.push(i),
+            None if panels.len() < PLOT_PANELS => panels.push((d, vec![i])),
+            None => left_out += 1,
+        }
+    }
+    (panels.into_iter().map(|(_, m)| m).collect(), left_out)
+}
+
+/// Draws the coordinates against t into `path` (atomically): one panel per dimension, each
+/// labelled with its coordinates and unit. `stopped_short` is the end time a failed run
+/// did not reach, said in the title.
+fn plot(
+    path: &std::path::Path,
+    model: &Model,
+    sim: &Simulation,
+    stopped_short: Option<f64>,
+) -> Result<(), Failure> {
+    let (panels, left_out) = plot_panels(model, &sim.coordinates);
+    let mut shown = vec![false; sim.coordinates.len()];
+    for &i in panels.iter().flatten() {
+        shown[i] = true;
+    }
+    let values: Vec<Vec<f64>> = (0..sim.coordinates.len())
+        .map(|i| if shown[i] { sim.series(i) } else { Vec::new() })
+        .collect();
+    let dim = dims(model);
+    let units: Vec<String> = sim
+        .coordinates
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            if values[i].is_empty() {
+                String::new()
+            } else {
+                unit_text(model, dim(name))
+            }
+        })
+        .collect();
+    let groups: Vec<sulky_plot::Group> = panels
+        .iter()
+        .map(|members| {
+            sulky_plot::Group::new(
+                members
+                    .iter()
+                    .map(|&i| {
+                        sulky_plot::Series::new(&sim.coordinates[i], &units[i], &sim.t, &values[i])
+                    })
+                    .collect(),
+            )
+        })
+        .collect();
+    let mut title = format!("{}: {}", model.name, sim.method);
+    if let Some(t_end) = stopped_short {
+        title.push_str(&format!(
+            ", incomplete: stopped at t = {} s of {} s",
+            seconds(sim.t.last().copied().unwrap_or(0.0)),
+            seconds(t_end)
+        ));
+    }
+    if left_out > 0 {
+        eprintln!(
+            "note: the plot shows {} of the {} coordinates; every one is in the output",
+            sim.coordinates.len() - left_out,
+            sim.coordinates.len()
+        );
+    }
+    crate::output::write_via(path, |tmp| {
+        sulky_plot::time_series_groups(tmp, &title, "t [s]", &groups).map(|_| ())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(text: &str) -> Model {
+        sulky_model::load_str(text, "<test>", &[]).unwrap_or_else(|e| panic!("{e:?}"))
+    }
+
+    const MIXED: &str = r#"sulky: 1
+units: si
+coordinates:
+  x1: {unit: m}
+  theta: {unit: rad}
+  x2: {unit: mm}
+  s: {unit: "1"}
+components:
+  - {type: mass, coordinate: x1, value: "1 [kg]"}
+  - {type: mass, coordinate: x2, value: "1 [kg]"}
+  - {type: inertia, coordinate: theta, value: "1 [kg*m^2]"}
+  - {type: inertia, coordinate: s, value: "1 [kg*m^2]"}
+"#;
+
+    #[test]
+    fn plot_units_are_si_text_or_nothing() {
+        use sulky_units::Dim;
+        let si = model(MIXED);
+        assert_eq!(unit_text(&si, Dim::LENGTH), "m");
+        assert_eq!(unit_text(&si, Dim::ANGLE), "rad");
+        assert_eq!(unit_text(&si, Dim::DIMENSIONLESS), "");
+        assert_eq!(unit_text(&si, Dim::FORCE), "N");
+        assert_eq!(unit_text(&si, Dim::STIFFNESS), "N/m");
+        assert_eq!(unit_text(&si, Dim::ANGULAR_VELOCITY), "rad/s");
+        assert_eq!(unit_text(&si, Dim::MOMENT_OF_INERTIA), "kg*m^2");
+        let none = model(
+            "sulky: 1\nunits: none\ncoordinates:\n  q: {}\ncomponents:\n  - {type: mass, coordinate: q, value: 1}\n",
+        );
+        assert_eq!(unit_text(&none, Dim::LENGTH), "");
+    }
+
+    #[test]
+    fn plot_panels_hold_one_dimension_each() {
+        let si = model(MIXED);
+        let names: Vec<String> = ["x1", "theta", "x2", "s"].map(String::from).to_vec();
+        // x1 and x2 (both lengths, whatever unit they were given in) share a panel.
+        assert_eq!(
+            plot_panels(&si, &names),
+            (vec![vec![0, 2], vec![1], vec![3]], 0)
+        );
+        // Eight lines a panel at most, eight panels at most.
+        let chain = model(
+            "sulky: 1\nunits: si\ncoordinates:\n  x: {count: 70, unit: m}\ncomponents:\n  - {type: mass, for: i in 1..70, coordinate: \"x[i]\", value: \"1 [kg]\"}\n",
+        );
+        let names: Vec<String> = (1..=70).map(|i| format!("x[{i}]")).collect();
+        let (panels, left_out) = plot_panels(&chain, &names);
+        assert_eq!(panels.len(), PLOT_PANELS);
+        assert!(panels.iter().all(|p| p.len() == PLOT_LINES));
+        assert_eq!(panels[1][0], 8);
+        assert_eq!(left_out, 70 - PLOT_PANELS * PLOT_LINES);
+    }
+
+    #[test]
+    fn units_none_gives_each_coordinate_its_own_panel() {
+        let none = model(
+            "sulky: 1\nunits: none\ncoordinates:\n  a: {}\n  b: {}\ncomponents:\n  - {type: mass, coordinate: a, value: 1}\n  - {type: mass, coordinate: b, value: 1}\n",
+        );
+        let names: Vec<String> = ["a", "b"].map(String::from).to_vec();
+        assert_eq!(plot_panels(&none, &names), (vec![vec![0], vec![1]], 0));
+    }
+
+    #[test]
+    fn stop_times_have_four_digits() {
+        assert_eq!(seconds(2.218_299_202_524_627), "2.218");
+        assert_eq!(seconds(10.0), "10");
+        assert_eq!(seconds(0.000_123_456), "0.0001235");
+        assert_eq!(seconds(12_345.6), "12346");
+        assert_eq!(seconds(0.0), "0");
     }
 }

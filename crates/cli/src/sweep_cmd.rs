@@ -16,6 +16,22 @@ pub(crate) fn fail(message: impl std::fmt::Display) -> Failure {
     Failure::error(format!("error: {message}"))
 }
 
+/// Each range read under the rule for values on the command line (a value of another dimension
+/// than its parameter's is a usage error, exit 2); the notes of what was assumed.
+pub(crate) fn read_units(
+    ranges: &mut [Range],
+    model: &sulky_model::Model,
+) -> Result<Vec<String>, Failure> {
+    let mut notes = Vec::new();
+    for r in ranges {
+        notes.extend(r.read_units(model).map_err(|e| Failure {
+            code: crate::output::EXIT_USAGE,
+            message: format!("error: {e}"),
+        })?);
+    }
+    Ok(notes)
+}
+
 fn shard(args: &SweepArgs) -> Result<Shard, Failure> {
     match args.shard.as_deref() {
         None => Ok(Shard::ALL),
@@ -35,12 +51,15 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         &[&args.model],
     )?;
     let model = crate::model_cmd::load(&args.model, &args.set, crate::EXIT_ERROR)?;
-    let ranges: Vec<Range> = args
+    let mut ranges: Vec<Range> = args
         .vary
         .iter()
         .map(|v| Range::parse(v))
         .collect::<Result<_, _>>()
         .map_err(fail)?;
+    for note in read_units(&mut ranges, &model)? {
+        eprintln!("note: {note}");
+    }
     let metrics: Vec<Metric> = args
         .metric
         .iter()
@@ -173,7 +192,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         }
     }
     if let Some(plot) = &args.plot {
-        heat_map(plot, &model.name, &grid, &names, &results)?;
+        heat_map(plot, &model, &grid, &metrics[0], &results)?;
         files.push(plot.display().to_string());
     }
     write_s += finishing.elapsed().as_secs_f64();
@@ -547,11 +566,94 @@ pub(crate) const MANIFEST_FORMAT: &str = "sulky-sweep-manifest";
 /// The manifest layout this version writes and reads.
 pub(crate) const MANIFEST_VERSION: u64 = 2;
 
+/// The dimension of a metric where the model's units tell it: of the coordinate an
+/// amplitude is taken of, of the expression a peak or rms reduces, 1/s for
+/// `max_re_eigenvalue`, none for `min_damping_ratio`, combined as the metric's expression
+/// combines them. `None` under `units: none` or where it cannot be worked out.
+pub(crate) fn metric_dim(model: &sulky_model::Model, metric: &Metric) -> Option<sulky_units::Dim> {
+    use sulky_study::metric::Part;
+    use sulky_units::{Dim, dimension_of};
+    if model.units != sulky_model::UnitSystem::Si {
+        return None;
+    }
+    // `x[i]` is asked for as `x`.
+    let symbols = |name: &str| -> Option<Dim> {
+        let family = |c: &&sulky_model::Coordinate| {
+            c.name
+                .strip_prefix(name)
+                .is_some_and(|r| r.starts_with('['))
+        };
+        model
+            .coordinates
+            .iter()
+            .find(|c| c.name == name)
+            .or_else(|| model.coordinates.iter().find(family))
+            .map(|c| c.dim)
+            .or_else(|| model.parameter(name).map(|p| p.dim))
+            .or_else(|| model.inputs.iter().find(|i| i.name == name).map(|i| i.dim))
+    };
+    let of_text = |text: &str| {
+        let ast = sulky_expr::parse(text).ok()?;
+        dimension_of(&ast, &symbols).ok()
+    };
+    let parts: Vec<Option<Dim>> = metric
+        .parts
+        .iter()
+        .map(|p| match p {
+            Part::Amplitude(c) => of_text(c),
+            Part::Peak(e) | Part::Rms(e) => of_text(e),
+            Part::MaxReEigenvalue => Some(Dim::FREQUENCY),
+            Part::MinDampingRatio => Some(Dim::DIMENSIONLESS),
+        })
+        .collect();
+    let placeholders = |name: &str| -> Option<Dim> {
+        match (0..parts.len()).find(|&k| sulky_study::metric::placeholder(k) == name) {
+            Some(k) => parts[k],
+            None => symbols(name),
+        }
+    };
+    dimension_of(&metric.expr, &placeholders).ok()
+}
+
+/// `name [unit]`, or the name alone where there is no unit.
+fn labelled(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} [{unit}]")
+    }
+}
+
+/// The labels of the heat map's axes and colour bar, with their units: the two swept
+/// parameters (the inner one as a fraction of its own range where that range depends on the
+/// outer value) and the metric.
+pub(crate) fn heat_map_labels(
+    model: &sulky_model::Model,
+    names: &[String],
+    metric: &Metric,
+    rectangular: bool,
+) -> (String, String, String) {
+    let unit = |name: &str| {
+        model.parameter(name).map_or(String::new(), |p| {
+            crate::simulate_cmd::unit_text(model, p.dim)
+        })
+    };
+    let x = labelled(&names[0], &unit(&names[0]));
+    let y = if rectangular {
+        labelled(&names[1], &unit(&names[1]))
+    } else {
+        format!("{} fraction (of its range at each {})", names[1], names[0])
+    };
+    let z_unit = metric_dim(model, metric)
+        .map_or(String::new(), |d| crate::simulate_cmd::unit_text(model, d));
+    (x, y, labelled(&metric.text, &z_unit))
+}
+
 fn heat_map(
     path: &Path,
-    title: &str,
+    model: &sulky_model::Model,
     grid: &Grid,
-    metrics: &[String],
+    metric: &Metric,
     results: &Results,
 ) -> Result<(), Failure> {
     if grid.names.len() != 2 {
@@ -582,18 +684,13 @@ fn heat_map(
         ));
     }
     let rectangular = inner.iter().all(|v| v == &inner[0]);
-    let (y, y_label): (Vec<f64>, String) = if rectangular {
-        (inner[0].clone(), grid.names[1].clone())
+    let (x_label, y_label, z_label) = heat_map_labels(model, &grid.names, metric, rectangular);
+    let y: Vec<f64> = if rectangular {
+        inner[0].clone()
     } else {
-        (
-            (0..rows)
-                .map(|j| j as f64 / (rows.max(2) - 1) as f64)
-                .collect(),
-            format!(
-                "{} (fraction of its range at each {})",
-                grid.names[1], grid.names[0]
-            ),
-        )
+        (0..rows)
+            .map(|j| j as f64 / (rows.max(2) - 1) as f64)
+            .collect()
     };
     let cols = outer.len();
     let mut z = vec![f64::NAN; rows * cols];
@@ -603,27 +700,13 @@ fn heat_map(
             z[j * cols + i] = v[0];
         }
     }
-    // Colour by log10 when the values span more than three decades (a resonance would
-    // otherwise flatten everything else).
-    let finite: Vec<f64> = z.iter().copied().filter(|v| v.is_finite()).collect();
-    let (lo, hi) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let (z, z_label) = if lo > 0.0 && hi / lo > 1e3 {
-        (
-            z.iter().map(|v| v.log10()).collect::<Vec<_>>(),
-            format!("log10 {}", metrics[0]),
-        )
-    } else {
-        (z, metrics[0].clone())
-    };
+    // The colours go by log10 where the values span more than three decades (a resonance
+    // would otherwise flatten everything else): the plot decides, and says so on the bar.
     crate::output::write_via(path, |tmp| {
         sulky_plot::heat_map(
             tmp,
-            title,
-            &grid.names[0],
+            &model.name,
+            &x_label,
             &outer,
             &y_label,
             &y,
@@ -632,4 +715,56 @@ fn heat_map(
         )
         .map(|_| ())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(path: &str) -> sulky_model::Model {
+        let path = format!("{}/../../models/{path}", env!("CARGO_MANIFEST_DIR"));
+        sulky_model::load_file(Path::new(&path), &[]).unwrap_or_else(|e| panic!("{e:?}"))
+    }
+
+    fn unit(model: &sulky_model::Model, metric: &str) -> Option<String> {
+        let m = Metric::parse(metric).unwrap();
+        metric_dim(model, &m).map(|d| crate::simulate_cmd::unit_text(model, d))
+    }
+
+    #[test]
+    fn metrics_carry_the_units_of_what_they_reduce() {
+        let si = model("smart-sulky.yaml");
+        assert_eq!(unit(&si, "amplitude(theta)").as_deref(), Some("rad"));
+        assert_eq!(unit(&si, "amplitude(x2)").as_deref(), Some("m"));
+        assert_eq!(unit(&si, "peak(abs(theta'))").as_deref(), Some("rad/s"));
+        assert_eq!(unit(&si, "rms(k*(R*theta - x1))").as_deref(), Some("N"));
+        assert_eq!(unit(&si, "peak(abs(theta))*R").as_deref(), Some("m*rad"));
+        assert_eq!(unit(&si, "max_re_eigenvalue").as_deref(), Some("1/s"));
+        assert_eq!(unit(&si, "min_damping_ratio").as_deref(), Some(""));
+        // Adding a length to an angle has no unit to give.
+        assert_eq!(unit(&si, "amplitude(theta) + amplitude(x2)"), None);
+        // Under `units: none` nothing is known.
+        let none = model("thesis/disk-newton.yaml");
+        assert_eq!(unit(&none, "amplitude(theta)"), None);
+    }
+
+    #[test]
+    fn heat_map_axes_and_bar_are_labelled_with_units() {
+        let si = model("smart-sulky.yaml");
+        let names = ["k".to_string(), "c".to_string()];
+        let metric = Metric::parse("amplitude(theta)").unwrap();
+        assert_eq!(
+            heat_map_labels(&si, &names, &metric, true),
+            (
+                "k [N/m]".to_string(),
+                "c [N*s/m]".to_string(),
+                "amplitude(theta) [rad]".to_string()
+            )
+        );
+        let none = model("thesis/disk-newton.yaml");
+        let (x, y, z) = heat_map_labels(&none, &names, &metric, false);
+        assert_eq!(x, "k");
+        assert_eq!(y, "c fraction (of its range at each k)");
+        assert_eq!(z, "amplitude(theta)");
+    }
 }

@@ -181,8 +181,7 @@ fn unused_parameters(cx: &mut Ctx, parameters: &[crate::model::Parameter]) {
     if cx.error_count() > 0 {
         return;
     }
-    let mut used: std::collections::HashSet<&str> =
-        cx.read.iter().map(String::as_str).collect();
+    let mut used: std::collections::HashSet<&str> = cx.read.iter().map(String::as_str).collect();
     // Definitions read what they are defined from: walk them from the last (dependency order).
     for p in parameters.iter().rev() {
         if used.contains(p.name.as_str()) {

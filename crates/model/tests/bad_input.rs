@@ -608,10 +608,16 @@ fn a_wheel_on_an_angle_is_an_error() {
 fn an_unused_parameter_is_a_warning_and_one_read_only_at_load_is_not() {
     // x0 is read only by `initial:` (evaluated at load), zeta only through c's definition:
     // both are used; kk is read by nothing.
-    let m = ok("sulky: 1\nname: unused\nunits: none\nparameters: {m: 2, k: 8, x0: 0.1, zeta: 0.05, c: 2*zeta*sqrt(k*m), kk: 3}\ncoordinates: {x: {initial: x0}}\nlagrangian: {kinetic: 1/2*m*x'^2, potential: 1/2*k*x^2, dissipation: 1/2*c*x'^2}\n");
+    let m = ok(
+        "sulky: 1\nname: unused\nunits: none\nparameters: {m: 2, k: 8, x0: 0.1, zeta: 0.05, c: 2*zeta*sqrt(k*m), kk: 3}\ncoordinates: {x: {initial: x0}}\nlagrangian: {kinetic: 1/2*m*x'^2, potential: 1/2*k*x^2, dissipation: 1/2*c*x'^2}\n",
+    );
     assert_eq!(m.warnings.len(), 1, "{:?}", m.warnings);
     let r = m
         .source
         .render(&sulky_expr::Diagnostics(m.warnings.clone()));
-    has(&r, "4:72", "parameter `kk` is defined but nothing in the model uses it");
+    has(
+        &r,
+        "4:72",
+        "parameter `kk` is defined but nothing in the model uses it",
+    );
 }

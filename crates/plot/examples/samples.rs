@@ -4,7 +4,9 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use sulky_plot::{Series, bode, heat_map, time_series, time_series_each};
+use sulky_plot::{
+    Group, Series, bode, heat_map, time_series, time_series_each, time_series_groups,
+};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "plots".into()));
@@ -36,6 +38,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &series,
     )?;
     time_series_each(&dir, "Smart Sulky", "t [s]", &series)?;
+
+    // Two lengths overlaid on one axis (with a legend above the plot) over an angle.
+    let x1_far: Vec<f64> = x1.iter().map(|v| 3.0 * v).collect();
+    time_series_groups(
+        &dir.join("groups.png"),
+        "Smart Sulky: lengths together",
+        "t [s]",
+        &[
+            Group::new(vec![
+                Series::new("x1", "m", &t, &x1),
+                Series::new("x1 far", "m", &t, &x1_far),
+                Series::new("x2", "m", &t, &x2),
+            ]),
+            Group::new(vec![Series::new("theta", "rad", &t, &theta)]),
+        ],
+    )?;
 
     // A million samples of a chirp, reduced per pixel column.
     let n = 1_000_000;
@@ -92,6 +110,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &c,
         "RMS [m/s²]",
         &z,
+    )?;
+    // A resonance: amplitude over four decades, coloured by log10.
+    let w: Vec<f64> = (0..60).map(|i| 5.0 + f64::from(i) * 0.5).collect();
+    let zeta: Vec<f64> = (0..30).map(|j| 0.001 + f64::from(j) * 0.01).collect();
+    let mut amplitude = Vec::with_capacity(w.len() * zeta.len());
+    for &z in &zeta {
+        for &wi in &w {
+            let r: f64 = wi / 20.0;
+            amplitude.push(0.01 / ((1.0 - r * r).powi(2) + (2.0 * z * r).powi(2)).sqrt());
+        }
+    }
+    heat_map(
+        &dir.join("resonance.png"),
+        "Steady-state amplitude",
+        "w [rad/s]",
+        &w,
+        "zeta",
+        &zeta,
+        "amplitude(x) [m]",
+        &amplitude,
     )?;
     println!("wrote {}", dir.display());
     Ok(())

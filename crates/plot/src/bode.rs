@@ -6,9 +6,8 @@ use crate::PlotReport;
 use crate::axis::{Axis, Steps};
 use crate::canvas;
 use crate::error::PlotError;
-use crate::frame;
 use crate::options::PlotOptions;
-use crate::panel::{self, Line, Panel};
+use crate::panel::{self, Line, Shared, Stacked};
 use crate::style;
 use crate::trace::{finite_range, padded, union, widen_log_if_flat};
 
@@ -135,36 +134,39 @@ pub fn bode_with(
 
     canvas::render(path, width, height, |root, face| {
         let body = panel::draw_title(root, face, title)?;
-        let left = frame::y_label_width(face, &[&db_axis, &phase_axis]);
-        let areas = panel::stack(&body, 2);
         let panels = [
-            (&db_axis, "Magnitude [dB]", None, db.as_slice()),
-            (&phase_axis, "Phase [°]", Some("Frequency [Hz]"), phase_deg),
-        ];
-        for (i, (area, (y, y_desc, x_desc, values))) in areas.iter().zip(panels).enumerate() {
-            panel::draw(
-                area,
-                face,
-                &Panel {
-                    x: &x_axis,
-                    y,
-                    y_desc,
-                    x_desc,
-                    left,
-                    decimate_above: options.decimate_above,
-                    skipped_what: (
-                        "point",
-                        "points",
-                        " (not finite, or not positive on a log scale)",
-                    ),
-                },
-                &[Line {
+            Stacked {
+                y: &db_axis,
+                y_desc: "Magnitude [dB]",
+                lines: vec![Line {
                     x: &f,
-                    y: values,
-                    colour: style::colour(i),
+                    y: &db,
+                    colour: style::colour(0),
+                    name: "",
                 }],
-            )?;
-        }
+            },
+            Stacked {
+                y: &phase_axis,
+                y_desc: "Phase [°]",
+                lines: vec![Line {
+                    x: &f,
+                    y: phase_deg,
+                    colour: style::colour(1),
+                    name: "",
+                }],
+            },
+        ];
+        let shared = Shared {
+            x: &x_axis,
+            x_desc: "Frequency [Hz]",
+            decimate_above: options.decimate_above,
+            skipped_what: (
+                "point",
+                "points",
+                " (not finite, or not positive on a log scale)",
+            ),
+        };
+        panel::draw_stack(&body, face, &shared, &panels)?;
         Ok(())
     })?;
     Ok(PlotReport {

@@ -2,9 +2,11 @@
 //!
 //! Every chart is one call that takes a path, a title, labels and plain `f64` slices, and
 //! writes a PNG file: [`time_series`] (one panel per series on a shared x axis, or one file
-//! per series with [`time_series_each`]), [`bode`] and [`heat_map`]. Each has a `_with`
-//! variant that takes [`PlotOptions`] (size, decimation). Each returns a [`PlotReport`]
-//! that says how many points were drawn and how many were left out.
+//! per series with [`time_series_each`]), [`time_series_groups`] (several series overlaid
+//! on one axis per panel, as a [`Group`], named in a legend), [`bode`] and [`heat_map`].
+//! Each has a `_with` variant that takes [`PlotOptions`] (size, decimation, a heat map's
+//! [`ColourScale`]). Each returns a [`PlotReport`] that says how many points were drawn and
+//! how many were left out.
 //!
 //! # Design decisions
 //!
@@ -24,6 +26,16 @@
 //! each pixel column in their original order: the picture is unchanged, peaks included, and
 //! a million samples draw in milliseconds.
 //!
+//! **Nothing is drawn over the data.** A legend, a y description too long for a short
+//! panel and the note of points left out go into a strip above the plot, outside it, so no
+//! label can hide a curve wherever the curve goes; stacked panels share the strip's height
+//! so their plots stay equally high.
+//!
+//! **A heat map says when its colours are logarithmic.** Values over more than three
+//! decades are coloured by log10 unless [`PlotOptions::colour_scale`] says otherwise; the
+//! colour bar then reads `…, log10 scale` with ticks at decades of the values themselves,
+//! and the footnote gives the minimum and maximum as values, never as logarithms.
+//!
 //! **Ticks and labels are chosen here.** An axis picks round steps (multiples of 45° on
 //! phase axes, decades on log axes) and prints every tick with the same number of decimals,
 //! switching to scientific notation outside 1e-3..1e5; label areas are sized from the real
@@ -42,6 +54,7 @@ mod error;
 mod font;
 mod frame;
 mod heat_map;
+mod legend;
 mod options;
 mod panel;
 mod style;
@@ -53,9 +66,10 @@ pub use bode::{bode, bode_with};
 pub use error::PlotError;
 pub use font::FONT_TTF;
 pub use heat_map::{heat_map, heat_map_with};
-pub use options::{MAX_SIDE, MIN_SIZE, OptionsError, PlotOptions};
+pub use options::{ColourScale, MAX_SIDE, MIN_SIZE, OptionsError, PlotOptions};
 pub use time_series::{
-    Series, file_stem, time_series, time_series_each, time_series_each_with, time_series_with,
+    Group, Series, file_stem, group_label, time_series, time_series_each, time_series_each_with,
+    time_series_groups, time_series_groups_with, time_series_with,
 };
 
 /// What a chart drew.

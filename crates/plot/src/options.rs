@@ -1,4 +1,37 @@
-//! Image size and decimation settings.
+//! Image size, decimation and colour-scale settings.
+
+/// How a heat map's values map to colours.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ColourScale {
+    /// Log10 when every finite value is positive and they span more than three decades
+    /// (a resonance would otherwise leave everything else one colour), linear otherwise.
+    #[default]
+    Auto,
+    /// Evenly spaced values.
+    Linear,
+    /// Evenly spaced decades; values that are not positive are drawn grey, as missing.
+    Log10,
+}
+
+impl ColourScale {
+    /// Whether values `z` are coloured by their logarithm under this setting.
+    pub fn is_log(self, z: &[f64]) -> bool {
+        match self {
+            ColourScale::Linear => false,
+            ColourScale::Log10 => true,
+            ColourScale::Auto => {
+                let mut finite = z.iter().copied().filter(|v| v.is_finite()).peekable();
+                if finite.peek().is_none() {
+                    return false;
+                }
+                let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+                lo > 0.0 && hi / lo > 1e3
+            }
+        }
+    }
+}
 
 /// Size and level of detail of a chart. Every field has a documented default;
 /// [`PlotOptions::validate`] says what is out of range (the chart functions call it too).
@@ -15,6 +48,8 @@ pub struct PlotOptions {
     /// and last point of each pixel column before drawing; the picture is the same and a
     /// million points draw in milliseconds. Default 20 000.
     pub decimate_above: usize,
+    /// How a heat map colours its values. Default [`ColourScale::Auto`].
+    pub colour_scale: ColourScale,
 }
 
 impl Default for PlotOptions {
@@ -24,6 +59,7 @@ impl Default for PlotOptions {
             height: 600,
             min_panel_height: 160,
             decimate_above: 20_000,
+            colour_scale: ColourScale::Auto,
         }
     }
 }
@@ -80,4 +116,24 @@ pub enum OptionsError {
         /// The largest value allowed.
         max: usize,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ColourScale;
+
+    #[test]
+    fn log_colours_for_positive_values_over_more_than_three_decades() {
+        let auto = ColourScale::Auto;
+        assert!(auto.is_log(&[0.0029, 1.0, 50.5]));
+        assert!(auto.is_log(&[f64::NAN, 1e-3, 2.0, f64::INFINITY]));
+        // Three decades exactly, a zero, a negative value, nothing finite: linear.
+        assert!(!auto.is_log(&[1.0, 1000.0]));
+        assert!(!auto.is_log(&[0.0, 1.0, 1e6]));
+        assert!(!auto.is_log(&[-1.0, 1.0, 1e6]));
+        assert!(!auto.is_log(&[f64::NAN]));
+        assert!(!auto.is_log(&[]));
+        assert!(ColourScale::Log10.is_log(&[1.0, 2.0]));
+        assert!(!ColourScale::Linear.is_log(&[1e-9, 1e9]));
+    }
 }

@@ -6,8 +6,8 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use sulky_plot::{
-    PlotError, PlotOptions, Series, bode, heat_map, heat_map_with, time_series, time_series_each,
-    time_series_with,
+    ColourScale, Group, PlotError, PlotOptions, Series, bode, heat_map, heat_map_with, time_series,
+    time_series_each, time_series_groups, time_series_with,
 };
 
 /// A decoded RGB image.
@@ -146,6 +146,70 @@ fn time_series_stacks_one_panel_per_series() {
 }
 
 #[test]
+fn groups_overlay_their_series_on_one_axis_with_the_legend_above() {
+    let tmp = dir();
+    let path = tmp.path().join("groups.png");
+    let t = samples(1000, 1e-3);
+    let wave = |a: f64, p: f64| -> Vec<f64> {
+        t.iter()
+            .map(|t| a * (2.0 * PI * 3.0 * t + p).sin())
+            .collect()
+    };
+    let (passive, optimal, force) = (wave(0.4, 0.0), wave(0.3, 1.0), wave(40.0, 2.0));
+    let report = time_series_groups(
+        &path,
+        "Overlaid",
+        "t [s]",
+        &[
+            Group::labelled("F [N]", vec![Series::new("F", "N", &t, &force)]),
+            Group::labelled(
+                "theta [rad]",
+                vec![
+                    Series::new("passive", "", &t, &passive).with_colour(7),
+                    Series::new("optimal", "", &t, &optimal).with_colour(0),
+                ],
+            ),
+        ],
+    )
+    .unwrap();
+    assert_eq!((report.points, report.skipped), (3000, 0));
+    let image = assert_chart(&path, 1000, 600);
+    let rows_with = |colour: [u8; 3], rows: std::ops::Range<usize>| {
+        rows.filter(|&y| (0..image.width).any(|x| image.pixel(x, y) == colour))
+            .count()
+    };
+    // The lower panel holds both responses, at one scale: grey and blue in the same rows.
+    let lower = image.height / 2 + 40..image.height - 60;
+    assert!(rows_with([72, 72, 72], lower.clone()) > 50);
+    assert!(rows_with([0, 92, 171], lower) > 50);
+    // The legend sits in a strip above the lower plot: ink there, left of the data.
+    let strip_ink = (image.height / 2 - 20..image.height / 2 + 40)
+        .filter(|&y| (80..400).any(|x| image.pixel(x, y)[0] < 90))
+        .count();
+    assert!(strip_ink > 5, "no legend above the lower plot");
+}
+
+#[test]
+fn a_panel_too_short_for_its_label_gets_it_above_the_plot() {
+    let tmp = dir();
+    let path = tmp.path().join("short.png");
+    let t = samples(100, 0.01);
+    let name = "a rather long description of what is plotted here";
+    let options = PlotOptions {
+        width: 640,
+        height: 300,
+        ..PlotOptions::default()
+    };
+    time_series_with(&path, "", "t", &[Series::new(name, "m", &t, &t)], &options).unwrap();
+    let image = read_png(&path);
+    // Text in the strip at the top, over the plot's left edge, not inside the plot.
+    let top_ink = (0..40)
+        .filter(|&y| (60..500).any(|x| image.pixel(x, y).iter().all(|&c| c < 90)))
+        .count();
+    assert!(top_ink > 5, "the description is not above the plot");
+}
+
+#[test]
 fn time_series_each_writes_one_file_per_series() {
     let tmp = dir();
     let t = samples(100, 0.01);
@@ -231,7 +295,7 @@ fn non_finite_points_are_gaps_and_counted() {
     assert_eq!(report.skipped, 22);
     assert_eq!(report.points, 978);
     let image = assert_chart(&path, 1000, 600);
-    // The note "22 non-finite points not drawn" is drawn in the plot's top-right corner.
+    // The note "22 non-finite points not drawn" is drawn in a strip above the plot.
     assert!(image.non_white_fraction() > 0.02);
 }
 
@@ -548,6 +612,53 @@ fn heat_map_handles_nan_cells_constant_z_and_one_cell() {
     )
     .unwrap();
     assert_chart(&path, 800, 500);
+}
+
+#[test]
+fn values_over_many_decades_are_coloured_by_their_logarithm() {
+    let tmp = dir();
+    // z = 10^a over a = 0..5: on a log scale the colour changes evenly across the map, so
+    // the middle column is viridis' middle (teal); on a linear one it would be purple.
+    let x: Vec<f64> = (0..=50).map(|i| f64::from(i) / 10.0).collect();
+    let y = [0.0, 1.0];
+    let z: Vec<f64> = y
+        .iter()
+        .flat_map(|_| x.iter().map(|a| 10f64.powf(*a)))
+        .collect();
+    let path = tmp.path().join("log.png");
+    let report = heat_map(&path, "Log", "a", &x, "b", &y, "z [m]", &z).unwrap();
+    assert_eq!(report.skipped, 0);
+    let image = assert_chart(&path, 1000, 600);
+    let middle = image.pixel(460, image.height / 2);
+    assert!(
+        middle[1] > 120 && middle[2] > 110 && middle[0] < 90,
+        "{middle:?} is not teal"
+    );
+    let linear = PlotOptions {
+        colour_scale: ColourScale::Linear,
+        ..PlotOptions::default()
+    };
+    let path = tmp.path().join("linear.png");
+    heat_map_with(&path, "Linear", "a", &x, "b", &y, "z [m]", &z, &linear).unwrap();
+    let image = read_png(&path);
+    assert!(is_purple(image.pixel(460, image.height / 2)));
+
+    // Forced onto a log scale, values that are not positive are grey and counted.
+    let mut z = z;
+    z[0] = 0.0;
+    z[1] = -1.0;
+    let log = PlotOptions {
+        colour_scale: ColourScale::Log10,
+        ..PlotOptions::default()
+    };
+    let path = tmp.path().join("forced.png");
+    let report = heat_map_with(&path, "Forced", "a", &x, "b", &y, "z", &z, &log).unwrap();
+    assert_eq!(report.skipped, 2);
+    let err = heat_map_with(&path, "", "a", &[1.0], "b", &[1.0], "z", &[0.0], &log).unwrap_err();
+    assert!(
+        err.to_string().contains("no positive finite value"),
+        "{err}"
+    );
 }
 
 #[test]
