@@ -717,3 +717,114 @@ fn a_set_value_must_have_the_parameters_dimension() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!stderr(&o).contains("read as"), "{}", stderr(&o));
 }
+
+#[test]
+fn simulate_columns_give_accelerations_forces_and_energies() {
+    // The seat acceleration against a central difference of the rate it integrates, the spring
+    // force against k·(zs − zu), and a conservative model's total energy constant.
+    let o = sulky(&[
+        "simulate",
+        "models/examples/quarter-car.yaml",
+        "--t-end",
+        "0.5",
+        "--output-step",
+        "0.001",
+        "--rtol",
+        "1e-10",
+        "--atol",
+        "1e-13",
+        "--method",
+        "dopri5",
+        "--column",
+        "zs''",
+        "--column",
+        "force(suspension)",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let column = |name: &str, key: &str| -> Vec<f64> {
+        v[key][name]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let (acc, rate) = (column("zs''", "columns"), column("zs'", "states"));
+    let h = 0.001;
+    let scale = acc.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    for k in 1..acc.len() - 1 {
+        let fd = (rate[k + 1] - rate[k - 1]) / (2.0 * h);
+        assert!(
+            (acc[k] - fd).abs() < 1e-3 * scale,
+            "row {k}: {} vs {fd}",
+            acc[k]
+        );
+    }
+    let (zs, zu, f) = (
+        column("zs", "states"),
+        column("zu", "states"),
+        column("force(suspension)", "columns"),
+    );
+    for k in 0..f.len() {
+        assert!((f[k] - 20000.0 * (zs[k] - zu[k])).abs() < 1e-9 * (1.0 + f[k].abs()));
+    }
+    assert_eq!(v["units"]["force(suspension)"], "N");
+    assert_eq!(v["units"]["zs''"], "m/s^2");
+
+    let dir = scratch("energy-column");
+    let file = dir.join("ep.yaml");
+    std::fs::write(
+        &file,
+        "sulky: 1\nname: spring-pendulum\nparameters:\n  m: 2 [kg]\n  k: 50 [N/m]\n  l0: 1 [m]\n  g: 9.80665 [m/s^2]\ncoordinates:\n  r: {unit: m, initial: 0.1}\n  theta: {unit: rad, initial: 0.4}\nlagrangian:\n  kinetic: 1/2*m*(r'^2 + (l0 + r)^2*theta'^2)\n  potential: 1/2*k*r^2 - m*g*(l0 + r)*cos(theta)\n",
+    )
+    .unwrap();
+    let o = sulky(&[
+        "simulate",
+        file.to_str().unwrap(),
+        "--t-end",
+        "3",
+        "--rtol",
+        "1e-11",
+        "--atol",
+        "1e-13",
+        "--column",
+        "kinetic + potential",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let energy: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with(",kinetic + potential")
+    );
+    let e0 = energy[0];
+    assert!(
+        energy.iter().all(|e| (e - e0).abs() < 1e-7 * e0.abs()),
+        "{energy:?}"
+    );
+
+    // A bad column is a usage error naming --column, before any work.
+    let o = sulky(&[
+        "simulate",
+        "models/examples/quarter-car.yaml",
+        "--t-end",
+        "1",
+        "--column",
+        "force(body)",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--column force(body): `body` is a mass"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -137,6 +137,11 @@ pub struct SimulateArgs {
     /// equilibrium (no drop under gravity at t = 0).
     #[arg(long, value_enum, default_value_t = Start::Initial)]
     pub from: Start,
+    /// An extra output column after the rates (repeatable): an acceleration `zs''`, the force
+    /// in a spring, damper or force component `force(NAME)`, the energy of a component
+    /// `energy(NAME)`, the totals `kinetic` and `potential`, or an expression of them.
+    #[arg(long = "column", value_name = "QUANTITY")]
+    pub column: Vec<String>,
     /// Write to this file instead of stdout.
     #[arg(short, long)]
     pub output: Option<PathBuf>,

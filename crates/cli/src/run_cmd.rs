@@ -95,7 +95,8 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let dir = folder.dir().to_path_buf();
     let modes = crate::modes_cmd::stability(&model, &mut eq, &assembled);
     let settings = settings(&model, &args.solver, Some(default_t_end(&modes)))?;
-    let simulation = run_simulation(&model, &settings, crate::args::Start::Initial);
+    let simulation =
+        run_simulation(&model, &settings, crate::args::Start::Initial, &[]).map(|(sim, _)| sim);
 
     let mut report = format!("# sulky report: {}\n\n", model.name);
     report.push_str(&format!("Model: `{}`\n\n", model.source.path));

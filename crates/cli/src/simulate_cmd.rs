@@ -94,12 +94,31 @@ impl From<Failure> for SimFailure {
 
 /// Derives, compiles and simulates, with a progress line on stderr after the first second;
 /// from the static equilibrium at rest when `start` says so (and a note with it).
+/// An extra output column (`--column`): its text, unit and values at the output rows.
+pub(crate) struct Column {
+    pub name: String,
+    pub unit: String,
+    pub values: Vec<f64>,
+}
+
 pub(crate) fn run_simulation(
     model: &Model,
     settings: &Settings,
     start: Start,
-) -> Result<Simulation, SimFailure> {
+    columns: &[String],
+) -> Result<(Simulation, Vec<Column>), SimFailure> {
     let mut eqs = derive(model).map_err(|d| Failure::error(model.source.render(&d)))?;
+    // The columns are read before any work: a bad one is a usage error naming --column.
+    let mut outputs = if columns.is_empty() {
+        None
+    } else {
+        Some(
+            sulky_ode::Outputs::new(&mut eqs, model, columns).map_err(|e| Failure {
+                code: crate::output::EXIT_USAGE,
+                message: format!("error: --column {e}"),
+            })?,
+        )
+    };
     if start == Start::Equilibrium {
         let e = crate::equilibrium_cmd::solve(&mut eqs, &[])?;
         eqs.initial = e.positions.iter().map(|&(_, q)| (q, 0.0)).collect();
@@ -139,7 +158,7 @@ pub(crate) fn run_simulation(
     if announced && terminal {
         eprintln!();
     }
-    result.map_err(|Stopped { error, partial }| SimFailure {
+    let sim = result.map_err(|Stopped { error, partial }| SimFailure {
         failure: Failure {
             code: if matches!(error, sulky_ode::SolveError::Model(_)) {
                 crate::EXIT_ERROR
@@ -149,7 +168,27 @@ pub(crate) fn run_simulation(
             message: format!("error: {error}\n"),
         },
         partial,
-    })
+    })?;
+    let extra = match &mut outputs {
+        None => Vec::new(),
+        Some(outputs) => {
+            let values = outputs
+                .evaluate(&mut mech, &sim)
+                .map_err(|e| Failure::error(format!("error: --column {e}")))?;
+            outputs
+                .names()
+                .iter()
+                .zip(outputs.dims())
+                .zip(values)
+                .map(|((name, dim), values)| Column {
+                    name: name.clone(),
+                    unit: dim.map_or(String::new(), |d| unit_text(model, d)),
+                    values,
+                })
+                .collect()
+        }
+    };
+    Ok((sim, extra))
 }
 
 /// `out.csv` → `out.partial.csv`: where the rows of a simulation that failed go, beside the
@@ -172,9 +211,18 @@ pub(crate) fn partial_path(path: &std::path::Path) -> std::path::PathBuf {
 /// The trajectory as CSV: `t`, each coordinate, each rate; each number in its shortest
 /// round-trip form ([`sulky_expr::shortest`]).
 pub(crate) fn csv(sim: &Simulation) -> String {
+    csv_with(sim, &[])
+}
+
+/// [`csv`] with extra columns after the rates.
+pub(crate) fn csv_with(sim: &Simulation, columns: &[Column]) -> String {
     let w = 2 * sim.coordinates.len();
-    let mut s = String::with_capacity(sim.t.len() * (w + 1) * 12);
+    let mut s = String::with_capacity(sim.t.len() * (w + 1 + columns.len()) * 12);
     s.push_str(&sim.header().join(","));
+    for c in columns {
+        s.push(',');
+        s.push_str(&sulky_study::csv_field(&c.name));
+    }
     s.push('\n');
     for (k, &t) in sim.t.iter().enumerate() {
         let _ = sulky_expr::write_shortest(&mut s, t);
@@ -182,12 +230,16 @@ pub(crate) fn csv(sim: &Simulation) -> String {
             s.push(',');
             let _ = sulky_expr::write_shortest(&mut s, v);
         }
+        for c in columns {
+            s.push(',');
+            let _ = sulky_expr::write_shortest(&mut s, c.values[k]);
+        }
         s.push('\n');
     }
     s
 }
 
-fn json_text(model: &Model, sim: &Simulation, failure: Option<&str>) -> String {
+fn json_text(model: &Model, sim: &Simulation, extra: &[Column], failure: Option<&str>) -> String {
     let columns: serde_json::Map<String, serde_json::Value> = sim
         .header()
         .into_iter()
@@ -201,6 +253,14 @@ fn json_text(model: &Model, sim: &Simulation, failure: Option<&str>) -> String {
         "coordinates": sim.coordinates,
         "t": sim.t,
         "states": columns,
+        "columns": extra
+            .iter()
+            .map(|c| (c.name.clone(), json!(c.values)))
+            .collect::<serde_json::Map<_, _>>(),
+        "units": extra
+            .iter()
+            .map(|c| (c.name.clone(), json!(c.unit)))
+            .collect::<serde_json::Map<_, _>>(),
         "stats": sim.stats,
         "notes": sim.notes,
         "complete": failure.is_none(),
@@ -236,21 +296,21 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
         eprint!("{}", model.source.render_one(w));
     }
     let settings = settings(&model, &args.solver, None)?;
-    let (sim, failure) = match run_simulation(&model, &settings, args.from) {
-        Ok(sim) => (sim, None),
+    let (sim, extra, failure) = match run_simulation(&model, &settings, args.from, &args.column) {
+        Ok((sim, extra)) => (sim, extra, None),
         Err(SimFailure {
             failure,
             partial: Some(sim),
-        }) => (*sim, Some(failure)),
+        }) => (*sim, Vec::new(), Some(failure)),
         Err(SimFailure { failure, .. }) => return Err(failure),
     };
     let text = match args.format {
-        SimFormat::Csv => csv(&sim),
+        SimFormat::Csv => csv_with(&sim, &extra),
         SimFormat::Json => {
             let why = failure
                 .as_ref()
                 .map(|f| f.message.trim_end().trim_start_matches("error: "));
-            json_text(&model, &sim, why) + "\n"
+            json_text(&model, &sim, &extra, why) + "\n"
         }
     };
     // A failed run's rows are kept, marked as partial: beside the output (which is left as it

@@ -23,6 +23,7 @@ mod derive;
 mod equations;
 mod equilibrium;
 mod linearise;
+mod quantities;
 mod stamp;
 mod structure;
 
@@ -39,5 +40,6 @@ pub use equilibrium::{
     Chosen, DEFAULT_SEARCH_LIMIT, Equilibrium, EquilibriumError, OperatingPoint,
 };
 pub use linearise::Linearised;
+pub use quantities::Quantity;
 pub use stamp::{NotStampable, stamp};
 pub use structure::{structure_diagnostics, unused_inputs};

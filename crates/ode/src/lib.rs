@@ -35,6 +35,7 @@ pub mod linalg;
 mod linear_rhs;
 mod mechanical;
 pub mod newmark;
+mod outputs;
 mod plan;
 pub mod rk4;
 pub mod rodas4;
@@ -51,6 +52,7 @@ pub use error::{EvalError, SolveError};
 pub const MEMORY_BUDGET: u64 = 1 << 30;
 pub use linear_rhs::{LinearRhs, MAX_FIXED, Wave};
 pub use mechanical::{Lti, Mechanical};
+pub use outputs::Outputs;
 pub use plan::{
     EXACT_AUTO_LIMIT, MAX_ROWS, Method, RTOL_MIN, Setting, Settings, SettingsError, Simulation,
     Stopped, T_END_MAX, simulate, simulate_partial,

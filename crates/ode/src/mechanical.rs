@@ -478,6 +478,49 @@ impl Mechanical {
             .collect()
     }
 
+    /// The accelerations q'' of every coordinate at (t, q, q'), in `out`: M(q)⁻¹ applied to
+    /// −r(q, q', 0). For outputs such as a seat's acceleration; a model with massless
+    /// coordinates has no acceleration for them, and is an error naming them.
+    pub fn accelerations_at(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let n = self.n;
+        if !matches!(self.mode, Mode::Ordinary) {
+            let massless: Vec<String> = (0..n)
+                .filter(|&i| self.m.row(i).1.iter().all(|&x| x == 0.0))
+                .map(|i| self.names[i].clone())
+                .collect();
+            return Err(EvalError(format!(
+                "{} no mass, so {} no acceleration of {} own (the equations make {} a constraint); ask for the accelerations of coordinates with mass",
+                if massless.len() == 1 {
+                    format!("`{}` has", massless[0])
+                } else {
+                    format!("{} have", names_list(&massless))
+                },
+                if massless.len() == 1 {
+                    "it has"
+                } else {
+                    "they have"
+                },
+                if massless.len() == 1 { "its" } else { "their" },
+                if massless.len() == 1 {
+                    "its equation"
+                } else {
+                    "their equations"
+                },
+            )));
+        }
+        self.set_state(t, q, v, &vec![0.0; n])?;
+        self.eval_residual(t)?;
+        self.accelerations(t, q)?;
+        out[..n].copy_from_slice(&self.r);
+        Ok(())
+    }
+
     /// The coordinate names.
     pub fn coordinates(&self) -> &[String] {
         &self.names
