@@ -318,3 +318,66 @@ fn vary_values_take_the_parameter_unit_and_dimension() {
         stderr(&o)
     );
 }
+
+#[test]
+fn acceleration_metrics_and_the_iso_2631_weighted_rms() {
+    // The quarter car on a 2 Hz road (v/L = 10/5): in steady state the seat acceleration's
+    // amplitude is ω² times the displacement's, its peak after settling reaches it, and its
+    // Wk-weighted r.m.s. is the Wk factor at 2 Hz (0.531, ISO 2631-1 Table 3) times a/√2.
+    let o = sulky(&[
+        "sweep",
+        "models/examples/quarter-car.yaml",
+        "--vary",
+        "ks=[20000, 40000]",
+        "--metric",
+        "amplitude(zs)",
+        "--metric",
+        "amplitude(zs'')",
+        "--metric",
+        "peak(abs(zs''))",
+        "--metric",
+        "rms_wk(zs'')",
+        "--t-end",
+        "12",
+        "--output-step",
+        "0.002",
+        "--settle",
+        "6",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let w = 2.0 * std::f64::consts::PI * 2.0;
+    for line in stdout(&o).lines().skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .skip(2)
+            .take(4)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let (x, a, peak, weighted) = (v[0], v[1], v[2], v[3]);
+        assert!((a - w * w * x).abs() < 1e-9 * a, "{line}");
+        assert!((peak - a).abs() < 1e-3 * a, "{line}");
+        assert!(
+            (weighted - 0.531 * a / 2f64.sqrt()).abs() < 3e-3 * weighted,
+            "{line}"
+        );
+    }
+    // The weighting needs an even grid fine enough for its 100 Hz band limit.
+    for (step, words) in [(None, "give --output-step"), (Some("0.01"), "500 Hz")] {
+        let mut args = vec![
+            "sweep",
+            "models/examples/quarter-car.yaml",
+            "--vary",
+            "ks=[20000]",
+            "--metric",
+            "rms_wk(zs'')",
+            "--t-end",
+            "1",
+        ];
+        if let Some(s) = step {
+            args.extend(["--output-step", s]);
+        }
+        let o = sulky(&args);
+        assert!(!o.status.success());
+        assert!(stderr(&o).contains(words), "{}", stderr(&o));
+    }
+}

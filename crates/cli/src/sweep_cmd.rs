@@ -601,7 +601,7 @@ pub(crate) fn metric_dim(model: &sulky_model::Model, metric: &Metric) -> Option<
         .iter()
         .map(|p| match p {
             Part::Amplitude(c) => of_text(c),
-            Part::Peak(e) | Part::Rms(e) => of_text(e),
+            Part::Peak(e) | Part::Rms(e) | Part::WeightedRms(e, _) => of_text(e),
             Part::MaxReEigenvalue => Some(Dim::FREQUENCY),
             Part::MinDampingRatio => Some(Dim::DIMENSIONLESS),
         })

@@ -37,10 +37,12 @@ impl Equations {
         let coordinates = self.coordinates.clone();
         let inputs = self.inputs.clone();
         let varying = |n: &str| coordinates.iter().any(|c| c == n) || inputs.iter().any(|u| u == n);
-        let no_index = |_: &str| None;
+        // Parameters may index families (`x[N]`).
+        let parameters = self.parameters.clone();
+        let index = |n: &str| parameters.iter().find(|(p, _)| p == n).map(|&(_, v)| v);
         let scope = Scope {
             units: &NoUnits,
-            index: &no_index,
+            index: &index,
             time_varying: &varying,
         };
         let ast =

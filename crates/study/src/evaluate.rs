@@ -11,7 +11,7 @@
 //!   models, with the sinusoids in the state: one matrix exponential per case), EXPR compiled to
 //!   a tape over [q, q', t, parameters] and reduced over the output points with t ≥ settle.
 
-use sulky_expr::{NoUnits, Scope, Tape, TapeWorkspace};
+use sulky_expr::{NoUnits, Tape, TapeWorkspace};
 use sulky_mech::Equations;
 use sulky_model::{Model, ParameterDefinitions};
 use sulky_ode::{Mechanical, Settings, simulate};
@@ -73,7 +73,17 @@ impl Rows<'_> {
 struct Reduction {
     tape: Tape,
     ws: TapeWorkspace,
-    rms: bool,
+    kind: Reduce,
+}
+
+/// How a part reduces its expression over the window.
+#[derive(Clone, Debug)]
+enum Reduce {
+    Peak,
+    Rms,
+    /// The r.m.s. of the signal through an ISO 2631-1 weighting filter (run from t = 0, the
+    /// mean taken after --settle).
+    WeightedRms(crate::comfort::WeightingFilter),
 }
 
 /// Everything needed to evaluate the metrics of one case; clone one per thread.
@@ -115,6 +125,11 @@ pub struct Evaluator {
     all_lone: bool,
     /// Per batch: the lanes whose derived parameters failed, and why.
     failed_lanes: Vec<(usize, String)>,
+    /// Whether a metric reads accelerations (filled per output row in the general path).
+    reads_accelerations: bool,
+    /// Per part: for an amplitude, the derivative it is of (0 the coordinate, 1 its rate, 2
+    /// its acceleration: each frequency's amplitude times ω^order).
+    amplitude_order: Vec<u8>,
 }
 
 /// The forcing of the current case on [1, t, sin ω_j t, cos ω_j t].
@@ -173,12 +188,19 @@ impl Evaluator {
             return Err("the model's parameters differ from those of its equations".into());
         }
         let derived = definitions.dependents(&swept, &[]);
+        // The tapes' inputs: [q, q', t, parameters, q''] (the accelerations last, filled only
+        // when a metric reads them).
         let mut leaves = eqs.coordinate_leaves(0);
         leaves.extend(eqs.coordinate_leaves(1));
         leaves.push(sulky_expr::Leaf::Time);
         for (p, _) in &parameters {
             leaves.push(eqs.pool.sym_leaf(p, 0));
         }
+        leaves.extend(eqs.coordinate_leaves(2));
+        let mut reads_accelerations = false;
+        let mut weighted = false;
+        // Per amplitude part, in order: the derivative it is of (0, 1 or 2).
+        let mut amplitude_order: Vec<u8> = Vec::new();
         let mut reductions = Vec::new();
         let mut reduction_exprs = Vec::new();
         let mut amplitude_of = Vec::new();
@@ -187,45 +209,63 @@ impl Evaluator {
             for part in &m.parts {
                 let (mut red, mut amp) = (None, None);
                 match part {
-                    Part::Peak(text) | Part::Rms(text) => {
+                    Part::Peak(text) | Part::Rms(text) | Part::WeightedRms(text, _) => {
                         any_time = true;
-                        let varying = |s: &str| coordinates.iter().any(|c| c == s);
-                        let index =
-                            |s: &str| parameters.iter().find(|(p, _)| p == s).map(|&(_, v)| v);
-                        let scope = Scope {
-                            units: &NoUnits,
-                            index: &index,
-                            time_varying: &varying,
-                        };
-                        let e = eqs.pool.parse(text, &scope).map_err(|d| {
-                            format!("--metric '{}': `{text}`: {}", m.text, d.0[0].message)
-                        })?;
+                        let q = eqs
+                            .quantity(model, text)
+                            .map_err(|e| format!("--metric '{}': {e}", m.text))?;
+                        reads_accelerations |= q.reads_accelerations;
+                        let e = q.expr;
                         let tape = Tape::compile(&eqs.pool, &[e], &leaves).map_err(|e| {
                             format!(
-                                "--metric '{}': `{}` is not a coordinate, a rate (x'), t or a parameter",
+                                "--metric '{}': `{}` is not a coordinate, a rate (x'), an acceleration (x''), t or a parameter",
                                 m.text, e.name
                             )
                         })?;
+                        let kind = match part {
+                            Part::Peak(_) => Reduce::Peak,
+                            Part::Rms(_) => Reduce::Rms,
+                            Part::WeightedRms(_, w) => {
+                                weighted = true;
+                                let dt = settings.output_step.ok_or_else(|| {
+                                    format!(
+                                        "--metric '{}': a weighted r.m.s. filters the signal sampled evenly: give --output-step (at most 0.002 s)",
+                                        m.text
+                                    )
+                                })?;
+                                Reduce::WeightedRms(
+                                    crate::comfort::WeightingFilter::new(*w, dt).map_err(|e| {
+                                        format!("--metric '{}': --output-step {dt}: {e}", m.text)
+                                    })?,
+                                )
+                            }
+                            _ => Reduce::Peak,
+                        };
+                        let rms = matches!(part, Part::Rms(_));
                         red = Some(Reduction {
                             ws: tape.workspace(),
                             tape,
-                            rms: matches!(part, Part::Rms(_)),
+                            kind,
                         });
-                        reduction_exprs.push((e, matches!(part, Part::Rms(_))));
+                        reduction_exprs.push((e, rms));
                     }
                     Part::Amplitude(c) => {
-                        let i =
-                            coordinates
-                                .iter()
-                                .position(|x| x == c.trim())
-                                .ok_or_else(|| {
-                                    format!(
-                                        "--metric '{}': amplitude needs a coordinate, one of {}",
-                                        m.text,
-                                        coordinates.join(", ")
-                                    )
-                                })?;
+                        // A coordinate, its rate x' or its acceleration x''.
+                        let name = c.trim().trim_end_matches('\'');
+                        let order = c.trim().len() - name.len();
+                        let i = coordinates
+                            .iter()
+                            .position(|x| x == name)
+                            .filter(|_| order <= 2)
+                            .ok_or_else(|| {
+                                format!(
+                                    "--metric '{}': amplitude needs a coordinate (or its rate x', acceleration x''), one of {}",
+                                    m.text,
+                                    coordinates.join(", ")
+                                )
+                            })?;
                         amp = Some(i);
+                        amplitude_order.push(order as u8);
                     }
                     Part::MaxReEigenvalue | Part::MinDampingRatio => {}
                 }
@@ -265,7 +305,11 @@ impl Evaluator {
         }
         // Amplitude-only sweeps of linear models go through the batched family when the
         // forcing splits exactly into sinusoids of fixed frequencies.
-        let amplitude_only = !amplitude_of.is_empty() && amplitude_of.iter().all(Option::is_some);
+        // (The batched family computes displacement amplitudes; rates and accelerations go case
+        // by case.)
+        let amplitude_only = !amplitude_of.is_empty()
+            && amplitude_of.iter().all(Option::is_some)
+            && amplitude_order.iter().all(|&o| o == 0);
         let mut needed: Vec<usize> = amplitude_of.iter().flatten().copied().collect();
         needed.sort_unstable();
         needed.dedup();
@@ -282,38 +326,39 @@ impl Evaluator {
             settings.method,
             sulky_ode::Method::Auto | sulky_ode::Method::Exact
         );
-        let transient = if time_only && exact && mech.is_linear() {
-            let varying: Vec<usize> = swept.iter().chain(&derived).copied().collect();
-            let fixed = family::fixed_parameters(&mut eqs.pool, &parameters, &varying);
-            let mut states = eqs.coordinate_leaves(0);
-            states.extend(eqs.coordinate_leaves(1));
-            let parts: Option<Vec<LinearPart>> = reduction_exprs
-                .iter()
-                .map(|&(e, rms)| {
-                    let e = eqs.pool.substitute(e, &fixed);
-                    linear_part(&mut eqs.pool, e, &states, rms)
+        let transient =
+            if time_only && exact && mech.is_linear() && !weighted && !reads_accelerations {
+                let varying: Vec<usize> = swept.iter().chain(&derived).copied().collect();
+                let fixed = family::fixed_parameters(&mut eqs.pool, &parameters, &varying);
+                let mut states = eqs.coordinate_leaves(0);
+                states.extend(eqs.coordinate_leaves(1));
+                let parts: Option<Vec<LinearPart>> = reduction_exprs
+                    .iter()
+                    .map(|&(e, rms)| {
+                        let e = eqs.pool.substitute(e, &fixed);
+                        linear_part(&mut eqs.pool, e, &states, rms)
+                    })
+                    .collect();
+                let t_end = settings.t_end;
+                let h = settings
+                    .output_step
+                    .or(settings.dt)
+                    .unwrap_or(t_end / 1000.0);
+                parts.and_then(|parts| {
+                    let family = Family::new(eqs, &varying, &[])?;
+                    let transient = Transient::new(
+                        family.frequencies(),
+                        t_end,
+                        h,
+                        settle,
+                        mech.full_initial_state(),
+                        parts,
+                    )?;
+                    Some((family, transient))
                 })
-                .collect();
-            let t_end = settings.t_end;
-            let h = settings
-                .output_step
-                .or(settings.dt)
-                .unwrap_or(t_end / 1000.0);
-            parts.and_then(|parts| {
-                let family = Family::new(eqs, &varying, &[])?;
-                let transient = Transient::new(
-                    family.frequencies(),
-                    t_end,
-                    h,
-                    settle,
-                    mech.full_initial_state(),
-                    parts,
-                )?;
-                Some((family, transient))
-            })
-        } else {
-            None
-        };
+            } else {
+                None
+            };
         let amplitude_part = amplitude_of
             .iter()
             .map(|a| {
@@ -327,7 +372,15 @@ impl Evaluator {
             settle,
             metrics: metrics.to_vec(),
             names: names.to_vec(),
-            slots: vec![0.0; 2 * n + 1 + parameters.len()],
+            slots: vec![0.0; 3 * n + 1 + parameters.len()],
+            reads_accelerations,
+            amplitude_order: {
+                let mut orders = amplitude_order.into_iter();
+                amplitude_of
+                    .iter()
+                    .map(|a| a.map_or(0, |_| orders.next().unwrap_or(0)))
+                    .collect()
+            },
             parameters,
             swept,
             derived,

@@ -14,6 +14,9 @@ pub enum Part {
     Peak(String),
     /// Its root mean square.
     Rms(String),
+    /// The root mean square of its ISO 2631-1 frequency-weighted signal (`rms_wk(zs'')`,
+    /// `rms_wd(...)`): the ride-comfort acceleration a_w.
+    WeightedRms(String, crate::comfort::Weighting),
     /// The largest real part among the eigenvalues of the first-order system.
     MaxReEigenvalue,
     /// The smallest damping ratio among its oscillatory modes.
@@ -23,7 +26,7 @@ pub enum Part {
 impl Part {
     /// Whether it needs a time simulation.
     pub fn is_time_domain(&self) -> bool {
-        matches!(self, Part::Peak(_) | Part::Rms(_))
+        matches!(self, Part::Peak(_) | Part::Rms(_) | Part::WeightedRms(..))
     }
 }
 
@@ -59,6 +62,8 @@ impl Metric {
                 for (name, make) in [
                     ("amplitude", 0u8),
                     ("peak", 1u8),
+                    ("rms_wk", 5u8),
+                    ("rms_wd", 6u8),
                     ("rms", 2u8),
                     ("max_re_eigenvalue", 3u8),
                     ("min_damping_ratio", 4u8),
@@ -68,7 +73,7 @@ impl Metric {
                     {
                         continue;
                     }
-                    if make >= 3 {
+                    if make == 3 || make == 4 {
                         outer.push_str(&placeholder(parts.len()));
                         parts.push(if make == 3 {
                             Part::MaxReEigenvalue
@@ -90,11 +95,16 @@ impl Metric {
                     if inner.is_empty() {
                         return Err(bad(format!("`{name}()` needs an argument")));
                     }
-                    parse(&inner).map_err(|d| bad(format!("`{inner}`: {}", d.0[0].message)))?;
+                    // force(NAME) and energy(NAME) take component names, which need not be
+                    // expressions (`arm-left`); the model reads them.
+                    let checked = strip_component_calls(&inner);
+                    parse(&checked).map_err(|d| bad(format!("`{inner}`: {}", d.0[0].message)))?;
                     outer.push_str(&placeholder(parts.len()));
                     parts.push(match make {
                         0 => Part::Amplitude(inner),
                         1 => Part::Peak(inner),
+                        5 => Part::WeightedRms(inner, crate::comfort::Weighting::Wk),
+                        6 => Part::WeightedRms(inner, crate::comfort::Weighting::Wd),
                         _ => Part::Rms(inner),
                     });
                     i = close + 1;
@@ -110,7 +120,7 @@ impl Metric {
         }
         if parts.is_empty() {
             return Err(bad(
-                "a metric uses amplitude(COORD), peak(EXPR), rms(EXPR), max_re_eigenvalue or min_damping_ratio".into(),
+                "a metric uses amplitude(COORD), peak(EXPR), rms(EXPR), rms_wk(EXPR), rms_wd(EXPR), max_re_eigenvalue or min_damping_ratio".into(),
             ));
         }
         let expr = parse(&outer).map_err(|d| bad(d.0[0].message.clone()))?;
@@ -120,6 +130,37 @@ impl Metric {
             parts,
         })
     }
+}
+
+/// `text` with each `force(...)` and `energy(...)` replaced by a plain name, so that the
+/// syntax of the rest can be checked.
+fn strip_component_calls(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(k) = ["force(", "energy("]
+        .iter()
+        .filter_map(|w| rest.find(w).map(|k| (k, w.len())))
+        .min()
+    {
+        let (start, len) = k;
+        let preceded = rest[..start]
+            .chars()
+            .last()
+            .is_some_and(|c| c.is_alphanumeric() || c == '_');
+        match rest[start + len..].find(')') {
+            Some(close) if !preceded => {
+                out.push_str(&rest[..start]);
+                out.push_str("component");
+                rest = &rest[start + len + close + 1..];
+            }
+            _ => {
+                out.push_str(&rest[..start + len]);
+                rest = &rest[start + len..];
+            }
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 fn is_ident(b: u8) -> bool {

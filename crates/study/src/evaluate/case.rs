@@ -28,18 +28,45 @@ impl Evaluator {
             }
             let mut acc = vec![(f64::NEG_INFINITY, 0.0, 0usize); parts];
             let mut out = [0.0];
+            let a0 = p0 + self.parameters.len();
+            let mut acceleration = vec![0.0; n];
+            for red in self.reductions.iter_mut().flatten() {
+                if let Reduce::WeightedRms(filter) = &mut red.kind {
+                    filter.reset();
+                }
+            }
+            let any_weighted = self
+                .reductions
+                .iter()
+                .flatten()
+                .any(|r| matches!(r.kind, Reduce::WeightedRms(_)));
             for (row, &t) in sim.t.iter().enumerate() {
-                if t < self.settle {
+                // A weighting filter runs through the settling window too.
+                if t < self.settle && !any_weighted {
                     continue;
                 }
-                self.slots[..2 * n].copy_from_slice(&sim.states[row * 2 * n..(row + 1) * 2 * n]);
+                let state = &sim.states[row * 2 * n..(row + 1) * 2 * n];
+                self.slots[..2 * n].copy_from_slice(state);
                 self.slots[2 * n] = t;
+                if self.reads_accelerations {
+                    self.mech
+                        .accelerations_at(t, &state[..n], &state[n..], &mut acceleration)
+                        .map_err(|e| e.to_string())?;
+                    self.slots[a0..a0 + n].copy_from_slice(&acceleration);
+                }
                 for (j, red) in self.reductions.iter_mut().enumerate() {
                     if let Some(r) = red {
                         r.tape.eval(&self.slots, &mut r.ws, &mut out);
+                        let mut v = out[0];
+                        if let Reduce::WeightedRms(filter) = &mut r.kind {
+                            v = filter.step(v);
+                        }
+                        if t < self.settle {
+                            continue;
+                        }
                         let a = &mut acc[j];
-                        a.0 = a.0.max(out[0]);
-                        a.1 += out[0] * out[0];
+                        a.0 = a.0.max(v);
+                        a.1 += v * v;
                         a.2 += 1;
                     }
                 }
@@ -53,10 +80,9 @@ impl Evaluator {
                             self.settle, self.settings.t_end
                         ));
                     }
-                    part_values[j] = if r.rms {
-                        (sum / count as f64).sqrt()
-                    } else {
-                        peak
+                    part_values[j] = match r.kind {
+                        Reduce::Peak => peak,
+                        Reduce::Rms | Reduce::WeightedRms(_) => (sum / count as f64).sqrt(),
                     };
                     done[j] = true;
                 }
@@ -66,7 +92,7 @@ impl Evaluator {
             let amplitudes = self.steady_state_amplitudes()?;
             for (j, a) in self.amplitude_of.iter().enumerate() {
                 if let Some(i) = a {
-                    part_values[j] = amplitudes[*i];
+                    part_values[j] = amplitudes[*i][usize::from(self.amplitude_order[j])];
                     done[j] = true;
                 }
             }
@@ -173,7 +199,9 @@ impl Evaluator {
     }
 
     /// Σ_ω |X(ω)| per coordinate, X = (K − ω²M + iωC)⁻¹ F̂.
-    pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<f64>, String> {
+    /// Per coordinate, the steady-state amplitude of the coordinate, its rate and its
+    /// acceleration: Σ_j ω_j^order·|X_j| over the forcing's frequencies.
+    pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<[f64; 3]>, String> {
         let (m, c, k) = self.mech.matrices()?;
         let n = m.n();
         let t_end = self.settings.t_end.max(1.0);
@@ -193,7 +221,7 @@ impl Evaluator {
                     .into(),
             );
         }
-        let mut total = vec![0.0; n];
+        let mut total = vec![[0.0; 3]; n];
         let mut a = vec![(0.0, 0.0); n * n];
         let mut b = vec![(0.0, 0.0); n];
         for (j, &w) in h.frequencies.iter().enumerate() {
@@ -218,7 +246,10 @@ impl Evaluator {
                 ));
             }
             for (t, x) in total.iter_mut().zip(&b) {
-                *t += family::magnitude(*x);
+                let a = family::magnitude(*x);
+                t[0] += a;
+                t[1] += w * a;
+                t[2] += w * w * a;
             }
         }
         Ok(total)
