@@ -484,3 +484,54 @@ fn a_sign_error_in_one_equation_is_blamed_on_that_equation_alone() {
         "{text}"
     );
 }
+
+#[test]
+fn frf_of_a_component_force_is_that_combination_of_the_coordinates() {
+    // The suspension spring's force ks·(zs − zu) and the tyre's kt·(zu − r), against the
+    // coordinates' own responses to the road r.
+    let response = |output: &str| -> Vec<(f64, f64)> {
+        let o = sulky(&[
+            "frf",
+            "models/examples/quarter-car.yaml",
+            "--input",
+            "r",
+            "--output",
+            output,
+            "--from",
+            "0.5",
+            "--to",
+            "20",
+            "--points",
+            "25",
+            "--format",
+            "json",
+        ]);
+        assert!(o.status.success(), "{output}: {}", stderr(&o));
+        let v = json(&o);
+        (0..25)
+            .map(|k| (v["re"][k].as_f64().unwrap(), v["im"][k].as_f64().unwrap()))
+            .collect()
+    };
+    let (zs, zu) = (response("zs"), response("zu"));
+    let (spring, tyre) = (response("force(suspension)"), response("force(tyre)"));
+    let close = |a: (f64, f64), b: (f64, f64)| {
+        let scale = b.0.hypot(b.1);
+        (a.0 - b.0).abs() <= 1e-9 * scale && (a.1 - b.1).abs() <= 1e-9 * scale
+    };
+    for k in 0..25 {
+        let want = (20000.0 * (zs[k].0 - zu[k].0), 20000.0 * (zs[k].1 - zu[k].1));
+        assert!(close(spring[k], want), "{k}: {:?} vs {want:?}", spring[k]);
+        let want = (180000.0 * (zu[k].0 - 1.0), 180000.0 * zu[k].1);
+        assert!(close(tyre[k], want), "{k}: {:?} vs {want:?}", tyre[k]);
+    }
+    let o = sulky(&[
+        "frf",
+        "models/examples/quarter-car.yaml",
+        "--input",
+        "r",
+        "--output",
+        "force(body)",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("`body` is a mass"), "{}", stderr(&o));
+}

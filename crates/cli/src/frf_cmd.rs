@@ -8,7 +8,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::json;
-use sulky_modal::{Class, FrequencyResponse, Grid, Settings, System, analyse, frequency_response};
+use sulky_mech::derive;
+use sulky_modal::{
+    Class, Combination, FrequencyResponse, FrfSolver, Grid, Settings, System, analyse,
+    frequency_response,
+};
+use sulky_model::Model;
 
 use crate::Failure;
 use crate::args::Format;
@@ -25,7 +30,8 @@ pub struct FrfArgs {
     /// The input that is driven harmonically (a name under `inputs:`: a base motion or a force).
     #[arg(long, value_name = "U")]
     pub input: String,
-    /// The response: a coordinate `x`, its velocity `x'` or its acceleration `x''`.
+    /// The response: a coordinate `x`, its velocity `x'` or its acceleration `x''`, the force
+    /// in a spring, damper or force component `force(NAME)`, or an expression linear in them.
     #[arg(long, value_name = "Y")]
     pub output: String,
     /// The first frequency in Hz (default: the power of 10 a decade below the lowest natural
@@ -102,7 +108,7 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     } else if at != sulky_modal::OperatingPoint::Default {
         eprintln!("note: the model is linear; it needs no operating point, so --at is ignored");
     }
-    let response = response(&system, args)?;
+    let response = response(&model, &system, args)?;
     emit(&response, args)?;
     if let Some(path) = &args.plot {
         let title = format!(
@@ -125,7 +131,7 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
 }
 
 /// The grid (defaults around the natural frequencies) and the response on it.
-fn response(system: &System, args: &FrfArgs) -> Result<FrequencyResponse, Failure> {
+fn response(model: &Model, system: &System, args: &FrfArgs) -> Result<FrequencyResponse, Failure> {
     let (from, to) = match (args.from, args.to) {
         (Some(f), Some(t)) => (f, t),
         (f, t) => {
@@ -143,8 +149,56 @@ fn response(system: &System, args: &FrfArgs) -> Result<FrequencyResponse, Failur
         code: EXIT_USAGE,
         message: format!("error: {e}\n  = help: e.g. --from 0.1 --to 100 --points 500"),
     })?;
-    frequency_response(system, &args.input, &args.output, &grid)
-        .map_err(|e| Failure::error(format!("error: {e}")))
+    let plain = system
+        .coordinates
+        .iter()
+        .any(|c| c == args.output.trim().trim_end_matches('\''));
+    if plain {
+        return frequency_response(system, &args.input, &args.output, &grid)
+            .map_err(|e| Failure::error(format!("error: {e}")));
+    }
+    // A force or another quantity: the response of its linearisation's combination.
+    let combination = combination(model, system, args)?;
+    let mut solver = FrfSolver::with_combination(system, &args.input, combination)
+        .map_err(|e| Failure::error(format!("error: {e}")))?;
+    let freq_hz = grid.frequencies();
+    let mut values = Vec::with_capacity(freq_hz.len());
+    for &f in &freq_hz {
+        values.push(
+            solver
+                .response(2.0 * std::f64::consts::PI * f)
+                .map_err(|e| Failure::error(format!("error: {e}")))?,
+        );
+    }
+    Ok(FrequencyResponse {
+        input: args.input.clone(),
+        output: args.output.trim().to_string(),
+        freq_hz,
+        values,
+    })
+}
+
+/// `--output QUANTITY` (`force(suspension)`, or an expression of coordinates, rates,
+/// accelerations and the input) as weights of its linearisation at the system's point.
+fn combination(model: &Model, system: &System, args: &FrfArgs) -> Result<Combination, Failure> {
+    let usage = |e: String| Failure {
+        code: EXIT_USAGE,
+        message: format!("error: --output {e}"),
+    };
+    let mut eq = derive(model).map_err(|d| Failure::error(model.source.render(&d)))?;
+    let q = eq
+        .quantity_with_inputs(model, &args.output)
+        .map_err(usage)?;
+    let (at, accelerations) = match &system.origin {
+        sulky_modal::Origin::Linearised {
+            at, accelerations, ..
+        } => (at.clone(), accelerations.clone()),
+        _ => (Vec::new(), None),
+    };
+    let (weights, direct) = eq
+        .linear_weights(&q, &at, accelerations.as_deref(), &args.input)
+        .map_err(usage)?;
+    Ok(Combination { weights, direct })
 }
 
 /// 10^(floor(log10 f_min) − 1) to 10^(floor(log10 f_max) + 2) around the natural frequencies

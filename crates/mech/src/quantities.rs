@@ -32,6 +32,21 @@ pub struct Quantity {
 impl Equations {
     /// Reads `text` (see the module); errors name the component or symbol and the fix.
     pub fn quantity(&mut self, model: &Model, text: &str) -> Result<Quantity, String> {
+        self.read_quantity(model, text, false)
+    }
+
+    /// [`Equations::quantity`] with the inputs kept as symbols (u, u', u''), for a response
+    /// to an input.
+    pub fn quantity_with_inputs(&mut self, model: &Model, text: &str) -> Result<Quantity, String> {
+        self.read_quantity(model, text, true)
+    }
+
+    fn read_quantity(
+        &mut self,
+        model: &Model,
+        text: &str,
+        keep_inputs: bool,
+    ) -> Result<Quantity, String> {
         let mut placeholders: Vec<(String, Expr, Option<Dim>)> = Vec::new();
         let rewritten = self.replace_calls(model, text, &mut placeholders)?;
         let coordinates = self.coordinates.clone();
@@ -57,7 +72,11 @@ impl Equations {
             map.insert(symbol, *e);
         }
         let with_parts = self.pool.substitute(lowered, &map);
-        let expr = self.without_inputs(with_parts)?;
+        let expr = if keep_inputs {
+            with_parts
+        } else {
+            self.without_inputs(with_parts)?
+        };
         let accelerations = self.coordinate_leaves(2);
         let reads_accelerations = self
             .pool
@@ -68,7 +87,8 @@ impl Equations {
             if let Leaf::Sym(n, order) = leaf {
                 let name = self.pool.name_str(n);
                 let known = self.coordinates.iter().any(|c| c == name)
-                    || (order == 0 && self.parameter(name).is_some());
+                    || (order == 0 && self.parameter(name).is_some())
+                    || (keep_inputs && self.inputs.iter().any(|u| u == name));
                 if !known {
                     return Err(format!(
                         "`{text}`: `{name}{}` is not a coordinate, a rate (x'), an acceleration (x''), t, a parameter, force(NAME), energy(NAME), kinetic or potential",
@@ -99,6 +119,47 @@ impl Equations {
             dim,
             reads_accelerations,
         })
+    }
+
+    /// The weights of a quantity's linearisation about a point: ∂y/∂q, ∂y/∂q', ∂y/∂q'' per
+    /// coordinate and ∂y/∂u, ∂y/∂u', ∂y/∂u'' of `input`, at positions and rates `at` (the
+    /// initial state when empty), accelerations `accelerations` (zero when `None`), t and the
+    /// other inputs at zero. For a linear quantity they are its coefficients.
+    pub fn linear_weights(
+        &mut self,
+        q: &Quantity,
+        at: &[(String, f64, f64)],
+        accelerations: Option<&[f64]>,
+        input: &str,
+    ) -> Result<([Vec<f64>; 3], [f64; 3]), String> {
+        let n = self.coordinates.len();
+        let point: Vec<(String, f64, f64)> = if at.is_empty() {
+            self.operating_point(&[])
+        } else {
+            at.to_vec()
+        };
+        let mut values = self.point_values(&point);
+        if let Some(a) = accelerations {
+            let leaves = self.coordinate_leaves(2);
+            for (leaf, &v) in leaves.iter().zip(a) {
+                values.insert(*leaf, v);
+            }
+        }
+        let mut weights: [Vec<f64>; 3] = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        for (order, w) in weights.iter_mut().enumerate() {
+            let leaves = self.coordinate_leaves(order as u8);
+            let grads = self.pool.gradient(q.expr, &leaves);
+            for (i, g) in grads.into_iter().enumerate() {
+                w[i] = self.at_point(g, &values)?;
+            }
+        }
+        let mut direct = [0.0; 3];
+        for (order, d) in direct.iter_mut().enumerate() {
+            let leaf = self.pool.sym_leaf(input, order as u8);
+            let g = self.pool.gradient(q.expr, &[leaf])[0];
+            *d = self.at_point(g, &values)?;
+        }
+        Ok((weights, direct))
     }
 
     /// `text` with `force(NAME)`, `energy(NAME)`, `kinetic` and `potential` replaced by

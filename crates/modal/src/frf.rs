@@ -136,6 +136,17 @@ impl FrequencyResponse {
     }
 }
 
+/// An output that is a linear combination of the coordinates, their rates and accelerations
+/// and the input itself, such as a spring's force k·(x − u):
+/// y = Σ_i (w₀ᵢ + iω w₁ᵢ − ω² w₂ᵢ) Xᵢ + (d₀ + iω d₁ − ω² d₂) U.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Combination {
+    /// Weights of q, q', q'' (one entry per coordinate each).
+    pub weights: [Vec<f64>; 3],
+    /// Weights of u, u', u''.
+    pub direct: [f64; 3],
+}
+
 /// A reusable frequency-response evaluator for one input and one output.
 pub struct FrfSolver {
     m: Mat<f64>,
@@ -145,6 +156,8 @@ pub struct FrfSolver {
     b: [Vec<f64>; 3],
     output: usize,
     order: u8,
+    /// A combined output instead of one coordinate ([`FrfSolver::with_combination`]).
+    combination: Option<Combination>,
     z: Mat<c64>,
     rhs: Mat<c64>,
     perm: Vec<usize>,
@@ -217,6 +230,7 @@ impl FrfSolver {
             b: columns.columns.clone(),
             output: index,
             order: order as u8,
+            combination: None,
             z: Mat::zeros(n, n),
             rhs: Mat::zeros(n, 1),
             perm: vec![0; n],
@@ -225,6 +239,24 @@ impl FrfSolver {
             norms,
             names: system.coordinates.clone(),
         })
+    }
+
+    /// An evaluator from `input` to a linear combination of the coordinates and the input.
+    pub fn with_combination(
+        system: &System,
+        input: &str,
+        combination: Combination,
+    ) -> Result<FrfSolver, ModalError> {
+        let n = system.len();
+        if combination.weights.iter().any(|w| w.len() != n) {
+            return Err(ModalError::Port(format!(
+                "the output's weights must have one entry per coordinate ({n})"
+            )));
+        }
+        let first = system.coordinates.first().cloned().unwrap_or_default();
+        let mut solver = FrfSolver::new(system, input, &first)?;
+        solver.combination = Some(combination);
+        Ok(solver)
     }
 
     /// The response at angular frequency `omega` (rad/s): one factorisation and one solve in
@@ -261,10 +293,22 @@ impl FrfSolver {
         let z = self.z.as_ref();
         let stack = MemStack::new(&mut self.scratch);
         solve::solve_in_place(z, z, perm, self.rhs.as_mut(), Par::Seq, stack);
-        let mut y = self.rhs[(self.output, 0)];
         let iw = c64::new(0.0, omega);
-        for _ in 0..self.order {
-            y *= iw;
+        let mut y = self.rhs[(self.output, 0)];
+        if let Some(c) = &self.combination {
+            // The input's own terms, then (w₀ + iω w₁ − ω² w₂)·X per coordinate.
+            y = c64::new(c.direct[0] - w2 * c.direct[2], omega * c.direct[1]);
+            for i in 0..n {
+                let w = c64::new(
+                    c.weights[0][i] - w2 * c.weights[2][i],
+                    omega * c.weights[1][i],
+                );
+                y += w * self.rhs[(i, 0)];
+            }
+        } else {
+            for _ in 0..self.order {
+                y *= iw;
+            }
         }
         if !(y.re.is_finite() && y.im.is_finite()) {
             return Err(self.singular(omega, self.output));

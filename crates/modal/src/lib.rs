@@ -42,7 +42,7 @@ mod words;
 pub use blame::{Diagnosis, Severity, diagnose};
 pub use error::ModalError;
 pub use faer::c64;
-pub use frf::{FrequencyResponse, FrfSolver, Grid, frequency_response};
+pub use frf::{Combination, FrequencyResponse, FrfSolver, Grid, frequency_response};
 pub use modes::{Analysis, Class, Eigenvalue, Method, Mode, Settings, Verdict, analyse};
 pub use report::Report;
 pub use sulky_mech::{Chosen, OperatingPoint};
