@@ -812,6 +812,38 @@ fn simulate_columns_give_accelerations_forces_and_energies() {
         "{energy:?}"
     );
 
+    // With massless coordinates (the thesis's eight-DOF model: y3, y4), the coordinates with
+    // mass still have accelerations: y1'' at rest is −g·cos(alpha) in ft/s², gravity alone.
+    let o = sulky(&[
+        "simulate",
+        "models/thesis/eight-dof.yaml",
+        "--t-end",
+        "0.1",
+        "--output-step",
+        "0.05",
+        "--column",
+        "y1''",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let y1 = json(&o)["columns"]["y1''"][0].as_f64().unwrap();
+    assert!((y1 + 32.174 * 0.05f64.cos()).abs() < 1e-9, "{y1}");
+    let o = sulky(&[
+        "simulate",
+        "models/thesis/eight-dof.yaml",
+        "--t-end",
+        "0.1",
+        "--column",
+        "y3''",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("a coordinate with no mass: y3, y4"),
+        "{}",
+        stderr(&o)
+    );
+
     // A bad column is a usage error naming --column, before any work.
     let o = sulky(&[
         "simulate",

@@ -479,8 +479,9 @@ impl Mechanical {
     }
 
     /// The accelerations q'' of every coordinate at (t, q, q'), in `out`: M(q)⁻¹ applied to
-    /// −r(q, q', 0). For outputs such as a seat's acceleration; a model with massless
-    /// coordinates has no acceleration for them, and is an error naming them.
+    /// −r(q, q', 0). For outputs such as a seat's acceleration. A massless coordinate (a zero
+    /// row of M) has no acceleration of its own: its entry is NaN, and those of the coordinates
+    /// with mass come from their block of M ([`Mechanical::massless`] names them).
     pub fn accelerations_at(
         &mut self,
         t: f64,
@@ -489,36 +490,56 @@ impl Mechanical {
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         let n = self.n;
-        if !matches!(self.mode, Mode::Ordinary) {
-            let massless: Vec<String> = (0..n)
-                .filter(|&i| self.m.row(i).1.iter().all(|&x| x == 0.0))
-                .map(|i| self.names[i].clone())
-                .collect();
-            return Err(EvalError(format!(
-                "{} no mass, so {} no acceleration of {} own (the equations make {} a constraint); ask for the accelerations of coordinates with mass",
-                if massless.len() == 1 {
-                    format!("`{}` has", massless[0])
-                } else {
-                    format!("{} have", names_list(&massless))
-                },
-                if massless.len() == 1 {
-                    "it has"
-                } else {
-                    "they have"
-                },
-                if massless.len() == 1 { "its" } else { "their" },
-                if massless.len() == 1 {
-                    "its equation"
-                } else {
-                    "their equations"
-                },
-            )));
-        }
         self.set_state(t, q, v, &vec![0.0; n])?;
         self.eval_residual(t)?;
-        self.accelerations(t, q)?;
-        out[..n].copy_from_slice(&self.r);
+        if matches!(self.mode, Mode::Ordinary) {
+            self.accelerations(t, q)?;
+            out[..n].copy_from_slice(&self.r);
+            return Ok(());
+        }
+        let r = self.r.clone();
+        self.fill_mass(t, q)?;
+        let massive: Vec<usize> = (0..n)
+            .filter(|&i| self.m.row(i).1.iter().any(|&x| x != 0.0))
+            .collect();
+        if massive.len() > 2000 {
+            return Err(EvalError(format!(
+                "accelerations of a model with massless coordinates are solved densely, for at most 2000 coordinates with mass; this one has {}",
+                massive.len()
+            )));
+        }
+        let mut block = Dense::zeros(massive.len());
+        for (a, &i) in massive.iter().enumerate() {
+            let (cols, values) = self.m.row(i);
+            for (&j, &x) in cols.iter().zip(values) {
+                if let Some(b) = massive.iter().position(|&k| k == j) {
+                    block[(a, b)] = x;
+                }
+            }
+        }
+        let mut lu = crate::linalg::Lu::new(massive.len());
+        lu.factor(&block).map_err(|_| {
+            EvalError(format!(
+                "the mass matrix of the coordinates with mass is singular at t = {t}"
+            ))
+        })?;
+        let mut rhs: Vec<f64> = massive.iter().map(|&i| -r[i]).collect();
+        let mut scratch = vec![0.0; massive.len()];
+        lu.solve(&mut rhs, &mut scratch);
+        out[..n].fill(f64::NAN);
+        for (&i, a) in massive.iter().zip(rhs) {
+            out[i] = a;
+        }
         Ok(())
+    }
+
+    /// The coordinates with no mass (zero rows of M at the initial state), which have no
+    /// acceleration of their own.
+    pub fn massless(&self) -> Vec<String> {
+        (0..self.n)
+            .filter(|&i| self.m.row(i).1.iter().all(|&x| x == 0.0))
+            .map(|i| self.names[i].clone())
+            .collect()
     }
 
     /// The coordinate names.

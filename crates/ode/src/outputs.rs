@@ -92,8 +92,27 @@ impl Outputs {
             self.tape.eval(&slots, &mut self.ws, &mut out);
             for (k, (column, &v)) in columns.iter_mut().zip(&out).enumerate() {
                 if !v.is_finite() {
+                    let why = if self.reads_accelerations && acceleration.iter().any(|a| a.is_nan())
+                    {
+                        format!(
+                            " (it reads the acceleration of a coordinate with no mass: {} {} none of {} own)",
+                            mech.massless().join(", "),
+                            if mech.massless().len() == 1 {
+                                "has"
+                            } else {
+                                "have"
+                            },
+                            if mech.massless().len() == 1 {
+                                "its"
+                            } else {
+                                "their"
+                            },
+                        )
+                    } else {
+                        String::new()
+                    };
                     return Err(format!(
-                        "`{}` is {} at t = {t}",
+                        "`{}` is {} at t = {t}{why}",
                         self.names[k],
                         sulky_expr::shortest(v)
                     ));

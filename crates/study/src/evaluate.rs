@@ -74,6 +74,8 @@ struct Reduction {
     tape: Tape,
     ws: TapeWorkspace,
     kind: Reduce,
+    /// The reduced expression as written (for messages).
+    text: String,
 }
 
 /// How a part reduces its expression over the window.
@@ -246,6 +248,7 @@ impl Evaluator {
                             ws: tape.workspace(),
                             tape,
                             kind,
+                            text: text.clone(),
                         });
                         reduction_exprs.push((e, rms));
                     }

@@ -58,6 +58,25 @@ impl Evaluator {
                     if let Some(r) = red {
                         r.tape.eval(&self.slots, &mut r.ws, &mut out);
                         let mut v = out[0];
+                        if !v.is_finite() {
+                            let massless = self.mech.massless();
+                            let why = if self.reads_accelerations
+                                && acceleration.iter().any(|a| a.is_nan())
+                            {
+                                format!(
+                                    " (it reads the acceleration of a coordinate with no mass: {} {} none)",
+                                    massless.join(", "),
+                                    if massless.len() == 1 { "has" } else { "have" }
+                                )
+                            } else {
+                                String::new()
+                            };
+                            return Err(format!(
+                                "`{}` is {} at t = {t}{why}",
+                                r.text,
+                                sulky_expr::shortest(v)
+                            ));
+                        }
                         if let Reduce::WeightedRms(filter) = &mut r.kind {
                             v = filter.step(v);
                         }
