@@ -149,10 +149,13 @@ fn response(model: &Model, system: &System, args: &FrfArgs) -> Result<FrequencyR
         code: EXIT_USAGE,
         message: format!("error: {e}\n  = help: e.g. --from 0.1 --to 100 --points 500"),
     })?;
-    let plain = system
-        .coordinates
-        .iter()
-        .any(|c| c == args.output.trim().trim_end_matches('\''));
+    // A name (a coordinate, its rate or acceleration: unknown names are listed there), or a
+    // quantity such as force(NAME).
+    let plain = args
+        .output
+        .trim()
+        .chars()
+        .all(|c| c.is_alphanumeric() || matches!(c, '_' | '\'' | '[' | ']'));
     if plain {
         return frequency_response(system, &args.input, &args.output, &grid)
             .map_err(|e| Failure::error(format!("error: {e}")));
