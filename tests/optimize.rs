@@ -156,21 +156,6 @@ fn harmonic_actuator_reports_the_closed_form_and_the_thesis_comparison() {
     assert!(f(&c["out_of_phase"]["difference"]) > 0.1 * f(&c["optimal"]));
 }
 
-/// The width and height of a PNG file, read from its header, after checking the signature;
-/// and its length, which tells a drawn chart (tens of KiB) from a blank image (about 2 KiB).
-fn png_size(path: &std::path::Path) -> (u32, u32, usize) {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(
-        &bytes[..8],
-        b"\x89PNG\r\n\x1a\n",
-        "{} is not a PNG",
-        path.display()
-    );
-    assert_eq!(&bytes[12..16], b"IHDR");
-    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
-    (be(16), be(20), bytes.len())
-}
-
 #[test]
 fn the_actuator_plot_overlays_the_responses_on_one_axis() {
     // Two panels, the force over the response, in the default 1000 x 600 image (the labels

@@ -144,21 +144,6 @@ fn time_domain_metrics_and_the_heat_map() {
     assert_eq!((w, h), (1000, 600));
 }
 
-/// The width and height of a PNG file, read from its header, after checking the signature;
-/// and its length, which tells a drawn chart (tens of KiB) from a blank image (about 2 KiB).
-fn png_size(path: &std::path::Path) -> (u32, u32, usize) {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(
-        &bytes[..8],
-        b"\x89PNG\r\n\x1a\n",
-        "{} is not a PNG",
-        path.display()
-    );
-    assert_eq!(&bytes[12..16], b"IHDR");
-    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
-    (be(16), be(20), bytes.len())
-}
-
 #[test]
 fn the_heat_map_of_a_resonance_is_drawn_on_a_log_scale() {
     // amplitude(theta) of the SI model spans four decades over k and c: the map is coloured

@@ -448,16 +448,7 @@ fn solve_complete_pivoting(a: &[Vec<f64>], b: &[f64]) -> Solved {
             row.swap(k, c);
         }
         columns.swap(k, c);
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            if f != 0.0 {
-                let (above, below) = a.split_at_mut(i);
-                for (x, p) in below[0][k..].iter_mut().zip(&above[k][k..]) {
-                    *x -= f * p;
-                }
-                b[i] -= f * b[k];
-            }
-        }
+        crate::linearise::eliminate_below(&mut a, &mut b, k);
         rank += 1;
     }
     let inconsistency = norm(&b[rank..]);

@@ -275,6 +275,21 @@ impl Equations {
     }
 }
 
+/// One step of Gaussian elimination: row k (the pivot row) subtracted from every row below it
+/// so that column k is zero there, in `a` and `b` alike.
+pub(crate) fn eliminate_below(a: &mut [Vec<f64>], b: &mut [f64], k: usize) {
+    for i in k + 1..b.len() {
+        let f = a[i][k] / a[k][k];
+        if f != 0.0 {
+            let (above, below) = a.split_at_mut(i);
+            for (x, p) in below[0][k..].iter_mut().zip(&above[k][k..]) {
+                *x -= f * p;
+            }
+            b[i] -= f * b[k];
+        }
+    }
+}
+
 /// x with A·x = b by Gaussian elimination with partial pivoting; `None` when A is singular to
 /// working precision (a pivot below 1e-13 of the largest entry).
 fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
@@ -290,16 +305,7 @@ fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         }
         a.swap(k, p);
         b.swap(k, p);
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            if f != 0.0 {
-                let (above, below) = a.split_at_mut(i);
-                for (x, p) in below[0][k..].iter_mut().zip(&above[k][k..]) {
-                    *x -= f * p;
-                }
-                b[i] -= f * b[k];
-            }
-        }
+        eliminate_below(&mut a, &mut b, k);
     }
     let mut x = vec![0.0; n];
     for k in (0..n).rev() {

@@ -490,7 +490,9 @@ impl Mechanical {
         out: &mut [f64],
     ) -> Result<(), EvalError> {
         let n = self.n;
-        self.set_state(t, q, v, &vec![0.0; n])?;
+        self.slots[..n].copy_from_slice(q);
+        self.slots[n..2 * n].copy_from_slice(v);
+        self.slots[2 * n..3 * n].fill(0.0);
         self.eval_residual(t)?;
         if matches!(self.mode, Mode::Ordinary) {
             self.accelerations(t, q)?;
