@@ -184,8 +184,9 @@ impl Equations {
                 return Err(self.unbalanced(&k, &r, &solved));
             }
             free = solved.free.clone();
-            // Backtracking on the largest residual: a full step for a linear model.
-            let before = norm(&r);
+            // Backtracking (Armijo on ‖r‖₂, for which the Newton step is a descent direction):
+            // a full step for a linear model.
+            let before = norm2(&r);
             let mut alpha = 1.0;
             let (next_q, next_r) = loop {
                 let trial: Vec<f64> = q
@@ -195,7 +196,9 @@ impl Equations {
                     .collect();
                 let tr = self.static_residual(&residuals, &leaves, &trial);
                 match tr {
-                    Ok(tr) if norm(&tr) < before || converged(&tr) => break (trial, tr),
+                    Ok(tr) if norm2(&tr) <= (1.0 - 1e-4 * alpha) * before || converged(&tr) => {
+                        break (trial, tr);
+                    }
                     _ if alpha < 1e-6 => return Err(self.not_converged(iterations + 1, &r)),
                     _ => alpha *= 0.5,
                 }
@@ -223,7 +226,7 @@ impl Equations {
             let solved = solve_complete_pivoting(&k, &minus_r);
             let trial: Vec<f64> = q.iter().zip(&solved.x).map(|(q, d)| q + d).collect();
             match self.static_residual(&residuals, &leaves, &trial) {
-                Ok(tr) if norm(&tr) < norm(&r) => {
+                Ok(tr) if norm2(&tr) < norm2(&r) => {
                     q = trial;
                     r = tr;
                     k = self.stiffness(&residuals, &leaves, &q, &index)?;
@@ -397,6 +400,11 @@ impl Equations {
     }
 }
 
+/// The Euclidean norm.
+fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
 /// The largest absolute value.
 fn norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
@@ -523,6 +531,44 @@ mod tests {
             "{top:?}"
         );
         assert!(!top.stiff);
+    }
+
+    #[test]
+    fn a_chain_of_hardening_springs_hangs_as_each_spring_carries_the_weight_below() {
+        // 30 masses on cubic springs under gravity: spring i carries the weight of masses i..n,
+        // so its stretch s solves k·s + k3·s³ = (n − i + 1)·m·g (by bisection here), and Newton
+        // from rest, far from the answer, must get there.
+        let n = 30;
+        let src = format!(
+            "sulky: 1\nunits: none\nparameters: {{m: 1, k: 100, k3: 50, g: 9.81}}\n\
+             coordinates:\n  x: {{count: {n}, initial: 0}}\ncomponents:\n\
+             - {{type: mass, for: i in 1..{n}, coordinate: 'x[i]', value: m}}\n\
+             - {{type: spring, between: ['x[1]', 0], potential: 1/2*k*stretch^2 + 1/4*k3*stretch^4}}\n\
+             - {{type: spring, for: i in 2..{n}, between: ['x[i]', 'x[i-1]'], potential: 1/2*k*stretch^2 + 1/4*k3*stretch^4}}\n\
+             - {{type: gravity, g: g}}\n"
+        );
+        let mut eq = equations(&src);
+        let e = eq.equilibrium(&[]).unwrap();
+        let mut x = 0.0;
+        for i in 1..=n {
+            let weight = (n - i + 1) as f64 * 9.81;
+            let (mut lo, mut hi) = (0.0f64, 100.0f64);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if 100.0 * mid + 50.0 * mid.powi(3) > weight {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            x -= 0.5 * (lo + hi);
+            let got = e.positions[i - 1].1;
+            assert!(
+                (got - x).abs() < 1e-10 * x.abs(),
+                "x[{i}]: {got} against {x}"
+            );
+        }
+        assert!(e.stiff);
     }
 
     #[test]
