@@ -225,12 +225,6 @@ impl Equations {
                     rest = after;
                 }
             }
-            if word_len == 0 && !rest.is_empty() {
-                // Not a word start: copy one character.
-                let c = rest.chars().next().unwrap_or(' ');
-                result.push(c);
-                rest = &rest[c.len_utf8()..];
-            }
         }
         Ok(result)
     }
