@@ -163,8 +163,10 @@ pub struct SweepArgs {
     /// 'x=[1,2,5]'; later ranges may use earlier values (repeatable, outermost first).
     #[arg(long, value_name = "NAME=RANGE")]
     pub vary: Vec<String>,
-    /// What to compute per case: amplitude(COORD), peak(EXPR), rms(EXPR), or an expression
-    /// combining them with parameters (repeatable).
+    /// What to compute per case: amplitude(COORD), peak(EXPR), rms(EXPR), rms_wk(EXPR) or
+    /// rms_wd(EXPR) (ISO 2631-1 weighted, on an --output-step grid of at most 2 ms), or an
+    /// expression combining them with parameters (repeatable). EXPR may read accelerations
+    /// (zs''), force(NAME), energy(NAME), kinetic and potential.
     #[arg(long, value_name = "METRIC")]
     pub metric: Vec<String>,
     /// Ignore the simulated window before this time (s) in peak and rms.
