@@ -371,10 +371,8 @@ const ELASTIC_PENDULUM: &str = "sulky: 1\nname: elastic-pendulum\nparameters:\n 
 
 #[test]
 fn equilibrium_hangs_a_spring_pendulum_at_m_g_over_k_and_modes_use_it() {
-    let dir = scratch("equilibrium");
-    let file = dir.join("ep.yaml");
-    std::fs::write(&file, ELASTIC_PENDULUM).unwrap();
-    let f = file.to_str().unwrap();
+    let path = model_file("equilibrium", "ep.yaml", ELASTIC_PENDULUM);
+    let f = path.as_str();
     let o = sulky(&["equilibrium", f, "--format", "json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v = json(&o);
@@ -432,14 +430,12 @@ fn equilibrium_hangs_a_spring_pendulum_at_m_g_over_k_and_modes_use_it() {
 
 #[test]
 fn a_constant_force_on_a_free_mass_has_no_equilibrium_and_says_why() {
-    let dir = scratch("no-equilibrium");
-    let file = dir.join("pushed.yaml");
-    std::fs::write(
-        &file,
+    let path = model_file(
+        "no-equilibrium",
+        "pushed.yaml",
         "sulky: 1\nname: pushed\nparameters:\n  m: 2 [kg]\n  F: 3 [N]\ncoordinates: {x: {initial: 0}}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: force, name: push, at: x, value: F}\n",
-    )
-    .unwrap();
-    let f = file.to_str().unwrap();
+    );
+    let f = path.as_str();
     for args in [
         vec!["equilibrium", f],
         vec!["simulate", f, "--from", "equilibrium", "--t-end", "1"],
@@ -458,14 +454,12 @@ fn a_constant_force_on_a_free_mass_has_no_equilibrium_and_says_why() {
 fn a_sign_error_in_one_equation_is_blamed_on_that_equation_alone() {
     // The damper's terms have the wrong sign in the equation of x2 only: the advice must not
     // touch the equation of x1, which is right.
-    let dir = scratch("one-row");
-    let file = dir.join("damper-sign.yaml");
-    std::fs::write(
-        &file,
+    let f = model_file(
+        "one-row",
+        "damper-sign.yaml",
         "sulky: 1\nname: damper-sign\nunits: none\nparameters: {m1: 1, m2: 2, k1: 100, k: 50, c: 3}\ncoordinates: {x1: {initial: 0.01}, x2: {initial: 0}}\nequations:\n  x1: m1*x1'' + c*(x1' - x2') + k*(x1 - x2) + k1*x1 = 0\n  x2: m2*x2'' - c*(x2' - x1') + k*(x2 - x1) = 0\n",
-    )
-    .unwrap();
-    let text = stdout(&sulky(&["modes", file.to_str().unwrap()]));
+    );
+    let text = stdout(&sulky(&["modes", &f]));
     assert!(
         text.contains("enters the equation of `x2` with the wrong sign"),
         "{text}"

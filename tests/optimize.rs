@@ -179,15 +179,7 @@ fn the_actuator_plot_overlays_the_responses_on_one_axis() {
         "json",
     ]));
     assert_eq!(a["files"][0], png.to_str().unwrap());
-    let (w, h, bytes) = png_size(&png);
-    assert_eq!((w, h), (1000, 600));
-    assert!(bytes > 10_000, "{bytes} bytes: blank?");
-    let left: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name())
-        .collect();
-    assert_eq!(left.len(), 1, "a temporary file is left: {left:?}");
+    assert_drawn_chart(&dir, &png);
 }
 
 #[test]

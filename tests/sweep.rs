@@ -166,15 +166,7 @@ fn the_heat_map_of_a_resonance_is_drawn_on_a_log_scale() {
         "json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let (w, h, bytes) = png_size(&png);
-    assert_eq!((w, h), (1000, 600));
-    assert!(bytes > 10_000, "{bytes} bytes: blank?");
-    let left: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name())
-        .collect();
-    assert_eq!(left.len(), 1, "a temporary file is left: {left:?}");
+    assert_drawn_chart(&dir, &png);
 }
 
 #[test]

@@ -48,3 +48,24 @@ pub fn png_size(path: &std::path::Path) -> (u32, u32, usize) {
     let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
     (be(16), be(20), bytes.len())
 }
+
+/// Writes `text` as `file` in a fresh scratch folder named `name`; the path as a string.
+pub fn model_file(name: &str, file: &str, text: &str) -> String {
+    let path = scratch(name).join(file);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+/// Asserts that `png` is a drawn 1000×600 chart (not a blank image) and that it is the only
+/// file in `dir` (no temporary file left beside it).
+pub fn assert_drawn_chart(dir: &std::path::Path, png: &std::path::Path) {
+    let (w, h, bytes) = png_size(png);
+    assert_eq!((w, h), (1000, 600));
+    assert!(bytes > 10_000, "{bytes} bytes: blank?");
+    let left: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "a temporary file is left: {left:?}");
+}
