@@ -1,6 +1,6 @@
 //! End-to-end tests of `sulky modes`, `sulky frf` and the stability verdict of `sulky check`.
 
-mod common;
+use crate::common;
 use common::*;
 
 #[test]

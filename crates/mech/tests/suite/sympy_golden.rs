@@ -21,7 +21,7 @@ use sulky_mech::{Equations, derive};
 use sulky_model::Model;
 use sulky_units::SiUnits;
 
-const DATA: &str = include_str!("data/sympy_lagrange.json");
+const DATA: &str = include_str!("../data/sympy_lagrange.json");
 const TOLERANCE: f64 = 1e-12;
 
 // A minimal JSON reader: the golden file is plain JSON (objects, arrays, strings without

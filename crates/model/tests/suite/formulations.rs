@@ -1,5 +1,5 @@
 //! A valid model of each formulation loads with the expected contents.
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::{BASE, ok, ok_with};

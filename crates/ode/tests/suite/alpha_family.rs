@@ -1,7 +1,7 @@
 //! Published properties of the Newmark family: energy conservation and period elongation of
 //! average acceleration, and the high-frequency spectral radius of HHT-α and generalised-α.
 
-mod common;
+use crate::common;
 
 use sulky_ode::alpha::AlphaMethod;
 use sulky_ode::{Mechanical, Options, Output, Stepper, solve};

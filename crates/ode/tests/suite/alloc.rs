@@ -1,7 +1,7 @@
 //! No method allocates inside a step: a counting global allocator (allocation-counter) watches
 //! 200 steps (and dense output between them) of every method on linear, nonlinear and massless models.
 
-mod common;
+use crate::common;
 
 use sulky_ode::{Options, Output, Stepper};
 

@@ -195,7 +195,7 @@ fn unknown_units_are_reported_with_suggestions() {
 
 #[test]
 fn the_docs_table_matches_the_code() {
-    let docs = include_str!("../../../docs/units.md");
+    let docs = include_str!("../../../../docs/units.md");
     for u in &UNITS {
         let start = format!("| `{}` |", u.name);
         let row = docs

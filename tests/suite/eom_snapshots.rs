@@ -1,6 +1,6 @@
 //! Snapshots of `sulky eom` for every model in `models/`, so a change in derivation, canonical
 //! form or printing shows up as a reviewed diff (`cargo insta review`, or
-//! `INSTA_UPDATE=always cargo test --test eom_snapshots` to accept). Models with indexed
+//! `INSTA_UPDATE=always cargo test --test suite eom_snapshots` to accept). Models with indexed
 //! families (thousands of coordinates) are left out; their derivation is tested elsewhere.
 
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 use sulky_model::load_str;
 
 const SOURCES: [&str; 2] = [
-    include_str!("../../../models/examples/sdof.yaml"),
+    include_str!("../../../../models/examples/sdof.yaml"),
     "sulky: 1\nparameters:\n  n: 4\n  k: 1 [N/m]\ncoordinates:\n  x: {count: n}\ncomponents:\n  - type: spring\n    for: i in 1..n-1\n    between:\n      - x[i]\n      - x[i+1]\n    stiffness: k\nlagrangian:\n  kinetic: \"1/2*1 [kg]*x[1]'^2\"\n",
 ];
 

@@ -1,6 +1,6 @@
 //! Every class of bad input gets a diagnostic at the right line and column, naming the YAML
 //! path, with a help line (checked by `common::fails`).
-mod common;
+use crate::common;
 
 use common::{BASE, fails, fails_with, has, ok};
 

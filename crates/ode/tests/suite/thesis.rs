@@ -2,7 +2,7 @@
 //! corrected eight-DOF model does not, and massless coordinates give the trajectory of their
 //! hand-condensed twin.
 
-mod common;
+use crate::common;
 
 use sulky_ode::{Method, Settings, simulate};
 

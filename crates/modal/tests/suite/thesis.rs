@@ -164,7 +164,7 @@ struct Complex {
 
 #[test]
 fn every_eigenvalue_agrees_with_scipy() {
-    let text = include_str!("data/modal_reference.json");
+    let text = include_str!("../data/modal_reference.json");
     let reference: Reference = serde_json::from_str(text).unwrap();
     assert!(reference.models.len() >= 4);
     for r in &reference.models {

@@ -4,7 +4,7 @@
 
 use sulky_expr::{Leaf, Pool, Scope};
 
-const DATA: &str = include_str!("data/sympy_derivatives.tsv");
+const DATA: &str = include_str!("../data/sympy_derivatives.tsv");
 
 #[test]
 fn derivatives_agree_with_sympy() {

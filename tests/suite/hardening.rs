@@ -2,7 +2,7 @@
 //! must judge, bad options, huge inputs, failing writes, interrupted runs. Every case is a
 //! fault a user met; the exit codes are the contract of docs/cli.md.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -327,7 +327,7 @@ fn a_4000_coordinate_chain_runs_without_any_n_by_n_matrix() {
 }
 
 #[test]
-#[ignore = "heavy: about 30 s; cargo test --test hardening -- --ignored"]
+#[ignore = "heavy: about 30 s; cargo test --test suite hardening -- --ignored"]
 fn a_10000_coordinate_chain_runs_in_1_gib_or_is_refused_at_once() {
     chain_fits(10_000, 1024 * 1024);
 }

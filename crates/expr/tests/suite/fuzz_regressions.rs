@@ -1,7 +1,7 @@
 //! The bugs fuzzing (`fuzz/`) found in the parser, lowering and printing, each with its exact
 //! input, kept as regression tests.
 
-mod robust;
+use crate::robust;
 
 use sulky_expr::{Pool, Scope};
 

@@ -9,13 +9,13 @@
 //! larger budget and other seeds (docs/reliability.md):
 //!
 //! ```text
-//! SULKY_FUZZ_SECONDS=600 SULKY_FUZZ_SEED=7 cargo test --release --test fuzz -- --nocapture
+//! SULKY_FUZZ_SECONDS=600 SULKY_FUZZ_SEED=7 cargo test --release --test suite fuzz -- --nocapture
 //! ```
 //!
 //! A failure names the target, the seed and iteration, and writes the offending input to
 //! `target/fuzz-failures/`, from where it becomes a regression test.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};

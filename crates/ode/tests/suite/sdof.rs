@@ -2,7 +2,7 @@
 //! base (models/examples/sdof.yaml): convergence to it, and the observed order of convergence
 //! over a halving sequence of steps.
 
-mod common;
+use crate::common;
 
 use sulky_ode::{Mechanical, Options, Output, Stepper, System, solve};
 

@@ -4,7 +4,7 @@
 //! and that a value that overflows in it is explained as the general path explains it. Its
 //! accuracy against a closed form is checked in `sdof.rs`, on both paths.
 
-mod common;
+use crate::common;
 
 use common::General;
 use sulky_ode::dopri5::Dopri5;

@@ -11,7 +11,7 @@
 //! The named tests at the end are the bugs fuzzing found (`fuzz/`), each with its exact input,
 //! marked `// found by fuzzing`.
 
-mod robust;
+use crate::robust;
 
 use std::time::Instant;
 

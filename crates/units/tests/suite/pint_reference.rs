@@ -8,7 +8,7 @@
 
 use sulky_units::{Base, Dim, PREFIXES, Rational, UNITS, compatible, lookup, resolve_str};
 
-const REFERENCE: &str = include_str!("data/pint_reference.tsv");
+const REFERENCE: &str = include_str!("../data/pint_reference.tsv");
 
 struct Row<'a> {
     line: usize,

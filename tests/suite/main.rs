@@ -1,0 +1,11 @@
+//! The integration tests of this package, one binary (each module was a test file of its
+//! own: one binary links once, where many took most of the test build's time).
+
+mod cli;
+mod cli_modal;
+mod common;
+mod eom_snapshots;
+mod fuzz;
+mod hardening;
+mod optimize;
+mod sweep;
