@@ -314,7 +314,7 @@ pub enum ExprCommand {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// Differentiate an expression with respect to a variable (x, x', x[3] or t).
+    /// Differentiate an expression with respect to a variable (x, x', x\[3\] or t).
     Diff {
         /// The expression.
         expr: String,

@@ -9,10 +9,7 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::json;
 use sulky_mech::derive;
-use sulky_modal::{
-    Class, Combination, FrequencyResponse, FrfSolver, Grid, Settings, System, analyse,
-    frequency_response,
-};
+use sulky_modal::{Class, FrequencyResponse, FrfSolver, Grid, Settings, System, analyse};
 use sulky_model::Model;
 
 use crate::Failure;
@@ -84,8 +81,10 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     let model = load(&args.model, &args.set, crate::EXIT_ERROR)?;
     print_warnings(&model);
     let at = crate::model_cmd::operating_point(&args.at)?;
-    let system =
-        System::from_model_at(&model, &at).map_err(|e| Failure::error(format!("error: {e}")))?;
+    let mut eq = derive(&model).map_err(|d| Failure::error(model.source.render(&d)))?;
+    let assembled = eq.assemble();
+    let system = System::from_equations_at(&model, &mut eq, &assembled, &at)
+        .map_err(|e| Failure::error(format!("error: {e}")))?;
     if let sulky_modal::Origin::Linearised { at, chosen, .. } = &system.origin {
         let point: Vec<String> = at
             .iter()
@@ -108,7 +107,7 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     } else if at != sulky_modal::OperatingPoint::Default {
         eprintln!("note: the model is linear; it needs no operating point, so --at is ignored");
     }
-    let response = response(&model, &system, args)?;
+    let response = response(&model, &mut eq, &system, args)?;
     emit(&response, args)?;
     if let Some(path) = &args.plot {
         let title = format!(
@@ -131,7 +130,12 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
 }
 
 /// The grid (defaults around the natural frequencies) and the response on it.
-fn response(model: &Model, system: &System, args: &FrfArgs) -> Result<FrequencyResponse, Failure> {
+fn response(
+    model: &Model,
+    eq: &mut sulky_mech::Equations,
+    system: &System,
+    args: &FrfArgs,
+) -> Result<FrequencyResponse, Failure> {
     let (from, to) = match (args.from, args.to) {
         (Some(f), Some(t)) => (f, t),
         (f, t) => {
@@ -150,20 +154,16 @@ fn response(model: &Model, system: &System, args: &FrfArgs) -> Result<FrequencyR
         message: format!("error: {e}\n  = help: e.g. --from 0.1 --to 100 --points 500"),
     })?;
     // A name (a coordinate, its rate or acceleration: unknown names are listed there), or a
-    // quantity such as force(NAME).
-    let plain = args
-        .output
-        .trim()
-        .chars()
-        .all(|c| c.is_alphanumeric() || matches!(c, '_' | '\'' | '[' | ']'));
-    if plain {
-        return frequency_response(system, &args.input, &args.output, &grid)
-            .map_err(|e| Failure::error(format!("error: {e}")));
-    }
-    // A force or another quantity: the response of its linearisation's combination.
-    let combination = combination(model, system, args)?;
-    let mut solver = FrfSolver::with_combination(system, &args.input, combination)
-        .map_err(|e| Failure::error(format!("error: {e}")))?;
+    // quantity such as force(NAME), read against the model's equations.
+    let mut solver = FrfSolver::for_output(system, model, eq, &args.input, &args.output).map_err(
+        |e| match e {
+            sulky_modal::ModalError::Quantity(e) => Failure {
+                code: EXIT_USAGE,
+                message: format!("error: --output {e}"),
+            },
+            e => Failure::error(format!("error: {e}")),
+        },
+    )?;
     let freq_hz = grid.frequencies();
     let mut values = Vec::with_capacity(freq_hz.len());
     for &f in &freq_hz {
@@ -179,29 +179,6 @@ fn response(model: &Model, system: &System, args: &FrfArgs) -> Result<FrequencyR
         freq_hz,
         values,
     })
-}
-
-/// `--output QUANTITY` (`force(suspension)`, or an expression of coordinates, rates,
-/// accelerations and the input) as weights of its linearisation at the system's point.
-fn combination(model: &Model, system: &System, args: &FrfArgs) -> Result<Combination, Failure> {
-    let usage = |e: String| Failure {
-        code: EXIT_USAGE,
-        message: format!("error: --output {e}"),
-    };
-    let mut eq = derive(model).map_err(|d| Failure::error(model.source.render(&d)))?;
-    let q = eq
-        .quantity_with_inputs(model, &args.output)
-        .map_err(usage)?;
-    let (at, accelerations) = match &system.origin {
-        sulky_modal::Origin::Linearised {
-            at, accelerations, ..
-        } => (at.clone(), accelerations.clone()),
-        _ => (Vec::new(), None),
-    };
-    let (weights, direct) = eq
-        .linear_weights(&q, &at, accelerations.as_deref(), &args.input)
-        .map_err(usage)?;
-    Ok(Combination { weights, direct })
 }
 
 /// 10^(floor(log10 f_min) − 1) to 10^(floor(log10 f_max) + 2) around the natural frequencies

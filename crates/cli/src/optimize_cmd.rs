@@ -174,10 +174,7 @@ pub(crate) fn optimize(args: &OptimizeArgs) -> Result<(), Failure> {
 }
 
 fn units(model: &sulky_model::Model) -> &'static (dyn sulky_expr::UnitResolver + Sync) {
-    match model.units {
-        sulky_model::UnitSystem::Si => &sulky_units::SiUnits,
-        sulky_model::UnitSystem::None => &sulky_expr::NoUnits,
-    }
+    model.units.resolver()
 }
 
 fn run_passive(

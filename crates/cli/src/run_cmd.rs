@@ -95,8 +95,8 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let dir = folder.dir().to_path_buf();
     let modes = crate::modes_cmd::stability(&model, &mut eq, &assembled);
     let settings = settings(&model, &args.solver, Some(default_t_end(&modes)))?;
-    let simulation =
-        run_simulation(&model, &settings, crate::args::Start::Initial, &[]).map(|(sim, _)| sim);
+    let simulation = run_simulation(&model, &mut eq, &settings, crate::args::Start::Initial, &[])
+        .map(|(sim, _)| sim);
 
     let mut report = format!("# sulky report: {}\n\n", model.name);
     report.push_str(&format!("Model: `{}`\n\n", model.source.path));
@@ -300,4 +300,29 @@ fn plots(model: &Model, sim: &sulky_ode::Simulation, dir: &Path) -> Result<Vec<P
         out.push(path);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Equations, diagnostics, modes, the simulation and the plots of `sulky run` all read the
+    /// one derivation of the model.
+    #[test]
+    fn run_derives_the_model_once() {
+        let dir =
+            std::env::temp_dir().join(format!("sulky-run-derives-once-{}", std::process::id()));
+        let args = RunArgs {
+            output: Some(dir.clone()),
+            ..RunArgs::default()
+        };
+        let before = sulky_mech::derivations_on_this_thread();
+        let result = run(&args);
+        let derived = sulky_mech::derivations_on_this_thread() - before;
+        let report = std::fs::read_to_string(dir.join("report.md"));
+        let _ = std::fs::remove_dir_all(&dir);
+        assert!(result.is_ok(), "{result:?}");
+        assert!(report.is_ok_and(|r| r.contains("## Simulation")));
+        assert_eq!(derived, 1, "`sulky run` derived the model {derived} times");
+    }
 }

@@ -103,24 +103,24 @@ pub(crate) struct Column {
 
 pub(crate) fn run_simulation(
     model: &Model,
+    eqs: &mut sulky_mech::Equations,
     settings: &Settings,
     start: Start,
     columns: &[String],
 ) -> Result<(Simulation, Vec<Column>), SimFailure> {
-    let mut eqs = derive(model).map_err(|d| Failure::error(model.source.render(&d)))?;
     // The columns are read before any work: a bad one is a usage error naming --column.
     let mut outputs = if columns.is_empty() {
         None
     } else {
         Some(
-            sulky_ode::Outputs::new(&mut eqs, model, columns).map_err(|e| Failure {
+            sulky_ode::Outputs::new(eqs, model, columns).map_err(|e| Failure {
                 code: crate::output::EXIT_USAGE,
                 message: format!("error: --column {e}"),
             })?,
         )
     };
     if start == Start::Equilibrium {
-        let e = crate::equilibrium_cmd::solve(&mut eqs, &[])?;
+        let e = crate::equilibrium_cmd::solve(eqs, &[])?;
         eqs.initial = e.positions.iter().map(|&(_, q)| (q, 0.0)).collect();
         let at: Vec<String> = e
             .positions
@@ -132,7 +132,7 @@ pub(crate) fn run_simulation(
             at.join(", ")
         );
     }
-    let mut mech = Mechanical::new(&mut eqs).map_err(|e| Failure::error(format!("error: {e}")))?;
+    let mut mech = Mechanical::new(eqs).map_err(|e| Failure::error(format!("error: {e}")))?;
     let started = Instant::now();
     let mut last = started;
     let terminal = std::io::stderr().is_terminal();
@@ -296,14 +296,16 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
         eprint!("{}", model.source.render_one(w));
     }
     let settings = settings(&model, &args.solver, None)?;
-    let (sim, extra, failure) = match run_simulation(&model, &settings, args.from, &args.column) {
-        Ok((sim, extra)) => (sim, extra, None),
-        Err(SimFailure {
-            failure,
-            partial: Some(sim),
-        }) => (*sim, Vec::new(), Some(failure)),
-        Err(SimFailure { failure, .. }) => return Err(failure),
-    };
+    let mut eqs = derive(&model).map_err(|d| Failure::error(model.source.render(&d)))?;
+    let (sim, extra, failure) =
+        match run_simulation(&model, &mut eqs, &settings, args.from, &args.column) {
+            Ok((sim, extra)) => (sim, extra, None),
+            Err(SimFailure {
+                failure,
+                partial: Some(sim),
+            }) => (*sim, Vec::new(), Some(failure)),
+            Err(SimFailure { failure, .. }) => return Err(failure),
+        };
     let text = match args.format {
         SimFormat::Csv => csv_with(&sim, &extra),
         SimFormat::Json => {

@@ -251,11 +251,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
 /// The cases of `ranges` (counted first: a sweep too large to run is refused at once).
 pub(crate) fn expand(model: &sulky_model::Model, ranges: &[Range]) -> Result<Grid, Failure> {
     let params = |n: &str| model.parameter(n).map(|p| p.value);
-    let units: &dyn sulky_expr::UnitResolver = match model.units {
-        sulky_model::UnitSystem::Si => &sulky_units::SiUnits,
-        sulky_model::UnitSystem::None => &sulky_expr::NoUnits,
-    };
-    Grid::expand(ranges, &params, units).map_err(fail)
+    Grid::expand(ranges, &params, model.units.resolver()).map_err(fail)
 }
 
 /// What identifies a sweep's rows: its model, its definition and its shard.

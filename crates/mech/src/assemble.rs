@@ -70,7 +70,7 @@ pub struct Assembled {
     pub nonlinear: Option<(usize, Expr)>,
 }
 
-/// How one input enters: F = Σ_k columns[k] · u⁽ᵏ⁾ (plus terms in other inputs and t).
+/// How one input enters: F = Σ_k columns\[k\] · u⁽ᵏ⁾ (plus terms in other inputs and t).
 #[derive(Clone, Debug, PartialEq)]
 pub struct InputColumns {
     /// The input's name.

@@ -72,8 +72,20 @@ impl<'m> Lowering<'m> {
     }
 }
 
+thread_local! {
+    static DERIVATIONS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// How many times [`derive()`] has run on the calling thread: derivation is the expensive step,
+/// and a pipeline (a command, a sweep, a session of the facade) should do it once per model;
+/// tests hold them to that.
+pub fn derivations_on_this_thread() -> u64 {
+    DERIVATIONS.with(std::cell::Cell::get)
+}
+
 /// Derives the equations of motion of a validated model.
 pub fn derive(model: &Model) -> Result<Equations, Diagnostics> {
+    DERIVATIONS.with(|d| d.set(d.get() + 1));
     let mut low = Lowering::new(model);
     let (residuals, formulation, energies) = if !model.equations.is_empty() {
         (from_equations(&mut low), Formulation::Equations, None)

@@ -1,6 +1,6 @@
 //! sulky mechanics: from a validated model to equations of motion.
 //!
-//! [`derive`] turns a [`Model`](sulky_model::Model) into [`Equations`]: one residual per
+//! [`derive()`] turns a [`Model`](sulky_model::Model) into [`Equations`]: one residual per
 //! coordinate, `r_i(q, q', q'', u, u', u'', t; p) = 0`, with parameters and inputs kept
 //! symbolic. Energy formulations (components and `lagrangian:`) go through the Euler–Lagrange
 //! equations with Rayleigh dissipation,
@@ -34,7 +34,7 @@ pub use assemble::{
 pub use compare::{CompareError, Comparison, Difference, Measure, Variable, compare};
 pub use compile::Compiled;
 pub use contributions::{ComponentMatrices, component_matrices};
-pub use derive::derive;
+pub use derive::{derivations_on_this_thread, derive};
 pub use equations::{Equations, Formulation};
 pub use equilibrium::{
     Chosen, DEFAULT_SEARCH_LIMIT, Equilibrium, EquilibriumError, OperatingPoint,

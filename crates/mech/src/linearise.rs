@@ -33,7 +33,7 @@ pub struct Linearised {
     /// The accelerations q*'' the equations give at the operating point, in coordinate order,
     /// about which the matrices were taken: zero at an equilibrium (and for massless
     /// coordinates, whose equations hold no q''); `None` when they could not be solved for
-    /// (M singular on the coordinates with mass, or more than [`ACCELERATION_LIMIT`]
+    /// (M singular on the coordinates with mass, or more than `ACCELERATION_LIMIT`
     /// coordinates), and the matrices are then taken at q'' = 0.
     pub accelerations: Option<Vec<f64>>,
     /// How each input enters the linearised equations, F = Σ B_k u⁽ᵏ⁾ with

@@ -43,6 +43,10 @@ pub enum ModalError {
     /// An unknown or unusable input or output of a frequency response.
     #[error("{0}")]
     Port(String),
+    /// An output quantity (such as `force(NAME)`) that cannot be read or linearised; the text
+    /// names what is wrong.
+    #[error("{0}")]
+    Quantity(String),
     /// The dynamic stiffness K − ω²M + iωC is singular at a frequency of the grid.
     #[error(
         "K − ω²M + iωC is singular at {freq_hz} Hz (ω = {omega} rad/s): {why}\n  = help: {help}"

@@ -15,6 +15,9 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par, c64};
 
+use sulky_mech::Equations;
+use sulky_model::Model;
+
 use crate::error::ModalError;
 use crate::system::System;
 
@@ -239,6 +242,40 @@ impl FrfSolver {
             norms,
             names: system.coordinates.clone(),
         })
+    }
+
+    /// An evaluator from `input` to any output: a coordinate, its rate or acceleration
+    /// ([`FrfSolver::new`]), or a quantity of the model such as `force(NAME)`, `energy(NAME)`
+    /// or an expression of coordinates, rates, accelerations and the input, linearised at the
+    /// system's operating point ([`FrfSolver::with_combination`]). `eq` are the equations
+    /// `system` was made from.
+    pub fn for_output(
+        system: &System,
+        model: &Model,
+        eq: &mut Equations,
+        input: &str,
+        output: &str,
+    ) -> Result<FrfSolver, ModalError> {
+        let plain = output
+            .trim()
+            .chars()
+            .all(|c| c.is_alphanumeric() || matches!(c, '_' | '\'' | '[' | ']'));
+        if plain {
+            return FrfSolver::new(system, input, output);
+        }
+        let q = eq
+            .quantity_with_inputs(model, output)
+            .map_err(ModalError::Quantity)?;
+        let (at, accelerations) = match &system.origin {
+            crate::Origin::Linearised {
+                at, accelerations, ..
+            } => (at.clone(), accelerations.clone()),
+            _ => (Vec::new(), None),
+        };
+        let (weights, direct) = eq
+            .linear_weights(&q, &at, accelerations.as_deref(), input)
+            .map_err(ModalError::Quantity)?;
+        FrfSolver::with_combination(system, input, Combination { weights, direct })
     }
 
     /// An evaluator from `input` to a linear combination of the coordinates and the input.

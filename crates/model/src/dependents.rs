@@ -127,6 +127,49 @@ impl ParameterDefinitions {
         }
         Ok(())
     }
+
+    /// Sets parameters by name in `values` (in [`ParameterDefinitions::names`] order) and
+    /// recomputes every parameter that follows from them, except those in `pinned`: a parameter
+    /// set by name keeps its value from then on, so the ones set here join `pinned`. An unknown
+    /// name, a value that is not finite, or a derived value that cannot be computed is an error
+    /// and changes nothing.
+    pub fn set(
+        &self,
+        values: &mut [f64],
+        pinned: &mut Vec<usize>,
+        set: &[(&str, f64)],
+    ) -> Result<(), String> {
+        let mut current = values.to_vec();
+        let mut indices = Vec::with_capacity(set.len());
+        for &(name, value) in set {
+            let k = self.names.iter().position(|p| p == name).ok_or_else(|| {
+                if self.names.is_empty() {
+                    format!("`{name}` is not a parameter: the model has none")
+                } else {
+                    format!(
+                        "`{name}` is not a parameter; the parameters are {}",
+                        self.names.join(", ")
+                    )
+                }
+            })?;
+            if !value.is_finite() {
+                return Err(format!(
+                    "parameter `{name}` cannot be set to {value}: give a finite number"
+                ));
+            }
+            current[k] = value;
+            indices.push(k);
+        }
+        let mut now_pinned = pinned.clone();
+        now_pinned.extend(&indices);
+        now_pinned.sort_unstable();
+        now_pinned.dedup();
+        let which = self.dependents(&indices, &now_pinned);
+        self.recompute(&which, &mut current)?;
+        values.copy_from_slice(&current);
+        *pinned = now_pinned;
+        Ok(())
+    }
 }
 
 #[cfg(test)]

@@ -40,6 +40,16 @@ pub enum UnitSystem {
     None,
 }
 
+impl UnitSystem {
+    /// How unit literals are read under this system: SI conversion, or none at all.
+    pub fn resolver(self) -> &'static (dyn sulky_expr::UnitResolver + Sync) {
+        match self {
+            UnitSystem::Si => &sulky_units::SiUnits,
+            UnitSystem::None => &sulky_expr::NoUnits,
+        }
+    }
+}
+
 /// An expression from the file, parsed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Expression {

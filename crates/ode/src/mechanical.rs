@@ -441,30 +441,8 @@ impl Mechanical {
     pub fn set_parameters(&mut self, values: &[(&str, f64)]) -> Result<(), String> {
         let t_slot = 3 * self.n + 3 * self.n_inputs;
         let np = self.parameter_names.len();
-        let mut current = self.slots[t_slot + 1..t_slot + 1 + np].to_vec();
-        let mut set = Vec::with_capacity(values.len());
-        for &(name, value) in values {
-            let k = self
-                .parameter_names
-                .iter()
-                .position(|p| p == name)
-                .ok_or_else(|| {
-                    format!(
-                        "`{name}` is not a parameter; the parameters are {}",
-                        self.parameter_names.join(", ")
-                    )
-                })?;
-            current[k] = value;
-            set.push(k);
-        }
-        let mut pinned = self.pinned.clone();
-        pinned.extend(&set);
-        pinned.sort_unstable();
-        pinned.dedup();
-        let which = self.definitions.dependents(&set, &pinned);
-        self.definitions.recompute(&which, &mut current)?;
-        self.pinned = pinned;
-        self.slots[t_slot + 1..t_slot + 1 + np].copy_from_slice(&current);
+        let slots = &mut self.slots[t_slot + 1..t_slot + 1 + np];
+        self.definitions.set(slots, &mut self.pinned, values)?;
         self.prepare()
     }
 

@@ -3,7 +3,7 @@
 //! The actuator is one of the model's inputs; its definition in the file is the passive value
 //! (usually 0) and the force chosen here replaces it. For a linear time-invariant model the
 //! response is affine in that force, so minimising a norm of the response under a bound on
-//! the force is a convex problem, solved by Clarabel (interior point; [`crate::conic`]).
+//! the force is a convex problem, solved by Clarabel (interior point; `conic.rs`).
 //!
 //! * **Harmonic** (`Parametrisation::Harmonic`): F(t) = a·sin ωt + b·cos ωt at the excitation
 //!   frequency ω. The steady-state complex amplitude of the objective coordinate is

@@ -1,0 +1,154 @@
+//! What the analyses of a [`Model`](crate::Model) return: [`Matrices`], [`Modes`],
+//! [`Simulation`].
+
+use faer::Mat;
+use sulky_mech::NumericMatrix;
+use sulky_modal::{Origin, Report, System};
+
+use crate::Complex64;
+
+/// Numeric M, C and K, dense, in coordinate order: M q'' + C q' + K q = F.
+#[derive(Clone, Debug)]
+pub struct Matrices {
+    /// The coordinates: row and column `i` belong to `coordinates[i]`.
+    pub coordinates: Vec<String>,
+    /// The mass matrix.
+    pub m: Mat<f64>,
+    /// The damping matrix.
+    pub c: Mat<f64>,
+    /// The stiffness matrix.
+    pub k: Mat<f64>,
+    /// For a nonlinear model, the point it was linearised about: `(coordinate, value, rate)`
+    /// in SI; `None` for a linear model, whose matrices are its own.
+    pub linearised_at: Option<Vec<(String, f64, f64)>>,
+    /// Remarks on how the matrices were obtained (the operating point and why it was chosen).
+    pub notes: Vec<String>,
+}
+
+fn dense(m: &NumericMatrix) -> Mat<f64> {
+    let mut out = Mat::zeros(m.n, m.n);
+    for (i, row) in m.rows.iter().enumerate() {
+        for &(j, v) in row {
+            out[(i, j)] = v;
+        }
+    }
+    out
+}
+
+impl Matrices {
+    pub(crate) fn of(system: &System) -> Matrices {
+        let linearised_at = match &system.origin {
+            Origin::Linearised { at, .. } => Some(at.clone()),
+            _ => None,
+        };
+        Matrices {
+            coordinates: system.coordinates.clone(),
+            m: dense(&system.matrices.m),
+            c: dense(&system.matrices.c),
+            k: dense(&system.matrices.k),
+            linearised_at,
+            notes: system.notes.clone(),
+        }
+    }
+}
+
+/// Modes and stability: every eigenvalue with its class, the modes with their frequencies,
+/// damping and shapes, and the diagnosis of what makes a mode unstable or undamped.
+#[derive(Clone, Debug)]
+pub struct Modes {
+    report: Report,
+}
+
+impl Modes {
+    pub(crate) fn new(report: Report) -> Modes {
+        Modes { report }
+    }
+
+    /// Every finite eigenvalue λ (1/s), conjugates included, rigid-body modes first, then by
+    /// natural frequency.
+    pub fn eigenvalues(&self) -> Vec<Complex64> {
+        let a = &self.report.analysis;
+        a.eigenvalues.iter().filter_map(|e| e.value).collect()
+    }
+
+    /// The natural frequency of each oscillating mode in Hz (|λ|/2π), lowest first; rigid-body
+    /// modes (0 Hz) and modes that do not oscillate are left out.
+    pub fn freq_hz(&self) -> Vec<f64> {
+        let modes = &self.report.analysis.modes;
+        let oscillating = modes
+            .iter()
+            .filter(|m| m.class != sulky_modal::Class::RigidBody);
+        oscillating.filter_map(|m| m.freq_hz()).collect()
+    }
+
+    /// Whether no mode grows.
+    pub fn stable(&self) -> bool {
+        self.report.analysis.stable()
+    }
+
+    /// The modes one by one (class, eigenvalue, frequency, damping ratio, shape).
+    pub fn modes(&self) -> &[sulky_modal::Mode] {
+        &self.report.analysis.modes
+    }
+
+    /// What makes each unstable or undamped mode so, naming components and parameters.
+    pub fn diagnosis(&self) -> &[sulky_modal::Diagnosis] {
+        &self.report.diagnosis
+    }
+
+    /// The full analysis (method, tolerances, notes).
+    pub fn analysis(&self) -> &sulky_modal::Analysis {
+        &self.report.analysis
+    }
+
+    /// The report `sulky modes` prints: the verdict, a table of the modes and the diagnosis.
+    pub fn to_text(&self) -> String {
+        self.report.to_text(None)
+    }
+}
+
+/// A simulated trajectory: the time column and, per coordinate `x`, the columns `x` and its
+/// rate `x'`, on the output grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulation {
+    time: Vec<f64>,
+    names: Vec<String>,
+    columns: Vec<Vec<f64>>,
+    /// The method that ran (`dopri5`, `exact`, ...).
+    pub method: &'static str,
+    /// Steps, evaluations, factorisations.
+    pub stats: sulky_ode::Stats,
+    /// What was chosen and what happened, as sentences.
+    pub notes: Vec<String>,
+}
+
+impl Simulation {
+    pub(crate) fn of(sim: sulky_ode::Simulation) -> Simulation {
+        let names: Vec<String> = sim.header().into_iter().skip(1).collect();
+        let columns = (0..names.len()).map(|i| sim.series(i)).collect();
+        Simulation {
+            time: sim.t,
+            names,
+            columns,
+            method: sim.method,
+            stats: sim.stats,
+            notes: sim.notes,
+        }
+    }
+
+    /// The output times (s).
+    pub fn time(&self) -> &[f64] {
+        &self.time
+    }
+
+    /// The column names: every coordinate, then every rate (`theta'`).
+    pub fn columns(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The values of column `name` (a coordinate, or its rate `x'`) at each output time.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        let i = self.names.iter().position(|n| n == name.trim())?;
+        Some(&self.columns[i])
+    }
+}

@@ -1,0 +1,289 @@
+//! The facade against closed forms: a base-excited oscillator m x'' + c (x' − u') + k (x − u) = 0,
+//! whose matrices, eigenvalues λ = −ζω ± iω√(1−ζ²), free vibration, frequency response
+//! H = (k + iωc)/(k − ω²m + iωc), swept amplitudes and optimum are known by hand. Everything
+//! here goes through the crate `sulky` alone.
+
+use std::error::Error as _;
+
+use sulky::{Complex64, Error, Model, SimulateOptions, SweepOptions};
+
+/// m = 2 kg, k = 50 N/m (ω = 5 rad/s), c from ζ = 0.05, driven at 3 rad/s by 2 mm.
+const OSCILLATOR: &str = r#"
+sulky: 1
+name: oscillator
+parameters:
+  m: 2 [kg]
+  k: 50 [N/m]
+  zeta: 0.05
+  c: 2*zeta*sqrt(k*m)
+coordinates:
+  x: {unit: m, initial: 0.01}
+inputs:
+  u: 0.002 [m] * sin(3 [rad/s] * t)
+components:
+  - {type: mass, coordinate: x, value: m}
+  - {type: spring, name: spring, between: [x, u], stiffness: k}
+  - {type: damper, name: damper, between: [x, u], coefficient: c}
+"#;
+
+/// The same oscillator written as Newton's law.
+const NEWTON: &str = r#"
+sulky: 1
+name: oscillator-newton
+parameters:
+  m: 2 [kg]
+  k: 50 [N/m]
+  zeta: 0.05
+  c: 2*zeta*sqrt(k*m)
+coordinates:
+  x: {unit: m, initial: 0.01}
+inputs:
+  u: 0.002 [m] * sin(3 [rad/s] * t)
+equations:
+  x: m*x'' = -c*(x' - u') - k*(x - u)
+"#;
+
+fn oscillator() -> Model {
+    Model::from_yaml_str(OSCILLATOR).unwrap()
+}
+
+fn response(m: f64, c: f64, k: f64, w: f64) -> Complex64 {
+    let num = Complex64::new(k, w * c);
+    let den = Complex64::new(k - w * w * m, w * c);
+    num / den
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1e-300)
+}
+
+#[test]
+fn matrices_and_modes_are_the_closed_form() {
+    let model = oscillator();
+    let mck = model.matrices().unwrap();
+    let c = 2.0 * 0.05 * (50.0_f64 * 2.0).sqrt();
+    assert_eq!(mck.coordinates, ["x"]);
+    assert!(mck.linearised_at.is_none());
+    assert!(close(mck.m[(0, 0)], 2.0, 1e-15));
+    assert!(close(mck.c[(0, 0)], c, 1e-15));
+    assert!(close(mck.k[(0, 0)], 50.0, 1e-15));
+
+    let modes = model.modes().unwrap();
+    assert!(modes.stable());
+    let (w, zeta) = (5.0_f64, 0.05_f64);
+    let mut lambdas = modes.eigenvalues();
+    lambdas.sort_by(|a, b| a.im.total_cmp(&b.im));
+    assert_eq!(lambdas.len(), 2);
+    let damped = w * (1.0 - zeta * zeta).sqrt();
+    assert!(close(lambdas[1].re, -zeta * w, 1e-10));
+    assert!(close(lambdas[1].im, damped, 1e-10));
+    assert!(close(lambdas[0].im, -damped, 1e-10));
+    assert!(close(
+        modes.freq_hz()[0],
+        w / (2.0 * std::f64::consts::PI),
+        1e-10
+    ));
+    assert!(modes.to_text().contains("stable"));
+}
+
+#[test]
+fn a_changed_parameter_carries_its_dependents_and_is_kept() {
+    let model = oscillator().with_parameter("k", 200.0).unwrap();
+    // c = 2ζ√(km) follows k.
+    let c = 2.0 * 0.05 * (200.0_f64 * 2.0).sqrt();
+    assert!(close(model.parameter("c").unwrap(), c, 1e-15));
+    assert!(close(model.matrices().unwrap().c[(0, 0)], c, 1e-15));
+    // Set by name, c keeps its value when k changes again; ζ no longer reaches it.
+    let model = model.with_parameter("c", 1.5).unwrap();
+    let model = model.with_parameter("k", 80.0).unwrap();
+    assert!(close(model.parameter("c").unwrap(), 1.5, 1e-15));
+    assert!(close(model.matrices().unwrap().k[(0, 0)], 80.0, 1e-15));
+    // The same as the file written with those values.
+    let written = OSCILLATOR
+        .replace("k: 50 [N/m]", "k: 80 [N/m]")
+        .replace("c: 2*zeta*sqrt(k*m)", "c: 1.5 [N*s/m]");
+    let fresh = Model::from_yaml_str(&written).unwrap();
+    let (a, b) = (model.modes().unwrap(), fresh.modes().unwrap());
+    assert_eq!(a.eigenvalues(), b.eigenvalues());
+}
+
+#[test]
+fn simulation_is_the_free_vibration_and_follows_a_changed_parameter() {
+    // Undamped and undriven: x = x0 cos(ωt).
+    let text = OSCILLATOR
+        .replace("zeta: 0.05", "zeta: 0")
+        .replace("0.002 [m] * sin(3 [rad/s] * t)", "0 [m]");
+    let mut model = Model::from_yaml_str(&text).unwrap();
+    let options = SimulateOptions {
+        t_end: 3.0,
+        output_step: Some(0.01),
+        ..Default::default()
+    };
+    for (run, w) in [5.0_f64, 10.0].into_iter().enumerate() {
+        if run == 1 {
+            // k = ω² m; the compiled equations of the first run are updated, not rebuilt.
+            model.set_parameter("k", w * w * 2.0).unwrap();
+        }
+        let sim = model.simulate(&options).unwrap();
+        let x = sim.column("x").unwrap();
+        let v = sim.column("x'").unwrap();
+        assert_eq!(sim.columns(), ["x", "x'"]);
+        assert_eq!(sim.time().len(), 301);
+        for ((&t, &x), &v) in sim.time().iter().zip(x).zip(v) {
+            assert!(
+                (x - 0.01 * (w * t).cos()).abs() < 1e-9,
+                "ω = {w}, t = {t}: x = {x}"
+            );
+            assert!(
+                (v + 0.01 * w * (w * t).sin()).abs() < 1e-8,
+                "ω = {w}, t = {t}: v = {v}"
+            );
+        }
+        assert!(sim.column("y").is_none());
+    }
+}
+
+#[test]
+fn frequency_response_is_the_closed_form_for_coordinates_and_forces() {
+    let model = oscillator();
+    let c = 2.0 * 0.05 * 10.0;
+    let omegas = [0.0, 1.0, 3.0, 5.0, 12.0, 100.0];
+    let h = model.frf("u", "x", &omegas).unwrap();
+    let force = model.frf("u", "force(spring)", &omegas).unwrap();
+    let rate = model.frf("u", "x'", &omegas).unwrap();
+    for (k, &w) in omegas.iter().enumerate() {
+        let expect = response(2.0, c, 50.0, w);
+        assert!((h[k] - expect).norm() <= 1e-12 * expect.norm(), "ω = {w}");
+        // The spring's force k (x − u), per unit u, in magnitude (its sign is a convention).
+        let f = 50.0 * (expect - Complex64::new(1.0, 0.0)).norm();
+        assert!(
+            close(force[k].norm(), f, 1e-10),
+            "ω = {w}: {} vs {f}",
+            force[k].norm()
+        );
+        let v = Complex64::new(0.0, w) * expect;
+        assert!(
+            (rate[k] - v).norm() <= 1e-12 * v.norm().max(1e-12),
+            "ω = {w}"
+        );
+    }
+}
+
+#[test]
+fn sweeps_and_optimisation_read_the_ranges_as_the_command_line_does() {
+    let model = oscillator();
+    // amplitude(x) is the steady amplitude under u = 2 mm sin(3t): 2 mm · |H(3)|.
+    let options = SweepOptions {
+        jobs: 2,
+        ..Default::default()
+    };
+    let sweep = model
+        .sweep(&["k=[40, 50, 60]"], &["amplitude(x)"], &options)
+        .unwrap();
+    assert_eq!(sweep.parameters, ["k"]);
+    assert_eq!(sweep.cases, [[40.0], [50.0], [60.0]]);
+    let amplitudes = sweep.column("amplitude(x)").unwrap();
+    for (case, a) in sweep.cases.iter().zip(&amplitudes) {
+        let k = case[0];
+        let c = 2.0 * 0.05 * (k * 2.0).sqrt();
+        let expect = 0.002 * response(2.0, c, k, 3.0).norm();
+        assert!(close(*a, expect, 1e-9), "k = {k}: {a} vs {expect}");
+    }
+    // Above ω²m = 18 N/m the amplitude falls towards 2 mm as k grows: the optimum is the
+    // upper bound.
+    let best = model
+        .minimize(&["k=100..1000"], "amplitude(x)", &Default::default())
+        .unwrap();
+    assert!(close(best.best.values[0], 1000.0, 1e-6), "{:?}", best.best);
+    let c = 2.0 * 0.05 * (2000.0_f64).sqrt();
+    let expect = 0.002 * response(2.0, c, 1000.0, 3.0).norm();
+    assert!(close(best.best.value, expect, 1e-6));
+    assert_eq!(best.sides[0], sulky::study::Side::Upper);
+}
+
+#[test]
+fn newtons_law_and_lagrange_agree() {
+    let lagrange = oscillator();
+    let newton = Model::from_yaml_str(NEWTON).unwrap();
+    assert!(lagrange.compare(&newton).unwrap().equivalent);
+    assert!(lagrange.compare(&lagrange).unwrap().equivalent);
+    let flipped = Model::from_yaml_str(&NEWTON.replace("- k*(x - u)", "+ k*(x - u)")).unwrap();
+    let c = lagrange.compare(&flipped).unwrap();
+    assert!(!c.equivalent);
+    assert!(!c.differences.is_empty());
+}
+
+#[test]
+fn an_analysis_session_derives_once() {
+    let before = sulky::mech::derivations_on_this_thread();
+    let model = oscillator().with_parameter("m", 3.0).unwrap();
+    model.matrices().unwrap();
+    model.modes().unwrap();
+    model.simulate(&SimulateOptions::default()).unwrap();
+    model.frf("u", "force(damper)", &[1.0]).unwrap();
+    model
+        .sweep(&["k=[40, 50]"], &["amplitude(x)"], &SweepOptions::default())
+        .unwrap();
+    model
+        .clone()
+        .with_parameter("k", 10.0)
+        .unwrap()
+        .modes()
+        .unwrap();
+    assert_eq!(sulky::mech::derivations_on_this_thread() - before, 1);
+}
+
+#[test]
+fn errors_name_the_fault_and_keep_their_cause() {
+    fn is_error<E: std::error::Error + Send + Sync + 'static>(_: &E) {}
+    let model = oscillator();
+
+    let e = model.clone().with_parameter("kk", 1.0).unwrap_err();
+    is_error(&e);
+    assert!(matches!(e, Error::Parameter(_)));
+    assert!(
+        e.to_string()
+            .contains("`kk` is not a parameter; the parameters are m, k, zeta, c")
+    );
+    let e = model.clone().with_parameter("k", f64::NAN).unwrap_err();
+    assert!(e.to_string().contains("finite"), "{e}");
+    // A derived value that cannot be computed changes nothing.
+    let mut m = model.clone();
+    let e = m.set_parameter("k", -50.0).unwrap_err();
+    assert!(e.to_string().contains("parameter `c`"), "{e}");
+    assert_eq!(m.parameter("k"), Some(50.0));
+
+    let e = Model::from_yaml_str("sulky: 1\ncoordinates: {x: {unit: m}}\ncomponents:\n  - {type: mass, coordinate: x, value: 2 [kgg]}\n").unwrap_err();
+    assert!(matches!(e, Error::Load(_)));
+    assert!(e.to_string().contains("<string>:4:"), "{e}");
+
+    let e = model.frf("u", "y", &[1.0]).unwrap_err();
+    assert!(e.to_string().contains("`y` is not a coordinate"), "{e}");
+    let cause = e
+        .source()
+        .and_then(|s| s.downcast_ref::<sulky::modal::ModalError>());
+    assert!(cause.is_some(), "{e:?}");
+    let e = model.frf("u", "force(nothing)", &[1.0]).unwrap_err();
+    assert!(e.to_string().contains("nothing"), "{e}");
+    let e = model.frf("u", "x", &[f64::NAN]).unwrap_err();
+    assert!(e.to_string().contains("angular frequencies"), "{e}");
+
+    let bad = SimulateOptions {
+        t_end: -1.0,
+        ..Default::default()
+    };
+    let e = model.simulate(&bad).unwrap_err();
+    assert!(matches!(e, Error::Settings(_)));
+    assert!(e.to_string().contains("end time must be positive"), "{e}");
+
+    let e = model
+        .sweep(&["k=[1, 2"], &["amplitude(x)"], &SweepOptions::default())
+        .unwrap_err();
+    assert!(matches!(e, Error::Range(_)), "{e:?}");
+    let e = model
+        .sweep(&["k=[1, 2]"], &["amplitude(y)"], &SweepOptions::default())
+        .unwrap_err();
+    assert!(matches!(e, Error::Metric(_)), "{e:?}");
+    let e = model.clone().with_initial(&[("y", 0.0, 0.0)]).unwrap_err();
+    assert!(e.to_string().contains("`y` is not a coordinate"), "{e}");
+}
