@@ -102,7 +102,10 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
             point.join(", ")
         );
         if let sulky_modal::Chosen::NoEquilibrium(why) = chosen {
-            eprintln!("note: no static equilibrium: {why}");
+            eprintln!(
+                "note: no static equilibrium: {}",
+                crate::flags::in_modal_flags(why)
+            );
         }
     } else if at != sulky_modal::OperatingPoint::Default {
         eprintln!("note: the model is linear; it needs no operating point, so --at is ignored");

@@ -4,6 +4,40 @@
 //! of the contract scripts rely on: 0 success, 1 a runtime or model error (a malformed
 //! expression included), 2 a usage error (reported by clap), 3 `check` found errors, 4 a solver
 //! failure. JSON field names are documented in `docs/cli.md` and stay stable.
+//!
+//! # Example
+//!
+//! The `sulky` binary is this crate's [`main`] and nothing else. It runs command lines such as
+//!
+//! ```text
+//! sulky check models/examples/sdof.yaml
+//! sulky modes models/examples/sdof.yaml --format json
+//! sulky simulate models/examples/sdof.yaml --t-end 5 -o sdof.csv
+//! sulky sweep models/examples/sdof.yaml --vary 'k=linspace(1000, 9000, 9)' --metric 'amplitude(x)'
+//! ```
+//!
+//! ```no_run
+//! fn main() -> std::process::ExitCode {
+//!     sulky_cli::main()
+//! }
+//! ```
+//!
+//! The grammar is [`Cli`] (clap derive), so a command line can be parsed without running it;
+//! a usage error is exit code 2:
+//!
+//! ```
+//! use clap::Parser;
+//! use sulky_cli::{Cli, Command, Format};
+//!
+//! let argv = ["sulky", "check", "models/examples/sdof.yaml", "--set", "k=60", "--format", "json"];
+//! let cli = Cli::try_parse_from(argv).unwrap();
+//! assert!(matches!(
+//!     cli.command,
+//!     Some(Command::Check(ref a)) if a.set == ["k=60"] && a.format == Format::Json
+//! ));
+//! let usage = Cli::try_parse_from(["sulky", "check", "--no-such-flag"]).unwrap_err();
+//! assert_eq!(usage.exit_code(), 2);
+//! ```
 
 use std::process::ExitCode;
 
@@ -43,6 +77,7 @@ pub(crate) use {out, outln};
 mod args;
 mod equilibrium_cmd;
 mod expr_cmd;
+mod flags;
 mod frf_cmd;
 mod merge_cmd;
 mod model_cmd;
@@ -86,6 +121,7 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure { code, message }) => {
+            let message = flags::in_modal_flags(&message);
             if !message.is_empty() {
                 eprint!("{message}");
                 if !message.ends_with('\n') {

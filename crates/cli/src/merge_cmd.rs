@@ -226,7 +226,7 @@ fn grid_of(part: &Path, m: &Value) -> Result<Grid, Failure> {
         .iter()
         .map(|v| Range::parse(v))
         .collect::<Result<_, _>>()
-        .map_err(fail)?;
+        .map_err(crate::sweep_cmd::fail_vary)?;
     // The same reading of units as the sweep that wrote the shard (its notes were printed then).
     crate::sweep_cmd::read_units(&mut ranges, &model)?;
     expand(&model, &ranges)

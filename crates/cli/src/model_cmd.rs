@@ -309,7 +309,7 @@ pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
                 out["static_residual"] = json!(l.static_residual);
                 out["accelerations"] = json!(l.accelerations);
             }
-            crate::outln!("{out}");
+            crate::outln!("{}", crate::flags::in_modal_flags(&out.to_string()));
         }
         Format::Latex => crate::out!("{}", eom_latex(&mut eq, &assembled)),
         Format::Text => {
@@ -663,7 +663,10 @@ fn linearised_text(l: &sulky_mech::Linearised) -> String {
         point.join("; ")
     );
     if let sulky_mech::Chosen::NoEquilibrium(why) = &l.chosen {
-        out += &format!("note: no static equilibrium: {why}\n");
+        out += &format!(
+            "note: no static equilibrium: {}\n",
+            crate::flags::in_modal_flags(why)
+        );
     }
     if l.matrices.m.n <= TEXT_LIMIT {
         for (name, m) in [

@@ -186,32 +186,32 @@ fn run_passive(
         .iter()
         .map(|v| Bound::parse(v))
         .collect::<Result<_, _>>()
-        .map_err(fail)?;
+        .map_err(crate::sweep_cmd::fail_vary)?;
     for b in &mut bounds {
         let notes = b.read_units(model).map_err(|e| Failure {
             code: crate::output::EXIT_USAGE,
-            message: format!("error: {e}"),
+            message: format!("error: --vary {e}"),
         })?;
         for note in notes {
-            eprintln!("note: {note}");
+            eprintln!("note: --vary {note}");
         }
     }
     let metric =
-        Metric::parse(&args.minimize).map_err(|e| fail(e.replacen("--metric", "--minimize", 1)))?;
+        Metric::parse(&args.minimize).map_err(|e| fail(crate::flags::metric(&e, "--minimize")))?;
     let params = |n: &str| model.parameter(n).map(|p| p.value);
     let space = Space {
         bounds: &bounds,
         parameters: &params,
         units: units(model),
     };
-    space.check().map_err(fail)?;
+    space.check().map_err(crate::sweep_cmd::fail_vary)?;
     let time_domain = metric.parts.iter().any(|p| p.is_time_domain());
     let default_t_end = if time_domain { None } else { Some(1.0) };
     let settings = crate::simulate_cmd::settings(model, &args.solver, default_t_end)?;
     let mut eqs = derive(model).map_err(|d| Failure::error(model.source.render(&d)))?;
     let names: Vec<String> = bounds.iter().map(|b| b.name.clone()).collect();
     let mut evaluator = Evaluator::new(model, &mut eqs, &names, &[metric], settings, args.settle)
-        .map_err(|e| fail(e.replace("--metric", "--minimize")))?;
+        .map_err(|e| fail(crate::flags::metric(&e, "--minimize")))?;
     let path = evaluator.path_description();
     let search = optimize::Settings {
         grid: args.grid.unwrap_or(0),
@@ -231,7 +231,7 @@ fn run_passive(
                 "\n  = help: narrow the --vary intervals, or check the metric with `sulky sweep` at one point"
             }
         };
-        fail(format!("{e}{help}"))
+        fail(crate::flags::in_flags(&format!("{e}{help}")))
     })?;
     Ok((o, path))
 }

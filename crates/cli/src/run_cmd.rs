@@ -181,6 +181,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             Some(&f.failure)
         }
     };
+    let report = crate::flags::in_modal_flags(&report);
     files.insert(0, write(&dir, "report.md", &report)?);
     let files: Vec<PathBuf> = files.iter().map(|f| folder.final_path(f)).collect();
     folder.commit()?;
@@ -208,7 +209,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
                     "notes": sim.notes,
                 });
             }
-            crate::outln!("{out}");
+            crate::outln!("{}", crate::flags::in_modal_flags(&out.to_string()));
         }
         Format::Text | Format::Latex => {
             crate::outln!("sulky run: {} ({})", model.name, model.source.path);
@@ -226,7 +227,10 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
                 );
             }
             match &modes {
-                Ok(r) => crate::out!("\n{}", r.to_text(Some(MODE_ROWS))),
+                Ok(r) => crate::out!(
+                    "\n{}",
+                    crate::flags::in_modal_flags(&r.to_text(Some(MODE_ROWS)))
+                ),
                 Err(e) => crate::outln!("\nno modal analysis: {e}"),
             }
             if let Ok(sim) = &simulation {

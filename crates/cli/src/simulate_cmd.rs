@@ -165,7 +165,7 @@ pub(crate) fn run_simulation(
             } else {
                 EXIT_SOLVER
             },
-            message: format!("error: {error}\n"),
+            message: format!("error: {}\n", crate::flags::in_flags(&error.to_string())),
         },
         partial,
     })?;

@@ -16,6 +16,11 @@ pub(crate) fn fail(message: impl std::fmt::Display) -> Failure {
     Failure::error(format!("error: {message}"))
 }
 
+/// A range or bound that cannot be read, named by the flag that gave it.
+pub(crate) fn fail_vary(e: impl std::fmt::Display) -> Failure {
+    fail(format!("--vary {e}"))
+}
+
 /// Each range read under the rule for values on the command line (a value of another dimension
 /// than its parameter's is a usage error, exit 2); the notes of what was assumed.
 pub(crate) fn read_units(
@@ -24,10 +29,11 @@ pub(crate) fn read_units(
 ) -> Result<Vec<String>, Failure> {
     let mut notes = Vec::new();
     for r in ranges {
-        notes.extend(r.read_units(model).map_err(|e| Failure {
+        let read = r.read_units(model).map_err(|e| Failure {
             code: crate::output::EXIT_USAGE,
-            message: format!("error: {e}"),
-        })?);
+            message: format!("error: --vary {e}"),
+        })?;
+        notes.extend(read.into_iter().map(|n| format!("--vary {n}")));
     }
     Ok(notes)
 }
@@ -56,7 +62,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .iter()
         .map(|v| Range::parse(v))
         .collect::<Result<_, _>>()
-        .map_err(fail)?;
+        .map_err(fail_vary)?;
     for note in read_units(&mut ranges, &model)? {
         eprintln!("note: {note}");
     }
@@ -65,7 +71,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .iter()
         .map(|m| Metric::parse(m))
         .collect::<Result<_, _>>()
-        .map_err(fail)?;
+        .map_err(|e| fail(crate::flags::metric(&e, "--metric")))?;
     if metrics.is_empty() {
         return Err(fail(
             "give at least one --metric, such as 'amplitude(theta)' or 'peak(abs(theta))'",
@@ -92,7 +98,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         settings,
         args.settle,
     )
-    .map_err(fail)?;
+    .map_err(|e| fail(crate::flags::metric(&e, "--metric")))?;
     let path = evaluator.path_description();
     let names: Vec<String> = metrics.iter().map(|m| m.text.clone()).collect();
     let definition = definition(args);
@@ -142,7 +148,11 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         resumed,
         &|d| bar.set_position(d as u64),
         &mut |block| {
+            let failed_before = results.errors.len();
             results.extend(&block);
+            for (_, e) in &mut results.errors[failed_before..] {
+                *e = crate::flags::in_flags(e);
+            }
             let written = Instant::now();
             let rows = block.first..block.first + block.values.len() / block.width.max(1);
             let text = results.csv_rows(&grid, rows);
@@ -251,7 +261,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
 /// The cases of `ranges` (counted first: a sweep too large to run is refused at once).
 pub(crate) fn expand(model: &sulky_model::Model, ranges: &[Range]) -> Result<Grid, Failure> {
     let params = |n: &str| model.parameter(n).map(|p| p.value);
-    Grid::expand(ranges, &params, model.units.resolver()).map_err(fail)
+    Grid::expand(ranges, &params, model.units.resolver()).map_err(fail_vary)
 }
 
 /// What identifies a sweep's rows: its model, its definition and its shard.

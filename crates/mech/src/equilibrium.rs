@@ -281,7 +281,7 @@ impl Equations {
             OperatingPoint::Default if self.coordinates.len() > DEFAULT_SEARCH_LIMIT => (
                 Vec::new(),
                 Chosen::NoEquilibrium(format!(
-                    "it is not searched for above {DEFAULT_SEARCH_LIMIT} coordinates unless asked (--at equilibrium)"
+                    "it is not searched for above {DEFAULT_SEARCH_LIMIT} coordinates unless asked (the operating point `equilibrium`)"
                 )),
             ),
             OperatingPoint::Default => match self.equilibrium(&[]) {

@@ -184,14 +184,14 @@ fn linearisation_note(
         );
         message += &match accelerations {
             Some(a) => format!(
-                "so M, C and K are taken at the accelerations the equations give there ({}): the modes describe small deviations from a motion that is itself accelerating, and hold only briefly. Fix: linearise about an equilibrium (--at equilibrium, or choose one with --at).",
+                "so M, C and K are taken at the accelerations the equations give there ({}): the modes describe small deviations from a motion that is itself accelerating, and hold only briefly. Fix: linearise about an equilibrium (the operating point `equilibrium`, or one chosen with `at`).",
                 at.iter()
                     .zip(a)
                     .map(|((c, _, _), a)| format!("{c}'' = {}", num(*a)))
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
-            None => "and its accelerations could not be solved for (M is singular, or the model too large), so M, C and K are taken at rest: they are not the Jacobian of the motion there. Fix: linearise about an equilibrium (--at equilibrium, or choose one with --at).".to_string(),
+            None => "and its accelerations could not be solved for (M is singular, or the model too large), so M, C and K are taken at rest: they are not the Jacobian of the motion there. Fix: linearise about an equilibrium (the operating point `equilibrium`, or one chosen with `at`).".to_string(),
         };
     }
     Diagnosis {
@@ -499,7 +499,7 @@ fn culprit(
                 ("damper", _) => "make its coefficient positive (a damper's c must be ≥ 0)",
                 ("mass" | "inertia" | "wheel", _) => "make the mass or inertia positive",
                 ("gravity" | "lagrangian", "potential") => {
-                    "the operating point is a maximum of the potential (an inverted pendulum?): linearise about a stable equilibrium with --at, or add stiffness"
+                    "the operating point is a maximum of the potential (an inverted pendulum?): linearise about a stable equilibrium, one chosen with `at`, or add stiffness"
                 }
                 ("force", _) => {
                     "its force grows with the displacement it causes (a follower or destabilising force); check its expression"

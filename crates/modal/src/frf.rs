@@ -60,7 +60,7 @@ impl Grid {
             ));
         }
         if self.logarithmic && self.from_hz <= 0.0 {
-            return bad("a logarithmic grid starts above 0 Hz (use --linear for 0)".into());
+            return bad("a logarithmic grid starts above 0 Hz (a linear one, `logarithmic` false, may start at 0)".into());
         }
         if self.points == 0 || (self.points == 1 && self.from_hz < self.to_hz) {
             return bad("the grid needs at least 2 points (or 1 when from = to)".into());

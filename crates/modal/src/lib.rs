@@ -25,6 +25,48 @@
 //! the matrix entries and the fix; [`Report`] prints the table and the diagnosis as text,
 //! Markdown or JSON. [`frequency_response`] evaluates (K − ω²M + iωC)⁻¹ applied to an input's
 //! columns over a [`Grid`], with the workspace allocated once ([`FrfSolver`]).
+//!
+//! # Example
+//!
+//! A damped mass on a spring has ωₙ = √(k/m) and ζ = c / (2√(km)), and at ωₙ its
+//! receptance from a force is X/F = 1/(iωₙc):
+//!
+//! ```
+//! use sulky_modal::{Class, Grid, Settings, System, Verdict, analyse, c64, frequency_response};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let text = "
+//! sulky: 1
+//! name: damped oscillator
+//! parameters:
+//!   m: 2 [kg]
+//!   k: 50 [N/m]
+//!   c: 2 [N*s/m]
+//! coordinates:
+//!   x: {unit: m}
+//! inputs:
+//!   F: 1 [N] * sin(5 [rad/s] * t)
+//! components:
+//!   - {type: mass, coordinate: x, value: m}
+//!   - {type: spring, between: [x, 0], stiffness: k}
+//!   - {type: damper, between: [x, 0], coefficient: c}
+//!   - {type: force, at: x, value: F}
+//! ";
+//! let model = sulky_model::load_str(text, "<doc>", &[])?;
+//! let system = System::from_model(&model, &[])?;
+//! let analysis = analyse(&system, &Settings::default())?;
+//! assert_eq!(analysis.verdict(), Verdict::AsymptoticallyStable);
+//! let mode = &analysis.modes[0];
+//! assert_eq!(mode.class, Class::Stable);
+//! assert!((mode.natural_frequency.unwrap() - 5.0).abs() < 1e-12); // √(50/2)
+//! assert!((mode.damping_ratio.unwrap() - 0.1).abs() < 1e-12); // 2 / (2·√(50·2))
+//!
+//! let f_n = 5.0 / (2.0 * std::f64::consts::PI);
+//! let grid = Grid { from_hz: f_n, to_hz: f_n, points: 1, logarithmic: false };
+//! let h = frequency_response(&system, "F", "x", &grid)?.values[0];
+//! assert!((h - c64::new(0.0, -0.1)).norm() < 1e-12); // 1 / (i·5·2) m/N
+//! # Ok(())
+//! # }
+//! ```
 
 mod blame;
 mod eigen;

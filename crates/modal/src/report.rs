@@ -209,7 +209,7 @@ impl Report {
         let total = self.analysis.modes.len();
         let shown = self.shown(count);
         if shown < total {
-            format!("({shown} of {total} modes shown; --count {total} shows all)\n")
+            format!("({shown} of {total} modes shown; `count` {total} shows all)\n")
         } else {
             String::new()
         }

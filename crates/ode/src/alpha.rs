@@ -370,7 +370,7 @@ impl Stepper for AlphaMethod {
         options: &Options,
     ) -> Result<(), SolveError> {
         self.h = options.dt.ok_or_else(|| {
-            SolveError::Unsupported(format!("{} is a fixed-step method: give --dt", self.name))
+            SolveError::Unsupported(format!("{} is a fixed-step method: give `dt`", self.name))
         })?;
         self.rtol = options.rtol;
         self.atol = options.atol;

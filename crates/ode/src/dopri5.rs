@@ -540,7 +540,7 @@ impl Stepper for Dopri5 {
     ) -> Result<(), SolveError> {
         if sys.mass().is_some() {
             return Err(SolveError::Unsupported(format!(
-                "{} cannot integrate a system with a singular mass matrix; use --method rodas4",
+                "{} cannot integrate a system with a singular mass matrix; use `method` rodas4",
                 self.name
             )));
         }

@@ -36,7 +36,7 @@ pub enum SolveError {
     },
     /// Newton's method did not converge even at the smallest allowed step.
     #[error(
-        "Newton iterations diverged at t = {t} with step {h:e} after {iterations} iterations (largest correction in {component}); reduce --dt or check the model's stiffness signs"
+        "Newton iterations diverged at t = {t} with step {h:e} after {iterations} iterations (largest correction in {component}); reduce `dt` or check the model's stiffness signs"
     )]
     NewtonDivergence {
         /// Time reached.
@@ -62,7 +62,7 @@ pub enum SolveError {
     },
     /// An explicit method took so many steps for so little time that the problem is stiff.
     #[error(
-        "the problem looks stiff: {method} took {steps} steps to reach t = {t} (step {h:e}, limited by stability, not accuracy, in {component}); use --method rodas4"
+        "the problem looks stiff: {method} took {steps} steps to reach t = {t} (step {h:e}, limited by stability, not accuracy, in {component}); use `method` rodas4"
     )]
     LooksStiff {
         /// Which method.
@@ -78,7 +78,7 @@ pub enum SolveError {
     },
     /// The step budget ran out.
     #[error(
-        "gave up after {steps} steps at t = {t} (step {h:e}); raise --max-steps or loosen the tolerances"
+        "gave up after {steps} steps at t = {t} (step {h:e}); raise `max_steps` or loosen the tolerances"
     )]
     TooManySteps {
         /// Time reached.

@@ -77,7 +77,7 @@ pub struct Exact {
 }
 
 impl Exact {
-    /// The exact stepper; its step is `--dt`, or the output step.
+    /// The exact stepper; its step is `dt`, or the output step.
     pub fn new() -> Self {
         Self::default()
     }
@@ -144,7 +144,7 @@ impl Exact {
                     "the matrix exponential of one {h} s step and the cube of the exponential of a third of it disagree by {} (a trustworthy result agrees to about 1e-12): its rounding would swamp the answer",
                     sulky_expr::shortest(checked.discrepancy)
                 ),
-                fix: "take a shorter step (--dt), or integrate with rodas4".into(),
+                fix: "take a shorter step (`dt`), or integrate with rodas4".into(),
             });
         }
         self.phi = checked.value;
@@ -214,7 +214,7 @@ impl Stepper for Exact {
         let bytes = 10 * d * d * 8;
         if bytes > crate::MEMORY_BUDGET {
             return Err(SolveError::Unsupported(format!(
-                "exact needs about {} for the dense matrix exponential of {d} states, above the {} budget; integrate this model with newmark (--dt), which works on its sparse M, C and K, or dopri5",
+                "exact needs about {} for the dense matrix exponential of {d} states, above the {} budget; integrate this model with newmark (`dt`), which works on its sparse M, C and K, or dopri5",
                 crate::plan::bytes_text(bytes),
                 crate::plan::bytes_text(crate::MEMORY_BUDGET)
             )));

@@ -15,6 +15,42 @@
 //! | `generalized-alpha` | [`generalized_alpha`] | implicit, fixed step, order 2, ρ∞ |
 //! | `rodas4` | [`rodas4`] | linearly implicit (Rosenbrock), adaptive 4(3), L-stable, stiff ODEs and index-1 DAEs with a constant mass matrix |
 //! | `exact` | [`exact`] | matrix exponential of a linear time-invariant model |
+//!
+//! # Example
+//!
+//! A mass on a spring released from x₀ at rest moves as x(t) = x₀·cos(ωt) with ω = √(k/m).
+//! Derive its equations, integrate them with Dormand–Prince, then change k (no new
+//! derivation) and integrate again:
+//!
+//! ```
+//! use sulky_ode::{Mechanical, Options, dopri5::Dopri5, solve};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let text = "
+//! sulky: 1
+//! name: oscillator
+//! parameters:
+//!   m: 2 [kg]
+//!   k: 50 [N/m]
+//! coordinates:
+//!   x: {unit: m, initial: 0.01}
+//! components:
+//!   - {type: mass, coordinate: x, value: m}
+//!   - {type: spring, between: [x, 0], stiffness: k}
+//! ";
+//! let model = sulky_model::load_str(text, "<doc>", &[])?;
+//! let mut mech = Mechanical::new(&mut sulky_mech::derive(&model)?)?;
+//! let options = Options { t_end: 3.0, rtol: 1e-10, atol: 1e-12, ..Options::default() };
+//! for (k, omega) in [(50.0, 5.0_f64), (200.0, 10.0)] {
+//!     mech.set_parameter("k", k)?;
+//!     let y0 = mech.initial_state(); // [x, x']
+//!     let sol = solve(&mut Dopri5::new(), &mut mech, &y0, &options, &mut |_| {})?;
+//!     let (x, v) = (sol.last()[0], sol.last()[1]);
+//!     assert!((x - 0.01 * (omega * 3.0).cos()).abs() < 1e-9);
+//!     assert!((v + 0.01 * omega * (omega * 3.0).sin()).abs() < 1e-8);
+//! }
+//! # Ok(())
+//! # }
+//! ```
 
 #![allow(
     clippy::needless_range_loop,

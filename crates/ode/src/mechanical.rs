@@ -932,7 +932,7 @@ impl Mechanical {
                     format!("{}'", self.names[k - n])
                 };
                 format!(
-                    " ({name} had grown to {big:.3e}: the solution diverged; with an explicit method, a step above its stability limit does this, so try a smaller --dt or an implicit method)"
+                    " ({name} had grown to {big:.3e}: the solution diverged; with an explicit method, a step above its stability limit does this, so try a smaller `dt` or an implicit method)"
                 )
             } else {
                 String::new()

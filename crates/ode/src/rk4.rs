@@ -25,7 +25,7 @@ pub struct Rk4 {
 }
 
 impl Rk4 {
-    /// RK4 with the step given in the options (`--dt`).
+    /// RK4 with the step given in the options (`dt`).
     pub fn new() -> Self {
         Self::default()
     }
@@ -44,12 +44,12 @@ impl Stepper for Rk4 {
     ) -> Result<(), SolveError> {
         if sys.mass().is_some() {
             return Err(SolveError::Unsupported(
-                "rk4 cannot integrate a system with a singular mass matrix; use --method rodas4"
+                "rk4 cannot integrate a system with a singular mass matrix; use `method` rodas4"
                     .into(),
             ));
         }
         self.h = options.dt.ok_or_else(|| {
-            SolveError::Unsupported("rk4 is a fixed-step method: give --dt".into())
+            SolveError::Unsupported("rk4 is a fixed-step method: give `dt`".into())
         })?;
         let n = y0.len();
         self.t0 = options.t0;

@@ -247,7 +247,7 @@ fn check_options(o: &Options, n: usize, y0: &[f64]) -> Result<(), SolveError> {
     }
     if !(o.t0.is_finite() && o.t_end.is_finite() && o.t_end > o.t0) {
         return bad(format!(
-            "the time span [{}, {}] is empty or not finite; give --t-end greater than the start time",
+            "the time span [{}, {}] is empty or not finite; give `t_end` greater than the start time",
             o.t0, o.t_end
         ));
     }
@@ -266,7 +266,7 @@ fn check_options(o: &Options, n: usize, y0: &[f64]) -> Result<(), SolveError> {
     if let Some(h) = o.dt
         && !(h > 0.0 && h.is_finite())
     {
-        return bad(format!("--dt must be positive and finite, not {h}"));
+        return bad(format!("`dt` must be positive and finite, not {h}"));
     }
     if let Some(h) = o.max_dt
         && !(h > 0.0 && h.is_finite())
@@ -277,10 +277,10 @@ fn check_options(o: &Options, n: usize, y0: &[f64]) -> Result<(), SolveError> {
     }
     match o.output {
         Output::Every(s) if !(s > 0.0 && s.is_finite()) => bad(format!(
-            "--output-step must be positive and finite, not {s}"
+            "`output_step` must be positive and finite, not {s}"
         )),
         Output::Every(s) if (o.t_end - o.t0) / s > 1e8 => bad(format!(
-            "--output-step {s} asks for more than 10^8 output rows over [{}, {}]",
+            "`output_step` {s} asks for more than 10^8 output rows over [{}, {}]",
             o.t0, o.t_end
         )),
         Output::Refine(0) => bad("Refine must be at least 1".into()),

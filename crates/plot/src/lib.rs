@@ -8,6 +8,34 @@
 //! [`ColourScale`]). Each returns a [`PlotReport`] that says how many points were drawn and
 //! how many were left out.
 //!
+//! # Example
+//!
+//! The Bode plot of a mass on a spring with ζ = 0.1, H(r) = 1 / (1 − r² + 2iζr) over the
+//! frequency ratio r, written as an 800 × 500 PNG:
+//!
+//! ```
+//! use sulky_plot::{PlotOptions, bode_with};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let r: Vec<f64> = (0..200).map(|i| 10f64.powf(-1.0 + 2.0 * i as f64 / 199.0)).collect();
+//! let (mut magnitude, mut phase) = (Vec::new(), Vec::new());
+//! for &r in &r {
+//!     let (re, im) = (1.0 - r * r, 0.2 * r); // H = 1 / (re + i·im)
+//!     magnitude.push(1.0 / re.hypot(im));
+//!     phase.push(-im.atan2(re).to_degrees());
+//! }
+//! let path = std::env::temp_dir().join(format!("sulky-plot-doc-{}.png", std::process::id()));
+//! let options = PlotOptions { width: 800, height: 500, ..PlotOptions::default() };
+//! let report = bode_with(&path, "SDOF, ζ = 0.1", &r, &magnitude, &phase, &options)?;
+//! assert_eq!((report.points, report.skipped), (200, 0));
+//!
+//! let png = std::fs::read(&path)?;
+//! std::fs::remove_file(&path)?;
+//! assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n"); // the PNG signature
+//! assert_eq!(&png[16..24], [0, 0, 3, 32, 0, 0, 1, 244]); // IHDR: 800 × 500
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! # Design decisions
 //!
 //! **No system fonts.** Charts are drawn by plotters into memory with its `ab_glyph` text

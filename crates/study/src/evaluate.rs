@@ -215,12 +215,12 @@ impl Evaluator {
                         any_time = true;
                         let q = eqs
                             .quantity(model, text)
-                            .map_err(|e| format!("--metric '{}': {e}", m.text))?;
+                            .map_err(|e| format!("metric '{}': {e}", m.text))?;
                         reads_accelerations |= q.reads_accelerations;
                         let e = q.expr;
                         let tape = Tape::compile(&eqs.pool, &[e], &leaves).map_err(|e| {
                             format!(
-                                "--metric '{}': `{}` is not a coordinate, a rate (x'), an acceleration (x''), t or a parameter",
+                                "metric '{}': `{}` is not a coordinate, a rate (x'), an acceleration (x''), t or a parameter",
                                 m.text, e.name
                             )
                         })?;
@@ -231,13 +231,13 @@ impl Evaluator {
                                 weighted = true;
                                 let dt = settings.output_step.ok_or_else(|| {
                                     format!(
-                                        "--metric '{}': a weighted r.m.s. filters the signal sampled evenly: give --output-step (at most 0.002 s)",
+                                        "metric '{}': a weighted r.m.s. filters the signal sampled evenly: give `output_step` (at most 0.002 s)",
                                         m.text
                                     )
                                 })?;
                                 Reduce::WeightedRms(
                                     crate::comfort::WeightingFilter::new(*w, dt).map_err(|e| {
-                                        format!("--metric '{}': --output-step {dt}: {e}", m.text)
+                                        format!("metric '{}': `output_step` {dt}: {e}", m.text)
                                     })?,
                                 )
                             }
@@ -262,7 +262,7 @@ impl Evaluator {
                             .filter(|_| order <= 2)
                             .ok_or_else(|| {
                                 format!(
-                                    "--metric '{}': amplitude needs a coordinate (or its rate x', acceleration x''), one of {}",
+                                    "metric '{}': amplitude needs a coordinate (or its rate x', acceleration x''), one of {}",
                                     m.text,
                                     coordinates.join(", ")
                                 )
@@ -289,14 +289,14 @@ impl Evaluator {
         );
         if too_big && amplitude_of.iter().any(Option::is_some) {
             return Err(format!(
-                "amplitude(...) solves (K − ω²M + iωC)·X = F densely, and for {n} coordinates that needs about {} per worker, above the {} budget; sweep a time-domain metric with a sparse method instead (peak or rms with --method newmark --dt H)",
+                "amplitude(...) solves (K − ω²M + iωC)·X = F densely, and for {n} coordinates that needs about {} per worker, above the {} budget; sweep a time-domain metric with a sparse method instead (peak or rms with `method` newmark and a step `dt`)",
                 bytes_text(dense),
                 bytes_text(sulky_ode::MEMORY_BUDGET)
             ));
         }
         if too_big && any_time && exact && mech.is_linear() {
             return Err(format!(
-                "the exact discretisation of {n} coordinates is dense and needs about {} per worker, above the {} budget; give a sparse method: --method newmark --dt H (or dopri5)",
+                "the exact discretisation of {n} coordinates is dense and needs about {} per worker, above the {} budget; give a sparse method: `method` newmark with a step `dt` (or dopri5)",
                 bytes_text(dense),
                 bytes_text(sulky_ode::MEMORY_BUDGET)
             ));
@@ -304,7 +304,7 @@ impl Evaluator {
         let frequency_parameters = mech.frequency_parameters();
         let frequencies_fixed = !names.iter().any(|n| frequency_parameters.contains(n));
         if amplitude_of.iter().any(Option::is_some) && !mech.is_linear() {
-            return Err("amplitude(...) is a frequency-response metric for linear models; this model is nonlinear: use peak(abs(x)) over a window after --settle instead".into());
+            return Err("amplitude(...) is a frequency-response metric for linear models; this model is nonlinear: use peak(abs(x)) over a window after `settle` instead".into());
         }
         // Amplitude-only sweeps of linear models go through the batched family when the
         // forcing splits exactly into sinusoids of fixed frequencies.

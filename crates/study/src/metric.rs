@@ -50,7 +50,7 @@ pub fn placeholder(k: usize) -> String {
 impl Metric {
     /// Reads a metric.
     pub fn parse(text: &str) -> Result<Metric, String> {
-        let bad = |m: String| format!("--metric '{text}': {m}");
+        let bad = |m: String| format!("metric '{text}': {m}");
         let mut outer = String::new();
         let mut parts = Vec::new();
         let bytes = text.as_bytes();

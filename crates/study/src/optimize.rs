@@ -53,7 +53,7 @@ pub struct Bound {
 
 /// A bound that cannot be read or evaluated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("--vary '{text}': {message}")]
+#[error("'{text}': {message}")]
 pub struct BoundError {
     /// The text as given.
     pub text: String,
@@ -119,12 +119,12 @@ impl Bound {
             (&mut self.lower, "the lower bound"),
             (&mut self.upper, "the upper bound"),
         ] {
-            match crate::quantity::as_parameter(model, "--vary", &name, ast, which).map_err(
-                |message| BoundError {
+            match crate::quantity::as_parameter(model, &name, ast, which).map_err(|message| {
+                BoundError {
                     text: self.text.clone(),
                     message,
-                },
-            )? {
+                }
+            })? {
                 crate::quantity::Reading::AsGiven => {}
                 crate::quantity::Reading::InUnit {
                     ast: with_unit,
@@ -289,13 +289,13 @@ impl Settings {
     /// Checks the settings (`flag` names what the user wrote).
     pub fn validate(&self) -> Result<(), String> {
         if self.grid == 1 {
-            return Err("--grid 1 is a single point: give at least 2 points per variable".into());
+            return Err("`grid` 1 is a single point: give at least 2 points per variable".into());
         }
         if self.starts == 0 {
-            return Err("--starts 0 runs no local search: give at least 1".into());
+            return Err("`starts` 0 runs no local search: give at least 1".into());
         }
         if self.max_evaluations < 4 {
-            return Err("--max-evaluations must be at least 4".into());
+            return Err("`max_evaluations` must be at least 4".into());
         }
         let inside = |v: f64| v > 0.0 && v < 1.0;
         if !inside(self.x_tol) || !inside(self.f_tol) {
@@ -487,14 +487,14 @@ where
     let d = space.len();
     if d == 0 {
         return Err(OptimizeError::Settings(
-            "nothing to vary: give --vary NAME=LOWER..UPPER".into(),
+            "nothing to vary: give a bound NAME=LOWER..UPPER".into(),
         ));
     }
     let n = settings.grid_for(d);
     let points = (n as f64).powi(d as i32);
     if points > MAX_GRID_POINTS as f64 {
         return Err(OptimizeError::Settings(format!(
-            "--grid {n} over {d} variables is {points} points, more than {MAX_GRID_POINTS}: give a smaller --grid"
+            "`grid` {n} over {d} variables is {points} points, more than {MAX_GRID_POINTS}: give a smaller `grid`"
         )));
     }
     let points = points as usize;
@@ -759,7 +759,7 @@ mod tests {
             ("=1..2", "not a parameter name"),
         ] {
             let e = Bound::parse(text).unwrap_err().to_string();
-            assert!(e.starts_with(&format!("--vary '{text}'")), "{e}");
+            assert!(e.starts_with(&format!("'{text}'")), "{e}");
             assert!(e.contains(needle), "{text}: {e}");
         }
         let params = |n: &str| (n == "k" || n == "c").then_some(1.0);

@@ -22,17 +22,11 @@ pub enum Reading {
     },
 }
 
-/// Reads `ast`, given for parameter `name` with `flag` (`what` names the argument in errors,
+/// Reads `ast`, given for parameter `name` (`what` names the argument in errors,
 /// such as `the lower bound`), under the rule above;
 /// an error in words when its dimension is not the parameter's. The argument may use other
 /// parameters (or swept values of them), whose dimensions are their parameters'.
-pub fn as_parameter(
-    model: &Model,
-    flag: &str,
-    name: &str,
-    ast: &Ast,
-    what: &str,
-) -> Result<Reading, String> {
+pub fn as_parameter(model: &Model, name: &str, ast: &Ast, what: &str) -> Result<Reading, String> {
     let Some(p) = model.parameter(name) else {
         return Ok(Reading::AsGiven);
     };
@@ -82,14 +76,14 @@ pub fn as_parameter(
             Ok(Reading::InUnit {
                 ast: parsed,
                 note: format!(
-                    "{flag} {name}: numbers without a unit are read in [{unit}], the unit the model writes `{name}` in"
+                    "{name}: numbers without a unit are read in [{unit}], the unit the model writes `{name}` in"
                 ),
             })
         }
         _ => Ok(Reading::InUnit {
             ast: ast.clone(),
             note: format!(
-                "{flag} {name}: numbers without a unit are read in SI ({}), as `{name}` is defined by an expression",
+                "{name}: numbers without a unit are read in SI ({}), as `{name}` is defined by an expression",
                 p.dim
             ),
         }),

@@ -40,7 +40,7 @@ pub enum Kind {
 
 /// A range that cannot be read or evaluated.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("--vary '{text}': {message}")]
+#[error("'{text}': {message}")]
 pub struct RangeError {
     /// The text as given.
     pub text: String,
@@ -137,7 +137,7 @@ impl Range {
         let name = self.name.clone();
         let mut notes = Vec::new();
         let mut read = |ast: &mut Ast, what: &str| -> Result<(), RangeError> {
-            match quantity::as_parameter(model, "--vary", &name, ast, what).map_err(err)? {
+            match quantity::as_parameter(model, &name, ast, what).map_err(err)? {
                 quantity::Reading::AsGiven => {}
                 quantity::Reading::InUnit {
                     ast: with_unit,
@@ -182,7 +182,7 @@ impl Range {
                     && model.units == UnitSystem::Si
                 {
                     notes.push(format!(
-                        "--vary {name}: logspace's values are powers of ten in [{unit}], the unit the model writes `{name}` in"
+                        "{name}: logspace's values are powers of ten in [{unit}], the unit the model writes `{name}` in"
                     ));
                 }
             }

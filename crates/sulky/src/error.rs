@@ -40,10 +40,10 @@ pub enum Error {
     #[error("{0}")]
     Compare(#[from] sulky_mech::CompareError),
     /// A swept range that cannot be read or evaluated.
-    #[error("{0}")]
+    #[error("the range {0}")]
     Range(#[from] sulky_study::RangeError),
     /// A bound of an optimisation that cannot be read or evaluated.
-    #[error("{0}")]
+    #[error("the bound {0}")]
     Bound(#[from] sulky_study::BoundError),
     /// A metric that cannot be read or evaluated on this model.
     #[error("{0}")]

@@ -181,6 +181,11 @@ fn sweeps_and_optimisation_read_the_ranges_as_the_command_line_does() {
         .sweep(&["k=[40, 50, 60]"], &["amplitude(x)"], &options)
         .unwrap();
     assert_eq!(sweep.parameters, ["k"]);
+    // A bare number is read in the unit the file writes k in, and the note says so.
+    assert_eq!(
+        sweep.notes,
+        ["k: numbers without a unit are read in [N/m], the unit the model writes `k` in"]
+    );
     assert_eq!(sweep.cases, [[40.0], [50.0], [60.0]]);
     let amplitudes = sweep.column("amplitude(x)").unwrap();
     for (case, a) in sweep.cases.iter().zip(&amplitudes) {
@@ -280,6 +285,17 @@ fn errors_name_the_fault_and_keep_their_cause() {
         .sweep(&["k=[1, 2"], &["amplitude(x)"], &SweepOptions::default())
         .unwrap_err();
     assert!(matches!(e, Error::Range(_)), "{e:?}");
+    // The library speaks of the range, not of the command line's flag for it.
+    assert!(e.to_string().starts_with("the range 'k=[1, 2': "), "{e}");
+    let e = model
+        .sweep(&["k=[1 [kg]]"], &["amplitude(x)"], &SweepOptions::default())
+        .unwrap_err();
+    assert!(!e.to_string().contains("--"), "{e}");
+    let e = model
+        .minimize(&["q=1..2"], "amplitude(x)", &Default::default())
+        .unwrap_err();
+    assert!(matches!(e, Error::Bound(_)), "{e:?}");
+    assert!(e.to_string().contains("`q` is not a parameter"), "{e}");
     let e = model
         .sweep(&["k=[1, 2]"], &["amplitude(y)"], &SweepOptions::default())
         .unwrap_err();

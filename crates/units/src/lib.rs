@@ -6,6 +6,37 @@
 //! pieces: [`Dim`], the [unit table](UNITS) with [`resolve`] and [`SiUnits`], and
 //! [`dimension_of`] / [`check_dimension`].
 //!
+//! # Example
+//!
+//! The exact NIST factors (1 ft = 0.3048 m, 1 lbf = 0.45359237 kg × 9.80665 m/s²), unit
+//! literals converted to SI when an expression is lowered, and the dimension of √(k/m):
+//!
+//! ```
+//! use sulky_expr::{Pool, Scope};
+//! use sulky_units::{Dim, SiUnits, dimension_of, resolve_str};
+//! # fn main() -> Result<(), sulky_expr::Diagnostics> {
+//! assert_eq!(resolve_str("ft")?, (0.3048, Dim::LENGTH));
+//! assert_eq!(resolve_str("lbf")?, (4.4482216152605, Dim::FORCE));
+//! assert_eq!(resolve_str("lb")?.1, Dim::MASS); // `lb` is the pound-mass
+//!
+//! let scope = Scope { units: &SiUnits, ..Scope::default() };
+//! let mut pool = Pool::new();
+//! let e = pool.parse("1 [ft] + 12 [in]", &scope)?;
+//! assert!((pool.as_num(e).unwrap() - 0.6096).abs() < 1e-15);
+//!
+//! let symbols = |name: &str| match name {
+//!     "k" => Some(Dim::STIFFNESS),
+//!     "m" => Some(Dim::MASS),
+//!     _ => None,
+//! };
+//! let omega = sulky_expr::parse("sqrt(k/m)")?;
+//! assert_eq!(dimension_of(&omega, &symbols)?, Dim::FREQUENCY);
+//! let wrong = sulky_expr::parse("sqrt(k/m) + 1 [m]")?;
+//! assert!(dimension_of(&wrong, &symbols).is_err());
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! # Design decisions
 //!
 //! **Dimensions are exponent vectors over the seven SI bases plus angle, with exact rational

@@ -1,29 +1,11 @@
 //! Each component's share of M, C, K adds up to the model's matrices, on every component model
 //! in `models/`, and a spring's share is the textbook k·[[1, −1], [−1, 1]].
 
-use std::path::{Path, PathBuf};
-
 use sulky_mech::{component_matrices, derive};
-
-fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let p = entry.path();
-        if p.is_dir() {
-            yaml_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "yaml") {
-            out.push(p);
-        }
-    }
-}
 
 #[test]
 fn component_shares_add_up_to_the_linearised_matrices_on_every_model() {
-    let mut files = Vec::new();
-    yaml_files(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models"),
-        &mut files,
-    );
-    files.sort();
+    let files = crate::model_files();
     let mut checked = 0;
     for file in files {
         let model = sulky_model::load_file(&file, &[]).unwrap_or_else(|e| panic!("{e}"));

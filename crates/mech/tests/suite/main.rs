@@ -7,3 +7,26 @@ mod derive;
 mod stamp;
 mod sympy_golden;
 mod thesis_models;
+
+use std::path::{Path, PathBuf};
+
+/// Every model file under `models/`, sorted.
+fn model_files() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let p = entry.path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|e| e == "yaml") {
+                out.push(p);
+            }
+        }
+    }
+    let mut files = Vec::new();
+    walk(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models"),
+        &mut files,
+    );
+    files.sort();
+    files
+}

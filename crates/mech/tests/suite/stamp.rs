@@ -1,28 +1,10 @@
 //! Stamping and symbolic derivation give the same M, C, K on every linear model in `models/`.
 
-use std::path::{Path, PathBuf};
-
 use sulky_mech::{derive, stamp};
-
-fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let p = entry.path();
-        if p.is_dir() {
-            yaml_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "yaml") {
-            out.push(p);
-        }
-    }
-}
 
 #[test]
 fn stamping_equals_symbolic_derivation_on_every_linear_model() {
-    let mut files = Vec::new();
-    yaml_files(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models"),
-        &mut files,
-    );
-    files.sort();
+    let files = crate::model_files();
     let mut stamped = Vec::new();
     for file in files {
         let model = sulky_model::load_file(&file, &[]).unwrap_or_else(|e| panic!("{e}"));

@@ -120,22 +120,11 @@ fn check(schema: &Value, value: &Value, path: &str, errors: &mut Vec<String>) {
     }
 }
 
-fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let p = entry.path();
-        if p.is_dir() {
-            yaml_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "yaml") {
-            out.push(p);
-        }
-    }
-}
-
 #[test]
 fn every_model_satisfies_the_schema() {
     let schema = sulky_model::schema::schema();
     let mut files = Vec::new();
-    yaml_files(&root().join("models"), &mut files);
+    crate::common::yaml_files(&root().join("models"), &mut files);
     assert!(files.len() >= 10);
     for file in files {
         let text = std::fs::read_to_string(&file).unwrap();

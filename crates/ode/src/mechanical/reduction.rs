@@ -330,7 +330,7 @@ impl Mechanical {
                 .collect();
             if !undamped.is_empty() {
                 self.dae_problem = Some(format!(
-                    "the massless coordinates {} of this nonlinear model carry no damper, so they are neither condensable (sulky condenses only linear models) nor a first-order state: integrate with --method newmark (or hht, generalized-alpha) and --dt, which handle them directly, or give them a small mass",
+                    "the massless coordinates {} of this nonlinear model carry no damper, so they are neither condensable (sulky condenses only linear models) nor a first-order state: integrate with `method` newmark (or hht, generalized-alpha) and `dt`, which handle them directly, or give them a small mass",
                     undamped.join(", ")
                 ));
             }

@@ -176,6 +176,6 @@ fn fixed_step_methods_ask_for_a_step() {
         &mut |_| {},
     )
     .unwrap_err();
-    assert!(err.to_string().contains("--dt"), "{err}");
+    assert!(err.to_string().contains("give `dt`"), "{err}");
     let _ = Stepper::name(&sulky_ode::rk4::Rk4::new());
 }

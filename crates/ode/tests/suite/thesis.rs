@@ -314,7 +314,7 @@ fn nonlinear_massless_node_is_a_dae_for_rodas4_and_direct_for_newmark() {
     let mut m = sulky_ode::Mechanical::new(&mut eqs).unwrap();
     let err = simulate(&mut m, &s, &mut |_| {}).unwrap_err().to_string();
     assert!(
-        err.contains("massless coordinates p") && err.contains("--method newmark"),
+        err.contains("massless coordinates p") && err.contains("`method` newmark"),
         "{err}"
     );
 }

@@ -95,7 +95,7 @@ impl Evaluator {
                     let (peak, sum, count) = acc[j];
                     if count == 0 {
                         return Err(format!(
-                            "no output point after --settle {} (the window ends at {})",
+                            "no output point after `settle` {} (the window ends at {})",
                             self.settle, self.settings.t_end
                         ));
                     }

@@ -58,3 +58,15 @@ pub fn has(rendered: &str, line_col: &str, message: &str) {
 /// A valid preamble: parameters m, k; coordinate x; the rest is appended.
 pub const BASE: &str =
     "sulky: 1\nparameters:\n  m: 2 [kg]\n  k: 100 [N/m]\ncoordinates:\n  x: {unit: m}\n";
+
+/// Appends every model file (`.yaml`, `.yml`) under `dir`, recursively.
+pub fn yaml_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            yaml_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "yaml" || e == "yml") {
+            out.push(path);
+        }
+    }
+}

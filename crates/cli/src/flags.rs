@@ -1,0 +1,89 @@
+//! Library messages name a setting by the field a program sets (`` `dt` ``, `` `max_steps` ``);
+//! on the command line the same setting is a flag (`--dt`, `--max-steps`). [`in_flags`]
+//! rewrites one into the other in the messages of the solver and the studies, at the places
+//! the command line prints them (not in messages about the model, whose own names may
+//! coincide with a setting's).
+
+/// Each setting as library messages write it, and its flag.
+const SETTINGS: [(&str, &str); 9] = [
+    ("`dt`", "--dt"),
+    ("`method`", "--method"),
+    ("`max_steps`", "--max-steps"),
+    ("`t_end`", "--t-end"),
+    ("`output_step`", "--output-step"),
+    ("`settle`", "--settle"),
+    ("`grid`", "--grid"),
+    ("`starts`", "--starts"),
+    ("`max_evaluations`", "--max-evaluations"),
+];
+
+/// How the modal analysis and the operating point name their settings, whole phrases (a lone
+/// `` `at` `` or `` `count` `` could be a name in the model), and the flags for them.
+const PHRASES: [(&str, &str); 4] = [
+    ("the operating point `equilibrium`", "--at equilibrium"),
+    ("one chosen with `at`", "one chosen with --at"),
+    ("modes shown; `count` ", "modes shown; --count "),
+    (
+        "a linear one, `logarithmic` false, may start at 0",
+        "use --linear for 0",
+    ),
+];
+
+/// `text` (a modal report, a diagnosis, a modal or equilibrium error) with the settings of the
+/// analysis named as flags; names of the model are left alone.
+pub(crate) fn in_modal_flags(text: &str) -> String {
+    let mut out = text.to_string();
+    for (phrase, flag) in PHRASES {
+        if out.contains(phrase) {
+            out = out.replace(phrase, flag);
+        }
+    }
+    out
+}
+
+/// `message` with every setting named as its flag.
+pub(crate) fn in_flags(message: &str) -> String {
+    let mut out = in_modal_flags(message);
+    for (field, flag) in SETTINGS {
+        if out.contains(field) {
+            out = out.replace(field, flag);
+        }
+    }
+    out
+}
+
+/// A metric's message (`metric 'rms(x)': ...`), named by the flag that gave the metric
+/// (`--metric`, or `--minimize` for an objective), with its settings as flags.
+pub(crate) fn metric(message: &str, flag: &str) -> String {
+    match message.strip_prefix("metric '") {
+        Some(rest) => in_flags(&format!("{flag} '{rest}")),
+        None => in_flags(message),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_become_flags_and_other_words_stay() {
+        let e = sulky_ode::SolveError::TooManySteps {
+            t: 1.0,
+            h: 1e-3,
+            steps: 10,
+        };
+        let text = in_flags(&e.to_string());
+        assert!(text.contains("raise --max-steps or loosen"), "{text}");
+        assert!(!text.contains('`'), "{text}");
+        assert_eq!(
+            in_flags("rk4 is a fixed-step method: give `dt`"),
+            "rk4 is a fixed-step method: give --dt"
+        );
+        assert_eq!(
+            metric("metric 'rms_wk(x)': give `output_step`", "--minimize"),
+            "--minimize 'rms_wk(x)': give --output-step"
+        );
+        // Names that merely contain a setting's name are not settings.
+        assert_eq!(in_flags("`dt2` and `methods`"), "`dt2` and `methods`");
+    }
+}
