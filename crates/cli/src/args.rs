@@ -37,15 +37,15 @@ pub enum Command {
     /// Join the shards of a sweep, checking every case appears exactly once.
     Merge(MergeArgs),
     /// The best passive parameters (--vary), or the optimal force of an actuator (--actuator).
-    Optimize(crate::optimize_cmd::OptimizeArgs),
+    Optimize(OptimizeArgs),
     /// Are two models the same equations of motion? If not, which terms differ (exit 1).
     Compare(CompareArgs),
     /// Eigenvalues, frequencies, damping ratios, mode shapes, stability classes, diagnosis.
-    Modes(crate::modes_cmd::ModesArgs),
+    Modes(ModesArgs),
     /// The static equilibrium: where the model rests under its constant loads (gravity).
-    Equilibrium(crate::equilibrium_cmd::EquilibriumArgs),
+    Equilibrium(EquilibriumArgs),
     /// Frequency response / transmissibility from an input to a coordinate, as CSV.
-    Frf(crate::frf_cmd::FrfArgs),
+    Frf(FrfArgs),
     /// Print the JSON Schema (draft-07) of the model format.
     Schema(SchemaArgs),
     /// Use the expression engine by hand: evaluate, differentiate, simplify.
@@ -376,4 +376,170 @@ mod tests {
         model.sort_unstable();
         assert_eq!(solver, model);
     }
+}
+
+/// Arguments of `sulky equilibrium`.
+#[derive(Debug, Args)]
+pub struct EquilibriumArgs {
+    /// The model file.
+    pub model: PathBuf,
+    /// Override a parameter: --set k=60 (repeatable; units allowed).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Start Newton's method with this coordinate at this value (SI) instead of its initial
+    /// value: --at theta=3 finds the inverted pendulum (repeatable).
+    #[arg(long = "at", value_name = "COORDINATE=VALUE")]
+    pub at: Vec<String>,
+    /// Text or JSON output.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Arguments of `sulky frf`.
+#[derive(Debug, Args)]
+pub struct FrfArgs {
+    /// The model file.
+    pub model: PathBuf,
+    /// The input that is driven harmonically (a name under `inputs:`: a base motion or a force).
+    #[arg(long, value_name = "U")]
+    pub input: String,
+    /// The response: a coordinate `x`, its velocity `x'` or its acceleration `x''`, the force
+    /// in a spring, damper or force component `force(NAME)`, or an expression linear in them.
+    #[arg(long, value_name = "Y")]
+    pub output: String,
+    /// The first frequency in Hz (default: the power of 10 a decade below the lowest natural
+    /// frequency, 10^(floor(log10 f_min) − 1)).
+    #[arg(long, value_name = "HZ")]
+    pub from: Option<f64>,
+    /// The last frequency in Hz (default: 10^(floor(log10 f_max) + 2), one to two decades
+    /// above the highest natural frequency).
+    #[arg(long, value_name = "HZ")]
+    pub to: Option<f64>,
+    /// How many frequencies.
+    #[arg(long, value_name = "N", default_value_t = 500)]
+    pub points: usize,
+    /// Space the frequencies linearly (default: logarithmically).
+    #[arg(long)]
+    pub linear: bool,
+    /// Override a parameter: --set k=60 (repeatable; units allowed).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Where to linearise a nonlinear model: `equilibrium` (the default, where one is found),
+    /// `initial`, or a coordinate value or rate (SI) with the others at their initial values:
+    /// --at theta=0.1 --at "theta'=0" (repeatable; with `equilibrium`, where its search starts).
+    #[arg(long = "at", value_name = "POINT")]
+    pub at: Vec<String>,
+    /// Write the CSV (or JSON) to this file instead of stdout.
+    #[arg(short = 'o', long = "out", value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Also draw a Bode plot (magnitude in dB and phase against log frequency) into this PNG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// CSV (text) or JSON output.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Arguments of `sulky modes`.
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    /// The model file.
+    pub model: PathBuf,
+    /// Override a parameter: --set k=60 (repeatable; units allowed).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Where to linearise a nonlinear model: `equilibrium` (the default, where one is found),
+    /// `initial`, or a coordinate value or rate (SI) with the others at their initial values:
+    /// --at theta=0.1 --at "theta'=0" (repeatable; with `equilibrium`, where its search starts).
+    #[arg(long = "at", value_name = "POINT")]
+    pub at: Vec<String>,
+    /// How many modes to show (all up to 100 coordinates, else 20); above 3,000 coordinates,
+    /// how many of the lowest modes to compute (default 10).
+    #[arg(long, value_name = "N")]
+    pub count: Option<usize>,
+    /// Write the output to this file instead of stdout.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Text or JSON output.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Arguments of `sulky optimize`.
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    /// The model file.
+    pub model: PathBuf,
+    /// A parameter to tune and its interval: 'k=10..2000', 'c=0..2*sqrt(k*m)' (bounds are
+    /// expressions; later ones may use earlier variables; repeatable).
+    #[arg(long, value_name = "NAME=LOWER..UPPER")]
+    pub vary: Vec<String>,
+    /// What to minimise: a metric as `sulky sweep --metric` reads it (passive), or
+    /// peak(abs(x)), peak(x) or rms(x) of one coordinate (active).
+    #[arg(long, value_name = "EXPR")]
+    pub minimize: String,
+    /// Grid points per variable before the local search (default: the most, up to 21, that
+    /// keep the grid within 10,000 points: 21 for up to three variables, 10 for four).
+    #[arg(long, value_name = "N")]
+    pub grid: Option<usize>,
+    /// How many grid points start a local search.
+    #[arg(long, value_name = "N")]
+    pub starts: Option<usize>,
+    /// The most evaluations of each local search.
+    #[arg(long, value_name = "N", default_value_t = 2000)]
+    pub max_evaluations: usize,
+    /// The input whose force is chosen (active mode); its definition in the model is the
+    /// passive value.
+    #[arg(long, value_name = "INPUT")]
+    pub actuator: Option<String>,
+    /// The actuator's bound: 'abs(F3) <= 50' (an expression of the parameters; units
+    /// allowed).
+    #[arg(long, value_name = "abs(INPUT) <= FMAX")]
+    pub limit: Option<String>,
+    /// How the force is written: a sinusoid at the excitation frequency (steady state) or
+    /// piecewise linear over the window (transient).
+    #[arg(long, alias = "parametrize", value_enum)]
+    pub parametrise: Option<Parametrise>,
+    /// Pieces of the piecewise-linear force (default 100).
+    #[arg(long, value_name = "N")]
+    pub pieces: Option<usize>,
+    /// The input phases are measured against (default: the first other input that is a
+    /// sinusoid at the excitation frequency).
+    #[arg(long, value_name = "INPUT")]
+    pub excitation: Option<String>,
+    /// The actuator's angular frequency in rad/s (default: the forcing's only one; units
+    /// allowed, such as '3.776 [Hz]').
+    #[arg(long, value_name = "W")]
+    pub frequency: Option<String>,
+    /// Ignore the simulated window before this time (s).
+    #[arg(long, default_value_t = 0.0, value_parser = crate::args::seconds)]
+    pub settle: f64,
+    /// How to integrate (for time-domain metrics and the piecewise-linear force).
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// Override a parameter: --set m=60 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Worker threads for the grid (0: one per core; at most 256).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=256))]
+    pub jobs: u16,
+    /// Write the result here instead of stdout.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Draw the response (passive, optimal, out of phase) and the force into this PNG
+    /// (active mode).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Text or JSON.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// The forms of the actuator force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Parametrise {
+    /// a·sin ωt + b·cos ωt at the excitation frequency.
+    Harmonic,
+    /// Linear between evenly spaced nodes over [0, T].
+    PiecewiseLinear,
 }

@@ -1,33 +1,13 @@
 //! `sulky equilibrium`: the static equilibrium of a model (where it rests under its constant
 //! loads, such as gravity), and `simulate --from equilibrium`'s starting state.
 
-use std::path::PathBuf;
-
-use clap::Args;
 use serde_json::json;
 use sulky_mech::{Equations, Equilibrium, derive};
 use sulky_model::{Model, UnitSystem};
 
 use crate::Failure;
-use crate::args::Format;
+use crate::args::{EquilibriumArgs, Format};
 use crate::model_cmd::{load, print_warnings};
-
-/// Arguments of `sulky equilibrium`.
-#[derive(Debug, Args)]
-pub struct EquilibriumArgs {
-    /// The model file.
-    pub model: PathBuf,
-    /// Override a parameter: --set k=60 (repeatable; units allowed).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub set: Vec<String>,
-    /// Start Newton's method with this coordinate at this value (SI) instead of its initial
-    /// value: --at theta=3 finds the inverted pendulum (repeatable).
-    #[arg(long = "at", value_name = "COORDINATE=VALUE")]
-    pub at: Vec<String>,
-    /// Text or JSON output.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-}
 
 /// The equilibrium of `eq` from its initial positions with `start` moved, or the error in words
 /// (exit 1).

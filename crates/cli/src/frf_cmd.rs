@@ -4,65 +4,17 @@
 //! after the CSV is written: load the model, [`response`] (the grid and the solve), [`emit`]
 //! (CSV or JSON to stdout or `-o FILE`).
 
-use std::path::PathBuf;
-
-use clap::Args;
 use serde_json::json;
 use sulky_mech::derive;
 use sulky_modal::{Class, FrequencyResponse, FrfSolver, Grid, Settings, System, analyse};
 use sulky_model::Model;
 
 use crate::Failure;
-use crate::args::Format;
+use crate::args::{Format, FrfArgs};
 use crate::model_cmd::{load, print_warnings};
 
 /// Exit code of a usage error (the same as clap's).
 const EXIT_USAGE: u8 = 2;
-
-/// Arguments of `sulky frf`.
-#[derive(Debug, Args)]
-pub struct FrfArgs {
-    /// The model file.
-    pub model: PathBuf,
-    /// The input that is driven harmonically (a name under `inputs:`: a base motion or a force).
-    #[arg(long, value_name = "U")]
-    pub input: String,
-    /// The response: a coordinate `x`, its velocity `x'` or its acceleration `x''`, the force
-    /// in a spring, damper or force component `force(NAME)`, or an expression linear in them.
-    #[arg(long, value_name = "Y")]
-    pub output: String,
-    /// The first frequency in Hz (default: the power of 10 a decade below the lowest natural
-    /// frequency, 10^(floor(log10 f_min) − 1)).
-    #[arg(long, value_name = "HZ")]
-    pub from: Option<f64>,
-    /// The last frequency in Hz (default: 10^(floor(log10 f_max) + 2), one to two decades
-    /// above the highest natural frequency).
-    #[arg(long, value_name = "HZ")]
-    pub to: Option<f64>,
-    /// How many frequencies.
-    #[arg(long, value_name = "N", default_value_t = 500)]
-    pub points: usize,
-    /// Space the frequencies linearly (default: logarithmically).
-    #[arg(long)]
-    pub linear: bool,
-    /// Override a parameter: --set k=60 (repeatable; units allowed).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub set: Vec<String>,
-    /// Where to linearise a nonlinear model: `equilibrium` (the default, where one is found),
-    /// `initial`, or a coordinate value or rate (SI) with the others at their initial values:
-    /// --at theta=0.1 --at "theta'=0" (repeatable; with `equilibrium`, where its search starts).
-    #[arg(long = "at", value_name = "POINT")]
-    pub at: Vec<String>,
-    /// Write the CSV (or JSON) to this file instead of stdout.
-    #[arg(short = 'o', long = "out", value_name = "FILE")]
-    pub out: Option<PathBuf>,
-    /// Also draw a Bode plot (magnitude in dB and phase against log frequency) into this PNG.
-    #[arg(long)]
-    pub plot: Option<PathBuf>,
-    /// CSV (text) or JSON output.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-}
 
 pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     if args.format == Format::Latex {

@@ -1,43 +1,15 @@
 //! `sulky modes`: eigenvalues, frequencies, damping ratios, mode shapes, stability classes and
 //! the diagnosis; and the stability verdict that `sulky check` prints.
 
-use std::path::PathBuf;
-
-use clap::Args;
 use sulky_modal::{Report, Settings, System};
 use sulky_model::Model;
 
 use crate::Failure;
-use crate::args::Format;
+use crate::args::{Format, ModesArgs};
 use crate::model_cmd::{load, operating_point, print_warnings};
 
 /// Exit code of a usage error (the same as clap's).
 const EXIT_USAGE: u8 = 2;
-
-/// Arguments of `sulky modes`.
-#[derive(Debug, Args)]
-pub struct ModesArgs {
-    /// The model file.
-    pub model: PathBuf,
-    /// Override a parameter: --set k=60 (repeatable; units allowed).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub set: Vec<String>,
-    /// Where to linearise a nonlinear model: `equilibrium` (the default, where one is found),
-    /// `initial`, or a coordinate value or rate (SI) with the others at their initial values:
-    /// --at theta=0.1 --at "theta'=0" (repeatable; with `equilibrium`, where its search starts).
-    #[arg(long = "at", value_name = "POINT")]
-    pub at: Vec<String>,
-    /// How many modes to show (all up to 100 coordinates, else 20); above 3,000 coordinates,
-    /// how many of the lowest modes to compute (default 10).
-    #[arg(long, value_name = "N")]
-    pub count: Option<usize>,
-    /// Write the output to this file instead of stdout.
-    #[arg(short, long, value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Text or JSON output.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-}
 
 /// The system of a model for modal analysis, with `--at` applied (and a note when a linear
 /// model is given one).

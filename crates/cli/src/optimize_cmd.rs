@@ -1,10 +1,8 @@
 //! `sulky optimize`: the best passive parameters (`--vary`) or the optimal force of an actuator
 //! (`--actuator`), as text or JSON on stdout or `-o FILE`.
 
-use std::path::PathBuf;
 use std::time::Instant;
 
-use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use sulky_mech::derive;
 use sulky_study::active::{self, Active, Force, Limit, Parametrisation, Problem, Sinusoid};
@@ -12,86 +10,7 @@ use sulky_study::optimize::{self, Bound, Optimum, Space};
 use sulky_study::{Evaluator, Metric};
 
 use crate::Failure;
-use crate::args::{Format, SolverArgs};
-
-/// Arguments of `sulky optimize`.
-#[derive(Debug, Args)]
-pub struct OptimizeArgs {
-    /// The model file.
-    pub model: PathBuf,
-    /// A parameter to tune and its interval: 'k=10..2000', 'c=0..2*sqrt(k*m)' (bounds are
-    /// expressions; later ones may use earlier variables; repeatable).
-    #[arg(long, value_name = "NAME=LOWER..UPPER")]
-    pub vary: Vec<String>,
-    /// What to minimise: a metric as `sulky sweep --metric` reads it (passive), or
-    /// peak(abs(x)), peak(x) or rms(x) of one coordinate (active).
-    #[arg(long, value_name = "EXPR")]
-    pub minimize: String,
-    /// Grid points per variable before the local search (default: the most, up to 21, that
-    /// keep the grid within 10,000 points: 21 for up to three variables, 10 for four).
-    #[arg(long, value_name = "N")]
-    pub grid: Option<usize>,
-    /// How many grid points start a local search.
-    #[arg(long, value_name = "N")]
-    pub starts: Option<usize>,
-    /// The most evaluations of each local search.
-    #[arg(long, value_name = "N", default_value_t = 2000)]
-    pub max_evaluations: usize,
-    /// The input whose force is chosen (active mode); its definition in the model is the
-    /// passive value.
-    #[arg(long, value_name = "INPUT")]
-    pub actuator: Option<String>,
-    /// The actuator's bound: 'abs(F3) <= 50' (an expression of the parameters; units
-    /// allowed).
-    #[arg(long, value_name = "abs(INPUT) <= FMAX")]
-    pub limit: Option<String>,
-    /// How the force is written: a sinusoid at the excitation frequency (steady state) or
-    /// piecewise linear over the window (transient).
-    #[arg(long, alias = "parametrize", value_enum)]
-    pub parametrise: Option<Parametrise>,
-    /// Pieces of the piecewise-linear force (default 100).
-    #[arg(long, value_name = "N")]
-    pub pieces: Option<usize>,
-    /// The input phases are measured against (default: the first other input that is a
-    /// sinusoid at the excitation frequency).
-    #[arg(long, value_name = "INPUT")]
-    pub excitation: Option<String>,
-    /// The actuator's angular frequency in rad/s (default: the forcing's only one; units
-    /// allowed, such as '3.776 [Hz]').
-    #[arg(long, value_name = "W")]
-    pub frequency: Option<String>,
-    /// Ignore the simulated window before this time (s).
-    #[arg(long, default_value_t = 0.0, value_parser = crate::args::seconds)]
-    pub settle: f64,
-    /// How to integrate (for time-domain metrics and the piecewise-linear force).
-    #[command(flatten)]
-    pub solver: SolverArgs,
-    /// Override a parameter: --set m=60 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub set: Vec<String>,
-    /// Worker threads for the grid (0: one per core; at most 256).
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=256))]
-    pub jobs: u16,
-    /// Write the result here instead of stdout.
-    #[arg(short, long)]
-    pub output: Option<PathBuf>,
-    /// Draw the response (passive, optimal, out of phase) and the force into this PNG
-    /// (active mode).
-    #[arg(long)]
-    pub plot: Option<PathBuf>,
-    /// Text or JSON.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
-}
-
-/// The forms of the actuator force.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Parametrise {
-    /// a·sin ωt + b·cos ωt at the excitation frequency.
-    Harmonic,
-    /// Linear between evenly spaced nodes over [0, T].
-    PiecewiseLinear,
-}
+use crate::args::{Format, OptimizeArgs, Parametrise};
 
 fn fail(message: impl std::fmt::Display) -> Failure {
     Failure::error(format!("error: {message}"))

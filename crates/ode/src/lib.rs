@@ -57,29 +57,17 @@
     reason = "index loops over several parallel arrays read clearer in numerical kernels"
 )]
 
-mod affine;
-pub mod alpha;
-pub mod dopri5;
-mod error;
-pub mod exact;
-pub mod expm;
-pub mod factor;
-pub mod generalized_alpha;
-pub mod harmonic;
-pub mod hht;
-pub mod linalg;
-mod linear_rhs;
-mod mechanical;
-pub mod newmark;
-mod outputs;
-mod plan;
-pub mod rk4;
-pub mod rodas4;
-mod rows;
-mod solve;
-pub mod sparse;
-mod stats;
-mod system;
+// The source is grouped by role: `methods/` (one file per method), `driver/` (the solve loop
+// and the plan from settings to a trajectory) and `problem/` (the compiled model and the
+// linear algebra under it). The modules keep their paths at the crate root.
+mod driver;
+mod methods;
+mod problem;
+
+use driver::{error, outputs, plan, solve, stats};
+pub use methods::{alpha, dopri5, exact, expm, generalized_alpha, hht, newmark, rk4, rodas4};
+use problem::{affine, linear_rhs, mechanical, rows, system};
+pub use problem::{factor, harmonic, linalg, sparse};
 
 pub use error::{EvalError, SolveError};
 

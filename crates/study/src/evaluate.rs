@@ -16,11 +16,16 @@ use sulky_mech::Equations;
 use sulky_model::{Model, ParameterDefinitions};
 use sulky_ode::{Mechanical, Settings, simulate};
 
-use crate::family::{self, Family, LANES, NOT_HARMONIC};
 use crate::metric::{Metric, Part, placeholder};
-use crate::transient::{LinearPart, Outcome, Transient, linear_part};
+use fast_amplitude::{self as family, Family, LANES, NOT_HARMONIC};
+use fast_transient::{LinearPart, Outcome, Transient, linear_part};
 
 mod case;
+// The two fast paths of linear models: amplitudes of a whole block of cases at once through
+// the model written as a function of the swept parameters, and peak/rms without a general
+// simulation per case.
+mod fast_amplitude;
+mod fast_transient;
 pub(crate) use case::complex_solve;
 
 /// The memory of the dense fast paths for n coordinates: complex n×n matrices and the exact
@@ -323,7 +328,7 @@ impl Evaluator {
             None
         };
         // Time-domain-only sweeps of linear models with metrics linear in the state go through
-        // the family and the written-out exact discretisation (crate::transient).
+        // the family and the written-out exact discretisation (`fast_transient.rs`).
         let time_only = !reductions.is_empty() && reductions.iter().all(Option::is_some);
         let exact = matches!(
             settings.method,

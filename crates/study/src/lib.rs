@@ -59,7 +59,6 @@ pub mod active;
 pub mod comfort;
 mod conic;
 pub mod evaluate;
-mod family;
 pub mod grid;
 pub mod metric;
 pub mod optimize;
@@ -67,7 +66,6 @@ pub mod quantity;
 pub mod range;
 pub mod sweep;
 pub mod table;
-mod transient;
 
 pub use active::{Active, ActiveError, Force, Limit, Objective, Parametrisation, Problem};
 pub use conic::SolverReport;

@@ -1,7 +1,7 @@
 //! `peak(...)` and `rms(...)` of linear models without a general simulation per case.
 //!
 //! For a linear model M q'' + C q' + K q = F(t) whose forcing F is a constant plus sinusoids
-//! (see [`crate::family`]), the response is exactly x(t) = x_p(t) + e(t): the steady state
+//! (see [`super::fast_amplitude`]), the response is exactly x(t) = x_p(t) + e(t): the steady state
 //! x_p (the constant's static deflection K⁻¹F₀ plus Re[X_j e^{iω_j t}] with
 //! X_j = (K − ω_j²M + iω_j C)⁻¹ F̂_j) and the transient e' = A e, e(0) = x(0) − x_p(0), with A the
 //! state matrix. On the output grid t_k = k·h the transient is e_k = Φ^k e_0 with Φ = e^{A h},
@@ -33,8 +33,8 @@
 use sulky_expr::{Expr, Func, Leaf, Node, Pool};
 use sulky_ode::linalg::{Dense, Lu};
 
+use super::fast_amplitude::Family;
 use crate::evaluate::complex_solve;
-use crate::family::Family;
 
 /// A metric part that is linear in the state: g·[q, q'] + g₀, its absolute value (`peak`
 /// only), reduced by maximum or root mean square.

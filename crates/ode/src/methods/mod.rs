@@ -1,0 +1,11 @@
+//! The integration methods: each implements [`crate::Stepper`] and runs under the driver.
+
+pub mod alpha;
+pub mod dopri5;
+pub mod exact;
+pub mod expm;
+pub mod generalized_alpha;
+pub mod hht;
+pub mod newmark;
+pub mod rk4;
+pub mod rodas4;
