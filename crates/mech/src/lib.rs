@@ -15,6 +15,7 @@
 //! forcing when the residuals are linear in the coordinates and their rates.
 
 mod assemble;
+mod budget;
 pub mod compare;
 mod compile;
 mod component;
@@ -31,6 +32,7 @@ pub use assemble::{
     Assembled, Dynamics, InputColumns, MASS_RTOL, NumericMatrices, NumericMatrix, SymbolicMatrix,
     negligible_mass,
 };
+pub use budget::{MEMORY_BUDGET, bytes_text};
 pub use compare::{CompareError, Comparison, Difference, Measure, Variable, compare};
 pub use compile::Compiled;
 pub use contributions::{ComponentMatrices, component_matrices};

@@ -175,6 +175,16 @@ impl FrfSolver {
     /// `x'`, `x''` for its velocity and acceleration). Unknown names are errors that list the
     /// choices.
     pub fn new(system: &System, input: &str, output: &str) -> Result<FrfSolver, ModalError> {
+        // M, C, K as dense real matrices and the dynamic stiffness as a complex one.
+        let bytes = 40 * (system.len() as u64).pow(2);
+        if bytes > sulky_mech::MEMORY_BUDGET {
+            return Err(ModalError::TooLarge(format!(
+                "the frequency response solves (K − ω²M + iωC)·X = F densely, and for {} coordinates that needs about {}, above the {} budget; a simulation with a sparse method (newmark) gives the steady response instead",
+                system.len(),
+                sulky_mech::bytes_text(bytes),
+                sulky_mech::bytes_text(sulky_mech::MEMORY_BUDGET)
+            )));
+        }
         let inputs = system.inputs.as_ref().map_err(|why| {
             ModalError::Port(format!(
                 "the inputs cannot be used for a frequency response: {why}"

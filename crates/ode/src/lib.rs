@@ -71,9 +71,6 @@ pub use problem::{factor, harmonic, linalg, sparse};
 
 pub use error::{EvalError, SolveError};
 
-/// The most memory a solve's matrices may take (1 GiB). A method whose matrices would need more
-/// refuses at its start, before allocating, with the figure and the methods that fit.
-pub const MEMORY_BUDGET: u64 = 1 << 30;
 pub use linear_rhs::{LinearRhs, MAX_FIXED, Wave};
 pub use mechanical::{Lti, Mechanical};
 pub use outputs::Outputs;
@@ -83,4 +80,7 @@ pub use plan::{
 };
 pub use solve::{Options, Output, Solution, Stepper, solve, solve_partial};
 pub use stats::Stats;
+/// The most memory a solve's matrices may take (1 GiB). A method whose matrices would need more
+/// refuses at its start, before allocating, with the figure and the methods that fit.
+pub use sulky_mech::MEMORY_BUDGET;
 pub use system::{JacobianWork, SecondOrder, System};

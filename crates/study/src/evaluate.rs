@@ -35,10 +35,7 @@ fn dense_bytes(n: usize) -> u64 {
     16 * n * n * 4
 }
 
-/// A byte count in binary units.
-fn bytes_text(bytes: u64) -> String {
-    format!("{:.1} GiB", bytes as f64 / f64::from(1u32 << 30))
-}
+use sulky_mech::bytes_text;
 
 /// The metric values of one case, inline up to four metrics (no allocation per case).
 pub type Values = smallvec::SmallVec<[f64; 4]>;

@@ -10,7 +10,7 @@ use sulky_modal::{FrfSolver, System};
 use sulky_ode::Mechanical;
 
 use crate::error::{Error, Result};
-use crate::results::{Matrices, Modes, Simulation};
+use crate::results::{Matrices, Mck, Modes, Simulation, SparseMatrices, dense, sparse};
 use crate::studies::{OptimizeOptions, Sweep, SweepOptions};
 use crate::{Comparison, Complex64, Equilibrium, ModalOptions, Optimum, SimulateOptions};
 
@@ -227,11 +227,28 @@ impl Model {
         )?)
     }
 
-    /// Numeric M, C and K at the current parameters (of the linearisation, for a nonlinear
-    /// model; [`Matrices::linearised_at`] says about which point).
+    /// Numeric M, C and K at the current parameters, dense (of the linearisation, for a
+    /// nonlinear model; [`Matrices::linearised_at`] says about which point). Three dense n×n
+    /// matrices must fit in [`sulky_ode::MEMORY_BUDGET`] (1 GiB, about 6,600 coordinates);
+    /// above it this is an [`Error::TooLarge`] and [`Model::sparse_matrices`] gives them.
     pub fn matrices(&self) -> Result<Matrices> {
+        let n = self.lock().equations.coordinates.len() as u64;
+        let bytes = 3 * 8 * n * n;
+        if bytes > sulky_ode::MEMORY_BUDGET {
+            return Err(Error::TooLarge(format!(
+                "dense M, C and K of {n} coordinates take {} MiB, above the {} MiB budget: use `sparse_matrices`",
+                bytes >> 20,
+                sulky_ode::MEMORY_BUDGET >> 20
+            )));
+        }
         let mut st = self.lock();
-        Ok(Matrices::of(&Model::system(&mut st, &self.file)?))
+        Ok(Mck::of(&Model::system(&mut st, &self.file)?, dense))
+    }
+
+    /// Numeric M, C and K as sparse matrices (compressed columns), for a model of any size.
+    pub fn sparse_matrices(&self) -> Result<SparseMatrices> {
+        let mut st = self.lock();
+        Ok(Mck::of(&Model::system(&mut st, &self.file)?, sparse))
     }
 
     /// Modes and stability with the default settings, with the diagnosis of anything unstable.

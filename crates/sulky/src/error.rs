@@ -13,11 +13,14 @@ pub enum Error {
     /// The equations of motion cannot be derived from a valid model: the diagnostics, located
     /// in the file as a load error's are.
     #[error("the equations of motion cannot be derived:\n{0}")]
-    Derive(sulky_model::LoadError),
+    Derive(#[source] sulky_model::LoadError),
     /// A parameter that does not exist, or a value it cannot take (or that a parameter defined
     /// from it cannot be computed with).
     #[error("{0}")]
     Parameter(String),
+    /// The request would take more memory than the budget (the figure and the alternative).
+    #[error("{0}")]
+    TooLarge(String),
     /// A name or expression the model does not know: a coordinate, input, output or quantity.
     #[error("{0}")]
     Name(String),

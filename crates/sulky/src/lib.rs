@@ -75,7 +75,7 @@ mod studies;
 
 pub use compiled::Model;
 pub use error::{Error, Result};
-pub use results::{Matrices, Modes, Simulation};
+pub use results::{Matrices, Mck, Modes, Simulation, SparseMatrices};
 pub use studies::{OptimizeOptions, Sweep, SweepOptions};
 
 /// A complex number, as faer's and num-complex's `Complex<f64>`.

@@ -2,22 +2,24 @@
 //! [`Simulation`].
 
 use faer::Mat;
+use faer::sparse::{SparseColMat, Triplet};
 use sulky_mech::NumericMatrix;
 use sulky_modal::{Origin, Report, System};
 
 use crate::Complex64;
 
-/// Numeric M, C and K, dense, in coordinate order: M q'' + C q' + K q = F.
+/// Numeric M, C and K in coordinate order, M q'' + C q' + K q = F, as matrices of type `T`:
+/// [`Matrices`] (dense) or [`SparseMatrices`].
 #[derive(Clone, Debug)]
-pub struct Matrices {
+pub struct Mck<T> {
     /// The coordinates: row and column `i` belong to `coordinates[i]`.
     pub coordinates: Vec<String>,
     /// The mass matrix.
-    pub m: Mat<f64>,
+    pub m: T,
     /// The damping matrix.
-    pub c: Mat<f64>,
+    pub c: T,
     /// The stiffness matrix.
-    pub k: Mat<f64>,
+    pub k: T,
     /// For a nonlinear model, the point it was linearised about: `(coordinate, value, rate)`
     /// in SI; `None` for a linear model, whose matrices are its own.
     pub linearised_at: Option<Vec<(String, f64, f64)>>,
@@ -25,7 +27,31 @@ pub struct Matrices {
     pub notes: Vec<String>,
 }
 
-fn dense(m: &NumericMatrix) -> Mat<f64> {
+/// Dense M, C and K ([`Model::matrices`](crate::Model::matrices)).
+pub type Matrices = Mck<Mat<f64>>;
+
+/// Sparse M, C and K, compressed columns, for models too large to hold densely
+/// ([`Model::sparse_matrices`](crate::Model::sparse_matrices)).
+pub type SparseMatrices = Mck<SparseColMat<usize, f64>>;
+
+impl<T> Mck<T> {
+    pub(crate) fn of(system: &System, convert: fn(&NumericMatrix) -> T) -> Mck<T> {
+        let linearised_at = match &system.origin {
+            Origin::Linearised { at, .. } => Some(at.clone()),
+            _ => None,
+        };
+        Mck {
+            coordinates: system.coordinates.clone(),
+            m: convert(&system.matrices.m),
+            c: convert(&system.matrices.c),
+            k: convert(&system.matrices.k),
+            linearised_at,
+            notes: system.notes.clone(),
+        }
+    }
+}
+
+pub(crate) fn dense(m: &NumericMatrix) -> Mat<f64> {
     let mut out = Mat::zeros(m.n, m.n);
     for (i, row) in m.rows.iter().enumerate() {
         for &(j, v) in row {
@@ -35,21 +61,15 @@ fn dense(m: &NumericMatrix) -> Mat<f64> {
     out
 }
 
-impl Matrices {
-    pub(crate) fn of(system: &System) -> Matrices {
-        let linearised_at = match &system.origin {
-            Origin::Linearised { at, .. } => Some(at.clone()),
-            _ => None,
-        };
-        Matrices {
-            coordinates: system.coordinates.clone(),
-            m: dense(&system.matrices.m),
-            c: dense(&system.matrices.c),
-            k: dense(&system.matrices.k),
-            linearised_at,
-            notes: system.notes.clone(),
-        }
-    }
+pub(crate) fn sparse(m: &NumericMatrix) -> SparseColMat<usize, f64> {
+    let entries: Vec<Triplet<usize, usize, f64>> = m
+        .rows
+        .iter()
+        .enumerate()
+        .flat_map(|(i, row)| row.iter().map(move |&(j, v)| Triplet::new(i, j, v)))
+        .collect();
+    // Indices come from an n×n matrix, each entry once: the pattern is always valid.
+    SparseColMat::try_new_from_triplets(m.n, m.n, &entries).expect("a valid n×n pattern")
 }
 
 /// Modes and stability: every eigenvalue with its class, the modes with their frequencies,

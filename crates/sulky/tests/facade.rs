@@ -87,6 +87,47 @@ fn matrices_and_modes_are_the_closed_form() {
 }
 
 #[test]
+fn large_models_give_sparse_matrices_and_refuse_dense_ones() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/examples/chain-10000.yaml"
+    );
+    let model = Model::load(path).unwrap();
+    let e = model.matrices().unwrap_err();
+    assert!(matches!(e, Error::TooLarge(_)), "{e:?}");
+    assert!(e.to_string().contains("sparse_matrices"), "{e}");
+    let e = model.frf("u", "x[1]", &[1.0]).unwrap_err();
+    assert!(
+        e.to_string().contains("densely") && e.to_string().contains("budget"),
+        "{e}"
+    );
+    // A chain fixed at both ends: K = k·tridiag(−1, 2, −1), M = m·I, no damping.
+    let s = model.sparse_matrices().unwrap();
+    let n = 10_000;
+    assert_eq!(s.coordinates.len(), n);
+    assert_eq!(s.k.compute_nnz(), 3 * n - 2);
+    assert_eq!(s.m.compute_nnz(), n);
+    assert_eq!(s.c.compute_nnz(), 0);
+    for i in [0, 1, n / 2, n - 1] {
+        assert!(close(*s.k.get(i, i).unwrap(), 2000.0, 1e-15));
+        assert!(close(*s.m.get(i, i).unwrap(), 1.0, 1e-15));
+        if i + 1 < n {
+            assert!(close(*s.k.get(i, i + 1).unwrap(), -1000.0, 1e-15));
+            assert!(s.k.get(i, (i + 2) % n).is_none());
+        }
+    }
+}
+
+#[test]
+fn sparse_and_dense_matrices_agree() {
+    let model = oscillator();
+    let (d, s) = (model.matrices().unwrap(), model.sparse_matrices().unwrap());
+    assert_eq!(s.m.to_dense(), d.m);
+    assert_eq!(s.c.to_dense(), d.c);
+    assert_eq!(s.k.to_dense(), d.k);
+}
+
+#[test]
 fn a_changed_parameter_carries_its_dependents_and_is_kept() {
     let model = oscillator().with_parameter("k", 200.0).unwrap();
     // c = 2ζ√(km) follows k.

@@ -279,18 +279,7 @@ impl Settings {
     }
 }
 
-/// A byte count in words, in binary units: `1.0 GiB`, `763 MiB`, `12 KiB`.
-pub(crate) fn bytes_text(bytes: u64) -> String {
-    let b = bytes as f64;
-    let (gib, mib) = (f64::from(1u32 << 30), f64::from(1u32 << 20));
-    if b >= gib {
-        format!("{:.1} GiB", b / gib)
-    } else if b >= mib {
-        format!("{:.0} MiB", b / mib)
-    } else {
-        format!("{:.0} KiB", (b / 1024.0).max(1.0))
-    }
-}
+pub(crate) use sulky_mech::bytes_text;
 
 /// The largest state the automatic choice integrates exactly (the exponential is dense, O(n³)).
 pub const EXACT_AUTO_LIMIT: usize = 400;
