@@ -37,7 +37,9 @@ mod harmonic;
 mod phasor;
 mod piecewise;
 
-use phasor::{C, fit_sinusoid, short, sinusoid, solve3};
+use phasor::{C, fit_sinusoid, phasor, short, sin_cos, sinusoid, solve3};
+use std::ops::{Add, Div, Mul, Sub};
+use sulky_modal::c64;
 
 /// How the actuator force is written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -661,7 +663,7 @@ impl Setup<'_> {
                 ));
             }
             return match fit(i) {
-                Some((_, a, b)) if a.hypot(b) > 0.0 => Ok(Some((name.clone(), C::of(a, b)))),
+                Some((_, a, b)) if a.hypot(b) > 0.0 => Ok(Some((name.clone(), phasor(a, b)))),
                 _ => Err(error(
                     format!("--excitation {name}"),
                     format!(
@@ -677,7 +679,7 @@ impl Setup<'_> {
             if let Some((_, a, b)) = fit(i)
                 && a.hypot(b) > 0.0
             {
-                return Ok(Some((name.clone(), C::of(a, b))));
+                return Ok(Some((name.clone(), phasor(a, b))));
             }
         }
         self.notes.push(format!(

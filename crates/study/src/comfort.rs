@@ -54,6 +54,8 @@
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use std::fmt;
 
+use sulky_modal::c64;
+
 /// The lowest sample rate [`WeightingFilter`] accepts, in Hz (a time step of at most 2 ms):
 /// five times the 100 Hz band limit, where the bilinear transform's gain error stays below
 /// 6 % up to 80 Hz.
@@ -152,11 +154,11 @@ struct Analog {
 }
 
 impl Analog {
-    /// H(j·2πf) as (re, im).
-    fn response(&self, f_hz: f64) -> (f64, f64) {
+    /// H(j·2πf).
+    fn response(&self, f_hz: f64) -> c64 {
         let x = f_hz / self.f0;
-        let at = |c: [f64; 3]| (c[0] - c[2] * x * x, c[1] * x);
-        div(at(self.num), at(self.den))
+        let at = |c: [f64; 3]| c64::new(c[0] - c[2] * x * x, c[1] * x);
+        at(self.num) / at(self.den)
     }
 
     /// The bilinear transform prewarped at f₀ for the time step `dt`.
@@ -178,30 +180,20 @@ impl Analog {
     }
 }
 
-fn mul(p: (f64, f64), q: (f64, f64)) -> (f64, f64) {
-    (p.0 * q.0 - p.1 * q.1, p.0 * q.1 + p.1 * q.0)
-}
-
-fn div(p: (f64, f64), q: (f64, f64)) -> (f64, f64) {
-    let d = q.0 * q.0 + q.1 * q.1;
-    ((p.0 * q.0 + p.1 * q.1) / d, (p.1 * q.0 - p.0 * q.1) / d)
-}
-
-/// The analog weighting W(j·2πf) at `f_hz` (Hz), as (real, imaginary) parts.
+/// The analog weighting W(j·2πf) at `f_hz` (Hz).
 ///
 /// The gain is 0 at 0 Hz (the 0.4 Hz band-limiting high-pass) and symmetric in ±f; a NaN
 /// frequency gives NaN.
-pub fn response(w: Weighting, f_hz: f64) -> (f64, f64) {
+pub fn response(w: Weighting, f_hz: f64) -> c64 {
     w.sections()
         .iter()
-        .fold((1.0, 0.0), |h, s| mul(h, s.response(f_hz)))
+        .fold(c64::new(1.0, 0.0), |h, s| h * s.response(f_hz))
 }
 
 /// The weighting factor |W(j·2πf)| at `f_hz` (Hz): for example Wk ≈ 0.482 at 1 Hz and
 /// ≈ 1.054 at its 6.3 Hz peak, Wd ≈ 1.011 at 1 Hz.
 pub fn gain(w: Weighting, f_hz: f64) -> f64 {
-    let (re, im) = response(w, f_hz);
-    re.hypot(im)
+    response(w, f_hz).norm()
 }
 
 /// A digital second-order section, transposed direct form II.
@@ -447,10 +439,11 @@ mod tests {
 
     #[test]
     fn comfort_response_phase_and_limits() {
-        // The gain is the modulus of the response, vanishes at 0 Hz and is symmetric in ±f.
+        // A filter with real coefficients: W(−f) is the conjugate of W(f); the gain vanishes at
+        // 0 Hz and is symmetric in ±f.
         for w in Weighting::ALL {
-            let (re, im) = response(w, 3.0);
-            assert!((re.hypot(im) - gain(w, 3.0)).abs() < 1e-15);
+            let (plus, minus) = (response(w, 3.0), response(w, -3.0));
+            assert!((plus - minus.conj()).norm() < 1e-15 * plus.norm());
             assert!(gain(w, 0.0).abs() < 1e-300);
             assert!((gain(w, -7.0) - gain(w, 7.0)).abs() < 1e-15);
             assert!(gain(w, f64::NAN).is_nan());

@@ -12,7 +12,8 @@
 //!   a tape over [q, q', t, parameters] and reduced over the output points with t ≥ settle.
 
 use sulky_expr::{NoUnits, Tape, TapeWorkspace};
-use sulky_mech::Equations;
+use sulky_mech::{Equations, bytes_text};
+use sulky_modal::c64;
 use sulky_model::{Model, ParameterDefinitions};
 use sulky_ode::{Mechanical, Settings, simulate};
 
@@ -34,8 +35,6 @@ fn dense_bytes(n: usize) -> u64 {
     let n = n as u64;
     16 * n * n * 4
 }
-
-use sulky_mech::bytes_text;
 
 /// The metric values of one case, inline up to four metrics (no allocation per case).
 pub type Values = smallvec::SmallVec<[f64; 4]>;

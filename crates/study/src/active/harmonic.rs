@@ -39,7 +39,7 @@ impl Setup<'_> {
             let f: Vec<C> = (0..n)
                 .map(|r| {
                     let (sa, cb) = fit.sin_cos(r, j);
-                    C::of(sa, cb)
+                    phasor(sa, cb)
                 })
                 .collect();
             let x = complex_solve(n, a, f).ok_or_else(|| singular(w))?;
@@ -50,7 +50,7 @@ impl Setup<'_> {
 
     fn rate(&self, x: C, w: f64) -> C {
         if self.objective.rate {
-            C(0.0, w).mul(x)
+            C::new(0.0, w).mul(x)
         } else {
             x
         }
@@ -79,11 +79,11 @@ impl Setup<'_> {
             .iter()
             .find(|(w, _)| close(*w))
             .map(|&(_, x)| x)
-            .unwrap_or(C(0.0, 0.0));
+            .unwrap_or(C::new(0.0, 0.0));
         let others: Vec<f64> = base_ss
             .iter()
             .filter(|(w, _)| !close(*w))
-            .map(|(_, x)| x.abs())
+            .map(|(_, x)| x.norm())
             .collect();
         if base_ss.iter().all(|(w, _)| !close(*w)) {
             self.notes.push(format!(
@@ -92,7 +92,7 @@ impl Setup<'_> {
         }
         // The passive case: the model as written.
         let (passive, passive_x) = if self.passive_is_base {
-            (self.harmonic_value(xp.abs(), &others), xp)
+            (self.harmonic_value(xp.norm(), &others), xp)
         } else {
             let mut full = Mechanical::new(&mut self.eqs.clone())
                 .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
@@ -101,13 +101,13 @@ impl Setup<'_> {
                 .iter()
                 .find(|(w, _)| close(*w))
                 .map(|&(_, x)| x)
-                .unwrap_or(C(0.0, 0.0));
+                .unwrap_or(C::new(0.0, 0.0));
             let rest: Vec<f64> = ss
                 .iter()
                 .filter(|(w, _)| !close(*w))
-                .map(|(_, x)| x.abs())
+                .map(|(_, x)| x.norm())
                 .collect();
-            (self.harmonic_value(at.abs(), &rest), at)
+            (self.harmonic_value(at.norm(), &rest), at)
         };
         // The actuator's frequency response at ω.
         let (m, c, k) = self
@@ -117,7 +117,7 @@ impl Setup<'_> {
         let n = self.eqs.coordinates.len();
         let b: Vec<C> = (0..n)
             .map(|r| {
-                C(
+                C::new(
                     self.columns[0][r] - w0 * w0 * self.columns[2][r],
                     w0 * self.columns[1][r],
                 )
@@ -126,7 +126,7 @@ impl Setup<'_> {
         let hx =
             complex_solve(n, dynamic_stiffness(&m, &c, &k, w0), b).ok_or_else(|| singular(w0))?;
         let h = self.rate(hx[self.objective.coordinate], w0);
-        if h.abs() == 0.0 {
+        if h.norm() == 0.0 {
             return Err(error(
                 format!("--actuator {}", self.problem.actuator),
                 format!(
@@ -137,10 +137,10 @@ impl Setup<'_> {
         }
         // min t  s.t. ‖X/S‖ ≤ t, ‖w‖ ≤ 1, with F̂ = F_max·w and X = X_p + h F̂ scaled by S.
         let fmax = self.bound;
-        let s = if xp.abs() > 0.0 {
-            xp.abs()
+        let s = if xp.norm() > 0.0 {
+            xp.norm()
         } else {
-            h.abs() * fmax
+            h.norm() * fmax
         };
         let p = xp.scale(1.0 / s);
         let g = h.scale(fmax / s);
@@ -150,44 +150,44 @@ impl Setup<'_> {
             p: vec![],
             a: vec![
                 (0, 0, -1.0),
-                (1, 1, -g.0),
-                (1, 2, g.1),
-                (2, 1, -g.1),
-                (2, 2, -g.0),
+                (1, 1, -g.re),
+                (1, 2, g.im),
+                (2, 1, -g.im),
+                (2, 2, -g.re),
                 (4, 1, -1.0),
                 (5, 2, -1.0),
             ],
-            b: vec![0.0, p.0, p.1, 1.0, 0.0, 0.0],
+            b: vec![0.0, p.re, p.im, 1.0, 0.0, 0.0],
             cones: vec![Cone::SecondOrder(3), Cone::SecondOrder(3)],
         };
         let solved = conic
             .solve()
             .map_err(|f| solver_error(f, &self.problem.limit.text))?;
-        let mut z = C(solved.x[1], solved.x[2]).scale(fmax);
+        let mut z = C::new(solved.x[1], solved.x[2]).scale(fmax);
         // The interior-point solution may sit outside the disk by the solver's tolerance.
-        if z.abs() > fmax {
-            z = z.scale(fmax / z.abs());
+        if z.norm() > fmax {
+            z = z.scale(fmax / z.norm());
         }
         let x_opt = xp.add(h.mul(z));
-        let optimal = self.harmonic_value(x_opt.abs(), &others);
+        let optimal = self.harmonic_value(x_opt.norm(), &others);
         let excitation = self.excitation(w0)?;
         // The response's scale, for telling a zero amplitude (no phase) from a small one.
-        let scale_x = xp.abs().max(passive_x.abs()).max(h.abs() * fmax);
+        let scale_x = xp.norm().max(passive_x.norm()).max(h.norm() * fmax);
         let reference = excitation.as_ref().map(|(_, r)| *r);
         // The closed form: F̂ = −X_p/h, clipped to the disk.
-        let mut zc = C(0.0, 0.0).sub(xp).div(h);
-        if zc.abs() > fmax {
-            zc = zc.scale(fmax / zc.abs());
+        let mut zc = C::new(0.0, 0.0).sub(xp).div(h);
+        if zc.norm() > fmax {
+            zc = zc.scale(fmax / zc.norm());
         }
         let closed_form = ClosedForm {
             force: sinusoid(zc, reference, fmax),
-            value: self.harmonic_value(xp.add(h.mul(zc)).abs(), &others),
+            value: self.harmonic_value(xp.add(h.mul(zc)).norm(), &others),
         };
         let out_of_phase = reference.map(|r| {
-            let d = C(0.0, 0.0).sub(r).scale(1.0 / r.abs());
+            let d = C::new(0.0, 0.0).sub(r).scale(1.0 / r.norm());
             let hd = h.mul(d);
-            let at = |amp: f64| self.harmonic_value(xp.add(hd.scale(amp)).abs(), &others);
-            let best = (-(hd.conj().mul(xp)).0 / (hd.abs() * hd.abs())).clamp(0.0, fmax) + 0.0;
+            let at = |amp: f64| self.harmonic_value(xp.add(hd.scale(amp)).norm(), &others);
+            let best = (-(hd.conj().mul(xp)).re / (hd.norm() * hd.norm())).clamp(0.0, fmax) + 0.0;
             let value = at(fmax);
             OutOfPhase {
                 force: sinusoid(d.scale(fmax), reference, fmax),
@@ -198,7 +198,7 @@ impl Setup<'_> {
                 response: Some(sinusoid(xp.add(hd.scale(fmax)), reference, scale_x)),
             }
         });
-        let (sa, cb) = z.sin_cos();
+        let (sa, cb) = sin_cos(z);
         let force = Force::Harmonic {
             omega: w0,
             sin: sa,
@@ -207,10 +207,10 @@ impl Setup<'_> {
         self.notes.push(format!(
             "steady state at ω = {} rad/s: X = X_p + h·F̂ with X_p = {:.6e}{:+.6e}i and h = {:.6e}{:+.6e}i per unit force",
             short(w0),
-            xp.0,
-            xp.1,
-            h.0,
-            h.1
+            xp.re,
+            xp.im,
+            h.re,
+            h.im
         ));
         Ok(Active {
             actuator: self.problem.actuator.clone(),
@@ -226,7 +226,7 @@ impl Setup<'_> {
             fundamental: Some(sinusoid(z, reference, fmax)),
             response: Some(sinusoid(x_opt, reference, scale_x)),
             passive_response: Some(sinusoid(passive_x, reference, scale_x)),
-            bound_active: z.abs() >= fmax * (1.0 - 1e-6),
+            bound_active: z.norm() >= fmax * (1.0 - 1e-6),
             solver: solved.report,
             out_of_phase,
             closed_form: Some(closed_form),
@@ -249,16 +249,13 @@ fn dynamic_stiffness(
     let mut a = Vec::with_capacity(n * n);
     for r in 0..n {
         for s in 0..n {
-            a.push(C(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]));
+            a.push(C::new(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]));
         }
     }
     a
 }
 
 /// Solves A x = b (complex, partial pivoting; the sweep's solver); None when A is singular.
-fn complex_solve(n: usize, a: Vec<C>, b: Vec<C>) -> Option<Vec<C>> {
-    let mut a: Vec<(f64, f64)> = a.into_iter().map(|z| (z.0, z.1)).collect();
-    let mut b: Vec<(f64, f64)> = b.into_iter().map(|z| (z.0, z.1)).collect();
-    crate::evaluate::complex_solve(n, &mut a, &mut b, 0.0)
-        .then(|| b.into_iter().map(|(re, im)| C(re, im)).collect())
+fn complex_solve(n: usize, mut a: Vec<C>, mut b: Vec<C>) -> Option<Vec<C>> {
+    crate::evaluate::complex_solve(n, &mut a, &mut b, 0.0).then_some(b)
 }

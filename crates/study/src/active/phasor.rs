@@ -3,44 +3,17 @@
 
 use super::*;
 
-/// A small complex number.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct C(pub(super) f64, pub(super) f64);
+/// A complex amplitude: the crate's one complex type.
+pub(super) type C = c64;
 
-impl C {
-    pub(super) fn add(self, o: C) -> C {
-        C(self.0 + o.0, self.1 + o.1)
-    }
-    pub(super) fn sub(self, o: C) -> C {
-        C(self.0 - o.0, self.1 - o.1)
-    }
-    pub(super) fn mul(self, o: C) -> C {
-        C(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
-    }
-    pub(super) fn scale(self, s: f64) -> C {
-        C(self.0 * s, self.1 * s)
-    }
-    pub(super) fn div(self, o: C) -> C {
-        let d = o.0 * o.0 + o.1 * o.1;
-        C(
-            (self.0 * o.0 + self.1 * o.1) / d,
-            (self.1 * o.0 - self.0 * o.1) / d,
-        )
-    }
-    pub(super) fn conj(self) -> C {
-        C(self.0, -self.1)
-    }
-    pub(super) fn abs(self) -> f64 {
-        self.0.hypot(self.1)
-    }
-    /// The phasor of a·sin ωt + b·cos ωt = Re[(b − i a) e^{iωt}].
-    pub(super) fn of(sin: f64, cos: f64) -> C {
-        C(cos, -sin)
-    }
-    /// (a, b) of the phasor.
-    pub(super) fn sin_cos(self) -> (f64, f64) {
-        (-self.1, self.0)
-    }
+/// The phasor of a·sin ωt + b·cos ωt = Re[(b − i a) e^{iωt}].
+pub(super) fn phasor(sin: f64, cos: f64) -> C {
+    C::new(cos, -sin)
+}
+
+/// (a, b) of the phasor.
+pub(super) fn sin_cos(z: C) -> (f64, f64) {
+    (-z.im, z.re)
 }
 
 /// The phase φ of a·sin ωt + b·cos ωt = A·sin(ωt + φ), in degrees.
@@ -69,12 +42,12 @@ pub(super) fn short(v: f64) -> String {
 /// The sinusoid of phasor z, its phase relative to `reference`; no phase (NaN) when its
 /// amplitude is below 1e-12 of `scale`, where the phase is rounding noise.
 pub(super) fn sinusoid(z: C, reference: Option<C>, scale: f64) -> Sinusoid {
-    let (a, b) = z.sin_cos();
+    let (a, b) = sin_cos(z);
     let own = phase(a, b);
     let phase_deg = match reference {
-        _ if z.abs() <= 1e-12 * scale => f64::NAN,
+        _ if z.norm() <= 1e-12 * scale => f64::NAN,
         Some(r) => {
-            let (ra, rb) = r.sin_cos();
+            let (ra, rb) = sin_cos(r);
             wrap(own - phase(ra, rb))
         }
         None => wrap(own),
@@ -82,7 +55,7 @@ pub(super) fn sinusoid(z: C, reference: Option<C>, scale: f64) -> Sinusoid {
     Sinusoid {
         sin: a,
         cos: b,
-        amplitude: z.abs(),
+        amplitude: z.norm(),
         phase_deg,
     }
 }
@@ -152,8 +125,8 @@ mod tests {
         // −X sin ωt is sin shifted by 180°; cos ωt is sin shifted by 90°.
         assert!((phase(-1.0, 0.0) - 180.0).abs() < 1e-12);
         assert!((phase(0.0, 1.0) - 90.0).abs() < 1e-12);
-        let r = C::of(-0.4, 0.0);
-        let s = sinusoid(C::of(1.0, 0.0), Some(r), 1.0);
+        let r = phasor(-0.4, 0.0);
+        let s = sinusoid(phasor(1.0, 0.0), Some(r), 1.0);
         assert!((s.phase_deg.abs() - 180.0).abs() < 1e-12, "{s:?}");
         assert!((wrap(-190.0) - 170.0).abs() < 1e-12 && (wrap(540.0) - 180.0).abs() < 1e-12);
     }

@@ -265,13 +265,13 @@ impl Setup<'_> {
             let samples = |tk: f64| Some(force.at(tk));
             // Over the objective's window, as a least-squares fit (it need not be exact).
             fundamental(&samples, w, &rows.iter().map(|&k| t[k]).collect::<Vec<_>>())
-                .map(|(a, b)| sinusoid(C::of(a, b), reference, fmax))
+                .map(|(a, b)| sinusoid(phasor(a, b), reference, fmax))
         });
         let mut y_out_of_phase = None;
         let out_of_phase = match (w0, reference) {
             (Some(w), Some(r)) => {
-                let d = C(0.0, 0.0).sub(r).scale(fmax / r.abs());
-                let (sa, cb) = d.sin_cos();
+                let d = C::new(0.0, 0.0).sub(r).scale(fmax / r.norm());
+                let (sa, cb) = sin_cos(d);
                 let oop = Force::Harmonic {
                     omega: w,
                     sin: sa,

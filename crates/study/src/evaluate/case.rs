@@ -241,16 +241,16 @@ impl Evaluator {
             );
         }
         let mut total = vec![[0.0; 3]; n];
-        let mut a = vec![(0.0, 0.0); n * n];
-        let mut b = vec![(0.0, 0.0); n];
+        let mut a = vec![c64::new(0.0, 0.0); n * n];
+        let mut b = vec![c64::new(0.0, 0.0); n];
         for (j, &w) in h.frequencies.iter().enumerate() {
             for r in 0..n {
                 for s in 0..n {
-                    a[r * n + s] = (k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]);
+                    a[r * n + s] = c64::new(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]);
                 }
                 // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
                 let (sa, cb) = (coefficient(r, 2 + 2 * j), coefficient(r, 3 + 2 * j));
-                b[r] = (cb, -sa);
+                b[r] = c64::new(cb, -sa);
             }
             // The size of the dynamic stiffness before its parts cancel.
             let scale = (0..n * n)
@@ -306,31 +306,21 @@ impl Evaluator {
 
 /// Solves A x = b in place (complex, partial pivoting); false when A is singular: a pivot at
 /// or below 1e-14·n·`scale`, where `scale` is the size of A's entries before cancellation.
-pub(crate) fn complex_solve(
-    n: usize,
-    a: &mut [(f64, f64)],
-    b: &mut [(f64, f64)],
-    scale: f64,
-) -> bool {
-    let mul = |x: (f64, f64), y: (f64, f64)| (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0);
-    let div = |x: (f64, f64), y: (f64, f64)| {
-        let d = y.0 * y.0 + y.1 * y.1;
-        ((x.0 * y.0 + x.1 * y.1) / d, (x.1 * y.0 - x.0 * y.1) / d)
-    };
+pub(crate) fn complex_solve(n: usize, a: &mut [c64], b: &mut [c64], scale: f64) -> bool {
     // Pivots are compared by squared magnitude (the same order as the magnitude, no square
     // roots).
-    let square = |x: (f64, f64)| x.0 * x.0 + x.1 * x.1;
-    let norm = a.iter().fold(0.0f64, |m, &v| m.max(square(v))).sqrt();
+    let norm = a.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr())).sqrt();
     let tiny = 1e-14 * norm.max(scale) * n as f64;
+    let zero = c64::new(0.0, 0.0);
     for col in 0..n {
         let mut p = col;
         for i in col + 1..n {
-            if square(a[i * n + col]) > square(a[p * n + col]) {
+            if a[i * n + col].norm_sqr() > a[p * n + col].norm_sqr() {
                 p = i;
             }
         }
         let piv = a[p * n + col];
-        if norm == 0.0 || square(piv) <= tiny * tiny {
+        if norm == 0.0 || piv.norm_sqr() <= tiny * tiny {
             return false;
         }
         if p != col {
@@ -340,28 +330,24 @@ pub(crate) fn complex_solve(
             b.swap(p, col);
         }
         for r in col + 1..n {
-            let f = div(a[r * n + col], a[col * n + col]);
-            if f == (0.0, 0.0) {
+            let f = a[r * n + col] / a[col * n + col];
+            if f == zero {
                 continue;
             }
             for s in col..n {
-                let v = mul(f, a[col * n + s]);
-                a[r * n + s].0 -= v.0;
-                a[r * n + s].1 -= v.1;
+                let v = f * a[col * n + s];
+                a[r * n + s] -= v;
             }
-            let v = mul(f, b[col]);
-            b[r].0 -= v.0;
-            b[r].1 -= v.1;
+            let v = f * b[col];
+            b[r] -= v;
         }
     }
     for r in (0..n).rev() {
         let mut acc = b[r];
         for s in r + 1..n {
-            let v = mul(a[r * n + s], b[s]);
-            acc.0 -= v.0;
-            acc.1 -= v.1;
+            acc -= a[r * n + s] * b[s];
         }
-        b[r] = div(acc, a[r * n + r]);
+        b[r] = acc / a[r * n + r];
     }
     true
 }

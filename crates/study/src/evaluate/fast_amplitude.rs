@@ -17,6 +17,7 @@ use std::collections::HashMap;
 
 use sulky_expr::{BatchWorkspace, Expr, Leaf, Pool, Tape};
 use sulky_mech::Equations;
+use sulky_modal::c64;
 
 use crate::evaluate::complex_solve;
 
@@ -69,8 +70,8 @@ pub(crate) struct Family {
     /// than from a complex solve per case.
     closed: bool,
     /// Per-case scratch: the complex matrix and right-hand side.
-    a: Vec<(f64, f64)>,
-    b: Vec<(f64, f64)>,
+    a: Vec<c64>,
+    b: Vec<c64>,
 }
 
 impl Family {
@@ -208,8 +209,8 @@ impl Family {
             needed: needed.to_vec(),
             ramp,
             closed,
-            a: vec![(0.0, 0.0); n * n],
-            b: vec![(0.0, 0.0); n],
+            a: vec![c64::new(0.0, 0.0); n * n],
+            b: vec![c64::new(0.0, 0.0); n],
         })
     }
 
@@ -352,24 +353,24 @@ impl Family {
         }
         amplitudes.fill(0.0);
         for (j, &w) in self.frequencies.iter().enumerate() {
-            self.a.fill((0.0, 0.0));
+            self.a.fill(c64::new(0.0, 0.0));
             let mut k = 0;
             for &(r, s) in &self.m_entries {
-                self.a[r * n + s].0 -= w * w * output(k);
+                self.a[r * n + s].re -= w * w * output(k);
                 k += 1;
             }
             for &(r, s) in &self.c_entries {
-                self.a[r * n + s].1 += w * output(k);
+                self.a[r * n + s].im += w * output(k);
                 k += 1;
             }
             for &(r, s) in &self.k_entries {
-                self.a[r * n + s].0 += output(k);
+                self.a[r * n + s].re += output(k);
                 k += 1;
             }
             for r in 0..n {
                 // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
                 let (sa, cb) = (coefficient(r, 2 + 2 * j), coefficient(r, 3 + 2 * j));
-                self.b[r] = (cb, -sa);
+                self.b[r] = c64::new(cb, -sa);
             }
             let scale = self.scale(lane, w);
             if !complex_solve(n, &mut self.a, &mut self.b, scale) {
@@ -385,12 +386,12 @@ impl Family {
 
 /// |re + i·im|: the square root of the sum of squares, or `hypot` where that would overflow or
 /// lose precision to underflow.
-pub(crate) fn magnitude((re, im): (f64, f64)) -> f64 {
-    let s = re * re + im * im;
+pub(crate) fn magnitude(z: c64) -> f64 {
+    let s = z.norm_sqr();
     if s.is_finite() && s >= 1e-290 {
         s.sqrt()
     } else {
-        re.hypot(im)
+        z.re.hypot(z.im)
     }
 }
 

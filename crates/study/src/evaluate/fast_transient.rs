@@ -31,6 +31,7 @@
 )]
 
 use sulky_expr::{Expr, Func, Leaf, Node, Pool};
+use sulky_modal::c64;
 use sulky_ode::linalg::{Dense, Lu};
 
 use super::fast_amplitude::Family;
@@ -249,26 +250,26 @@ impl Transient {
         let frequencies = family.frequencies();
         let mut responses = Vec::with_capacity(frequencies.len());
         for (j, &w) in frequencies.iter().enumerate() {
-            let mut dyn_a = vec![(0.0, 0.0); n * n];
+            let mut dyn_a = vec![c64::new(0.0, 0.0); n * n];
             for e in 0..n * n {
-                dyn_a[e] = (k[e] - w * w * m[e], w * c[e]);
+                dyn_a[e] = c64::new(k[e] - w * w * m[e], w * c[e]);
             }
             // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
-            let mut x: Vec<(f64, f64)> = (0..n)
+            let mut x: Vec<c64> = (0..n)
                 .map(|i| {
                     let (sa, cb) = (
                         family.coefficient(lane, i, 2 + 2 * j),
                         family.coefficient(lane, i, 3 + 2 * j),
                     );
-                    (cb, -sa)
+                    c64::new(cb, -sa)
                 })
                 .collect();
             if !complex_solve(n, &mut dyn_a, &mut x, family.scale(lane, w)) {
                 return None;
             }
             for i in 0..n {
-                xp0[i] += x[i].0;
-                xp0[n + i] -= w * x[i].1;
+                xp0[i] += x[i].re;
+                xp0[n + i] -= w * x[i].im;
             }
             responses.push(x);
         }
@@ -285,7 +286,7 @@ impl Transient {
             for (x, &w) in responses.iter().zip(frequencies) {
                 let (mut al, mut be) = (0.0, 0.0);
                 for i in 0..n {
-                    let (re, im) = x[i];
+                    let (re, im) = (x[i].re, x[i].im);
                     al += p.g[i] * re - p.g[n + i] * w * im;
                     be += -p.g[i] * im - p.g[n + i] * w * re;
                 }
