@@ -501,21 +501,34 @@ fn an_interrupted_sweep_resumes_to_the_same_bytes() {
     for signal in ["-KILL", "-INT"] {
         let out = dir.join(format!("out{signal}.csv")).display().to_string();
         let checkpoint = format!("{out}.partial.json");
-        let mut child = slow_sweep(&out, &[]).spawn().unwrap();
-        let started = std::time::Instant::now();
-        // Interrupted once a checkpoint with rows in it exists.
-        loop {
-            std::thread::sleep(std::time::Duration::from_millis(50));
-            let rows = std::fs::read_to_string(&checkpoint)
-                .ok()
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .and_then(|c| c["rows"].as_u64())
-                .unwrap_or(0);
-            if rows > 0 {
-                break;
+        // Interrupted once a checkpoint with rows in it exists. On a loaded machine the sweep
+        // may finish before the signal is sent; then nothing was interrupted and it runs again.
+        let mut attempts = 0;
+        let mut child = loop {
+            attempts += 1;
+            let mut child = slow_sweep(&out, &[]).spawn().unwrap();
+            let started = std::time::Instant::now();
+            loop {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+                let rows = std::fs::read_to_string(&checkpoint)
+                    .ok()
+                    .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                    .and_then(|c| c["rows"].as_u64())
+                    .unwrap_or(0);
+                if rows > 0 || child.try_wait().unwrap().is_some() {
+                    break;
+                }
+                assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
             }
-            assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
-        }
+            if child.try_wait().unwrap().is_none() {
+                break child;
+            }
+            assert!(
+                attempts < 5,
+                "{signal}: the sweep always finished before the signal"
+            );
+            let _ = std::fs::remove_file(&out);
+        };
         let pid = child.id().to_string();
         assert!(
             std::process::Command::new("kill")

@@ -344,3 +344,81 @@ fn errors_name_the_fault_and_keep_their_cause() {
     let e = model.clone().with_initial(&[("y", 0.0, 0.0)]).unwrap_err();
     assert!(e.to_string().contains("`y` is not a coordinate"), "{e}");
 }
+
+#[test]
+fn a_compiled_model_follows_changes_of_its_forcing() {
+    // The thesis disk driven by x1 = −X sin(w t): doubling X doubles the response (the model
+    // is linear and starts at rest), and a new w is the same as a file written with it.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/smart-sulky.yaml");
+    let mut model = Model::load(path).unwrap();
+    let options = SimulateOptions {
+        t_end: 2.0,
+        output_step: Some(0.01),
+        ..Default::default()
+    };
+    let once = model.simulate(&options).unwrap();
+    let x = model.parameter("X").unwrap();
+    model.set_parameter("X", 2.0 * x).unwrap();
+    let twice = model.simulate(&options).unwrap();
+    let (a, b) = (
+        once.column("theta").unwrap(),
+        twice.column("theta").unwrap(),
+    );
+    let peak = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(peak > 1e-3);
+    for (p, q) in a.iter().zip(b) {
+        assert!((q - 2.0 * p).abs() <= 1e-9 * peak, "{q} vs 2·{p}");
+    }
+    model.set_parameter("w", 20.0).unwrap();
+    let changed = model.simulate(&options).unwrap();
+    let text = std::fs::read_to_string(path).unwrap();
+    let written = text
+        .replace("w: 23.72 [rad/s]", "w: 20 [rad/s]")
+        .replace("X: 0.409 [ft]", "X: 0.818 [ft]");
+    let fresh = Model::from_yaml_str(&written).unwrap();
+    let expect = fresh.simulate(&options).unwrap();
+    let (c, d) = (
+        changed.column("theta").unwrap(),
+        expect.column("theta").unwrap(),
+    );
+    for (p, q) in c.iter().zip(d) {
+        assert!((p - q).abs() <= 1e-12 * peak, "{p} vs {q}");
+    }
+}
+
+#[test]
+fn a_failed_simulation_leaves_the_model_usable() {
+    let model = oscillator();
+    let starved = SimulateOptions {
+        t_end: 10.0,
+        method: sulky::Method::Dopri5,
+        max_steps: 3,
+        ..Default::default()
+    };
+    let e = model.simulate(&starved).unwrap_err();
+    assert!(matches!(e, Error::Simulate(_)), "{e:?}");
+    assert!(e.to_string().contains("max_steps"), "{e}");
+    let sim = model.simulate(&SimulateOptions::default()).unwrap();
+    assert!(sim.column("x").unwrap().iter().all(|v| v.is_finite()));
+    // Nothing to vary is said, not a panic.
+    let e = model
+        .minimize(&[], "amplitude(x)", &Default::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("nothing to vary"), "{e}");
+    assert!(model.frf("u", "x", &[]).unwrap().is_empty());
+}
+
+#[test]
+fn one_model_serves_several_threads() {
+    fn shared<T: Send + Sync>(_: &T) {}
+    let model = oscillator();
+    shared(&model);
+    let alone = model.modes().unwrap().eigenvalues();
+    let together: Vec<Vec<Complex64>> = std::thread::scope(|s| {
+        let runs: Vec<_> = (0..4)
+            .map(|_| s.spawn(|| model.modes().unwrap().eigenvalues()))
+            .collect();
+        runs.into_iter().map(|r| r.join().unwrap()).collect()
+    });
+    assert!(together.iter().all(|e| *e == alone));
+}
