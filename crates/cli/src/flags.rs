@@ -61,6 +61,42 @@ pub(crate) fn metric(message: &str, flag: &str) -> String {
     }
 }
 
+/// How active optimisation's messages name its settings, and the flags for them.
+const ACTIVE: [(&str, &str); 5] = [
+    (
+        "`parametrisation` piecewise-linear",
+        "--parametrise piecewise-linear",
+    ),
+    ("`parametrisation` harmonic", "--parametrise harmonic"),
+    ("`frequency` W", "--frequency W"),
+    ("`pieces`", "--pieces"),
+    ("with `t_end`", "with --t-end"),
+];
+
+/// An active optimisation's error, led by the flag that gave the part at fault.
+pub(crate) fn active(e: &sulky_study::ActiveError) -> String {
+    use sulky_study::active::About;
+    let about = match &e.about {
+        About::Objective(t) if t.is_empty() => "--minimize".to_string(),
+        About::Objective(t) => format!("--minimize '{t}'"),
+        About::Limit(t) => format!("--limit '{t}'"),
+        About::Actuator(n) => format!("--actuator {n}"),
+        About::Excitation(n) => format!("--excitation {n}"),
+        About::Frequency => "--frequency".into(),
+        About::Parametrisation(p) => format!("--parametrise {p}"),
+        About::Pieces => "--pieces".into(),
+        About::TEnd => "--t-end".into(),
+        About::OutputStep => "--output-step".into(),
+        About::Settle => "--settle".into(),
+        other => other.to_string(),
+    };
+    let mut message = e.message.clone();
+    for (phrase, flag) in ACTIVE {
+        message = message.replace(phrase, flag);
+    }
+    format!("{about}: {}", in_flags(&message))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,6 +118,14 @@ mod tests {
         assert_eq!(
             metric("metric 'rms_wk(x)': give `output_step`", "--minimize"),
             "--minimize 'rms_wk(x)': give --output-step"
+        );
+        let e = sulky_study::ActiveError {
+            about: sulky_study::active::About::Parametrisation("harmonic"),
+            message: "no sinusoid: give `frequency` W, or use `parametrisation` piecewise-linear with `t_end`".into(),
+        };
+        assert_eq!(
+            active(&e),
+            "--parametrise harmonic: no sinusoid: give --frequency W, or use --parametrise piecewise-linear with --t-end"
         );
         // Names that merely contain a setting's name are not settings.
         assert_eq!(in_flags("`dt2` and `methods`"), "`dt2` and `methods`");

@@ -282,7 +282,7 @@ fn run_active(model: &sulky_model::Model, args: &OptimizeArgs) -> Result<Active,
             "--actuator {actuator} needs a bound: give --limit 'abs({actuator}) <= FMAX'"
         ))
     })?;
-    let limit = Limit::parse(limit).map_err(fail)?;
+    let limit = Limit::parse(limit).map_err(|e| fail(crate::flags::active(&e)))?;
     let parametrisation = match args.parametrise.unwrap_or(Parametrise::Harmonic) {
         Parametrise::Harmonic => Parametrisation::Harmonic,
         Parametrise::PiecewiseLinear => Parametrisation::PiecewiseLinear,
@@ -322,7 +322,7 @@ fn run_active(model: &sulky_model::Model, args: &OptimizeArgs) -> Result<Active,
         frequency,
         check: parametrisation == Parametrisation::PiecewiseLinear,
     };
-    active::optimise(model, &eqs, &problem).map_err(fail)
+    active::optimise(model, &eqs, &problem).map_err(|e| fail(crate::flags::active(&e)))
 }
 
 fn sinusoid(s: &Sinusoid) -> Value {

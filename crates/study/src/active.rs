@@ -60,19 +60,72 @@ impl Parametrisation {
     }
 }
 
-/// A problem this module cannot set up or solve, with the flag to change and the fix.
+/// A problem this module cannot set up or solve: the part of the problem at fault and the fix.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{flag}: {message}")]
+#[error("{about}: {message}")]
 pub struct ActiveError {
-    /// The flag (or thing) at fault, such as `--actuator F3`.
-    pub flag: String,
-    /// What is wrong, and what to do.
+    /// The part of the problem at fault, such as the actuator `F3`.
+    pub about: About,
+    /// What is wrong, and what to do; settings are named as [`Problem`]'s fields are
+    /// (`` `parametrisation` piecewise-linear ``, `` `t_end` ``).
     pub message: String,
 }
 
-fn error(flag: impl Into<String>, message: impl Into<String>) -> ActiveError {
+/// The part of an active-optimisation problem an [`ActiveError`] is about.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum About {
+    /// The objective, as written (empty: the objective in general).
+    Objective(String),
+    /// The bound on the actuator, as written.
+    Limit(String),
+    /// The actuator input.
+    Actuator(String),
+    /// The input whose phase is the reference.
+    Excitation(String),
+    /// The excitation frequency.
+    Frequency,
+    /// The force's parametrisation (`harmonic`, `piecewise-linear`).
+    Parametrisation(&'static str),
+    /// The number of pieces of a piecewise-linear force.
+    Pieces,
+    /// The end of the window.
+    TEnd,
+    /// The output step.
+    OutputStep,
+    /// The settling time.
+    Settle,
+    /// The model itself.
+    Model,
+    /// The convex problem handed to the solver.
+    Problem,
+    /// The convex solver (Clarabel).
+    Solver,
+}
+
+impl std::fmt::Display for About {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            About::Objective(t) if t.is_empty() => f.write_str("the objective"),
+            About::Objective(t) => write!(f, "objective '{t}'"),
+            About::Limit(t) => write!(f, "limit '{t}'"),
+            About::Actuator(n) => write!(f, "actuator {n}"),
+            About::Excitation(n) => write!(f, "excitation {n}"),
+            About::Frequency => f.write_str("frequency"),
+            About::Parametrisation(p) => write!(f, "parametrisation {p}"),
+            About::Pieces => f.write_str("pieces"),
+            About::TEnd => f.write_str("t_end"),
+            About::OutputStep => f.write_str("output_step"),
+            About::Settle => f.write_str("settle"),
+            About::Model => f.write_str("the model"),
+            About::Problem => f.write_str("the problem"),
+            About::Solver => f.write_str("clarabel"),
+        }
+    }
+}
+
+fn error(about: About, message: impl Into<String>) -> ActiveError {
     ActiveError {
-        flag: flag.into(),
+        about,
         message: message.into(),
     }
 }
@@ -107,13 +160,13 @@ impl Objective {
     /// Reads `peak(abs(x))`, `peak(x)`, `rms(x)` (or `amplitude(x)`, the same as
     /// `peak(abs(x))` in steady state), x a coordinate or a rate `x'`.
     pub fn parse(text: &str, coordinates: &[String]) -> Result<Objective, ActiveError> {
-        let flag = format!("--minimize '{text}'");
+        let flag = About::Objective(text.to_string());
         let usage = "active mode minimises peak(abs(x)), peak(x) or rms(x) of one coordinate x (or its rate x'), such as peak(abs(theta))";
         let t = text.trim();
         let (func, inner) = t
             .split_once('(')
             .and_then(|(f, rest)| rest.strip_suffix(')').map(|r| (f.trim(), r.trim())))
-            .ok_or_else(|| error(&flag, usage))?;
+            .ok_or_else(|| error(flag.clone(), usage))?;
         let (reduce, signal) = match func {
             "peak" => match inner.strip_prefix("abs(").and_then(|r| r.strip_suffix(')')) {
                 Some(s) => (Reduce::PeakAbs, s.trim()),
@@ -121,7 +174,7 @@ impl Objective {
             },
             "amplitude" => (Reduce::PeakAbs, inner),
             "rms" => (Reduce::Rms, inner),
-            _ => return Err(error(&flag, usage)),
+            _ => return Err(error(flag.clone(), usage)),
         };
         let (name, rate) = match signal.strip_suffix('\'') {
             Some(n) => (n.trim(), true),
@@ -132,7 +185,7 @@ impl Objective {
                 .map(|s| format!("did you mean `{s}`? "))
                 .unwrap_or_default();
             error(
-                &flag,
+                flag.clone(),
                 format!(
                     "`{name}` is not a coordinate of the model; {hint}the coordinates are {} ({usage})",
                     coordinates.join(", ")
@@ -174,22 +227,27 @@ pub struct Limit {
 impl Limit {
     /// Reads `abs(NAME) <= FMAX`.
     pub fn parse(text: &str) -> Result<Limit, ActiveError> {
-        let flag = format!("--limit '{text}'");
+        let flag = About::Limit(text.to_string());
         let usage = "write abs(NAME) <= FMAX, such as 'abs(F3) <= 50' (FMAX an expression of the parameters; units allowed)";
         let (lhs, rhs) = text
             .split_once("<=")
             .or_else(|| text.split_once('<'))
-            .ok_or_else(|| error(&flag, usage))?;
+            .ok_or_else(|| error(flag.clone(), usage))?;
         let input = lhs
             .trim()
             .strip_prefix("abs(")
             .and_then(|r| r.strip_suffix(')'))
             .map(str::trim)
             .filter(|n| !n.is_empty())
-            .ok_or_else(|| error(&flag, format!("the left side must be abs(NAME); {usage}")))?;
+            .ok_or_else(|| {
+                error(
+                    flag.clone(),
+                    format!("the left side must be abs(NAME); {usage}"),
+                )
+            })?;
         let bound = parse(rhs.trim()).map_err(|d| {
             error(
-                &flag,
+                flag.clone(),
                 format!(
                     "`{}` is not an expression: {}",
                     rhs.trim(),
@@ -435,13 +493,17 @@ pub fn with_force(
     actuator: &str,
     force: &Force,
 ) -> Result<Equations, ActiveError> {
-    let i = input_index(eqs, actuator, "--actuator")?;
+    let i = input_index(eqs, actuator, About::Actuator)?;
     Ok(with_definition(eqs, i, |pool| force.expression(pool)))
 }
 
-fn input_index(eqs: &Equations, name: &str, flag: &str) -> Result<usize, ActiveError> {
+fn input_index(
+    eqs: &Equations,
+    name: &str,
+    about: fn(String) -> About,
+) -> Result<usize, ActiveError> {
     eqs.inputs.iter().position(|u| u == name).ok_or_else(|| {
-        let flag = format!("{flag} {name}");
+        let flag = about(name.to_string());
         if eqs.inputs.is_empty() {
             return error(
                 flag,
@@ -496,11 +558,11 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
     } else {
         &NoUnits
     };
-    let actuator = input_index(eqs, &problem.actuator, "--actuator")?;
+    let actuator = input_index(eqs, &problem.actuator, About::Actuator)?;
     let limit = &problem.limit;
     if limit.input != problem.actuator {
         return Err(error(
-            format!("--limit '{}'", limit.text),
+            About::Limit(limit.text.clone()),
             format!(
                 "it bounds `{}` but the actuator is `{}`: write abs({}) <= FMAX",
                 limit.input, problem.actuator, problem.actuator
@@ -510,7 +572,7 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
     let params = |n: &str| eqs.parameter(n);
     let bound = limit.bound.eval(&params, units).map_err(|d| {
         error(
-            format!("--limit '{}'", limit.text),
+            About::Limit(limit.text.clone()),
             format!(
                 "the bound cannot be evaluated: {} (it may use the model's parameters: {})",
                 d.0.first().map(|d| d.message.as_str()).unwrap_or("invalid"),
@@ -524,7 +586,7 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
     })?;
     if !bound.is_finite() || bound < 0.0 {
         return Err(error(
-            format!("--limit '{}'", limit.text),
+            About::Limit(limit.text.clone()),
             format!(
                 "the bound is {bound}: no force satisfies |{}| <= {bound}, so the problem is infeasible; give a bound of 0 or more",
                 problem.actuator
@@ -533,7 +595,7 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
     }
     if bound == 0.0 {
         return Err(error(
-            format!("--limit '{}'", limit.text),
+            About::Limit(limit.text.clone()),
             "the bound is 0: the actuator cannot act, and the optimum is the passive case; give a positive bound",
         ));
     }
@@ -542,7 +604,7 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
     let assembled = full.assemble();
     if let Some((i, culprit)) = assembled.nonlinear {
         return Err(error(
-            format!("--actuator {}", problem.actuator),
+            About::Actuator(problem.actuator.clone()),
             format!(
                 "active optimisation needs a linear model, whose response is affine in the actuator force so that choosing the force is a convex problem; this model is nonlinear: the equation of `{}` contains `{}`. Linearise it about an operating point (`sulky eom MODEL --at COORDINATE=VALUE` prints M, C, K there) and write those as a `matrices:` model, or tune passive parameters with `sulky optimize --vary`",
                 eqs.coordinates[i],
@@ -554,17 +616,17 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
         .input_matrices(&assembled)
         .map_err(|e| {
             error(
-                format!("--actuator {}", problem.actuator),
+                About::Actuator(problem.actuator.clone()),
                 format!("{e}; active optimisation needs every input to enter linearly with constant coefficients"),
             )
         })?
         .into_iter()
         .find(|c| c.input == problem.actuator)
         .map(|c| c.columns)
-        .ok_or_else(|| error("--actuator", "the actuator's input matrix is missing"))?;
+        .ok_or_else(|| error(About::Actuator(problem.actuator.clone()), "the actuator's input matrix is missing"))?;
     if columns.iter().all(|c| c.iter().all(|&v| v == 0.0)) {
         return Err(error(
-            format!("--actuator {}", problem.actuator),
+            About::Actuator(problem.actuator.clone()),
             format!(
                 "`{}` enters no equation of the model, so it cannot move anything: attach it with a force component (`{{type: force, at: ..., value: {}}}`)",
                 problem.actuator, problem.actuator
@@ -573,10 +635,10 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
     }
     let base_eqs = with_definition(eqs, actuator, |pool| pool.num(0.0));
     let base = Mechanical::new(&mut base_eqs.clone())
-        .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
+        .map_err(|e| error(About::Model, format!("cannot be compiled: {e}")))?;
     if !base.is_linear() {
         return Err(error(
-            format!("--actuator {}", problem.actuator),
+            About::Actuator(problem.actuator.clone()),
             "active optimisation needs a linear time-invariant model, and M, C or K of this one vary with time: make them functions of the parameters alone",
         ));
     }
@@ -607,7 +669,7 @@ impl Setup<'_> {
             let params = |n: &str| self.eqs.parameter(n);
             let w = ast.eval(&params, self.units).map_err(|d| {
                 error(
-                    "--frequency",
+                    About::Frequency,
                     format!(
                         "cannot be evaluated: {}",
                         d.0.first().map(|d| d.message.as_str()).unwrap_or("invalid")
@@ -616,7 +678,7 @@ impl Setup<'_> {
             })?;
             if !(w.is_finite() && w > 0.0) {
                 return Err(error(
-                    "--frequency",
+                    About::Frequency,
                     format!("{w} rad/s: give a positive angular frequency"),
                 ));
             }
@@ -625,15 +687,15 @@ impl Setup<'_> {
         let w = self.base.frequencies();
         match w.len() {
             0 if required => Err(error(
-                "--parametrise harmonic",
-                "the forcing without the actuator has no sinusoid, so there is no excitation frequency to act at: give --frequency W (rad/s), or use --parametrise piecewise-linear",
+                About::Parametrisation("harmonic"),
+                "the forcing without the actuator has no sinusoid, so there is no excitation frequency to act at: give `frequency` W (rad/s), or use `parametrisation` piecewise-linear",
             )),
             0 => Ok(None),
             1 => Ok(Some(w[0])),
             _ if required => Err(error(
-                "--frequency",
+                About::Frequency,
                 format!(
-                    "the forcing has several frequencies ({} rad/s): choose the actuator's with --frequency W",
+                    "the forcing has several frequencies ({} rad/s): choose the actuator's with `frequency` W",
                     w.iter()
                         .map(|v| format!("{v}"))
                         .collect::<Vec<_>>()
@@ -642,7 +704,7 @@ impl Setup<'_> {
             )),
             _ => {
                 self.notes.push(format!(
-                    "the forcing has several frequencies ({} rad/s): give --frequency W to measure the force's phase at one of them",
+                    "the forcing has several frequencies ({} rad/s): give `frequency` W to measure the force's phase at one of them",
                     w.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", ")
                 ));
                 Ok(None)
@@ -655,17 +717,17 @@ impl Setup<'_> {
         let eqs = self.eqs;
         let fit = |i: usize| fit_sinusoid(&|t| input_at(eqs, i, t), w);
         if let Some(name) = &self.problem.excitation {
-            let i = input_index(eqs, name, "--excitation")?;
+            let i = input_index(eqs, name, About::Excitation)?;
             if i == self.actuator {
                 return Err(error(
-                    format!("--excitation {name}"),
+                    About::Excitation(name.clone()),
                     "that is the actuator; name the input that excites the model (such as the horse's motion x1)",
                 ));
             }
             return match fit(i) {
                 Some((_, a, b)) if a.hypot(b) > 0.0 => Ok(Some((name.clone(), phasor(a, b)))),
                 _ => Err(error(
-                    format!("--excitation {name}"),
+                    About::Excitation(name.clone()),
                     format!(
                         "`{name}` is not a sinusoid at ω = {w} rad/s, so no phase can be measured against it"
                     ),
@@ -688,16 +750,16 @@ impl Setup<'_> {
         Ok(None)
     }
 
-    fn flag(&self) -> String {
-        format!("--parametrise {}", self.problem.parametrisation.name())
+    fn flag(&self) -> About {
+        About::Parametrisation(self.problem.parametrisation.name())
     }
 }
 
 fn singular(w: f64) -> ActiveError {
     error(
-        "--parametrise harmonic",
+        About::Parametrisation("harmonic"),
         format!(
-            "K − ω²M + iωC is singular at ω = {w} rad/s (an undamped resonance, or a coordinate with no restoring force and no mass): the steady state is unbounded; add damping or use --parametrise piecewise-linear"
+            "K − ω²M + iωC is singular at ω = {w} rad/s (an undamped resonance, or a coordinate with no restoring force and no mass): the steady state is unbounded; add damping or use `parametrisation` piecewise-linear"
         ),
     )
 }
@@ -711,25 +773,25 @@ fn solver_error(f: Failed, limit: &str) -> ActiveError {
     };
     match f {
         Failed::Infeasible(r) => error(
-            format!("--limit '{limit}'"),
+            About::Limit(limit.to_string()),
             format!(
                 "the problem is infeasible: no force satisfies the limit ({}); loosen the bound",
                 residuals(&r)
             ),
         ),
         Failed::Unbounded(r) => error(
-            "--minimize",
+            About::Objective(String::new()),
             format!(
                 "the problem is unbounded: the objective decreases without limit ({}); minimise a magnitude, peak(abs(x)) or rms(x)",
                 residuals(&r)
             ),
         ),
         Failed::BadData(m) => error(
-            "the problem",
+            About::Problem,
             format!("{m}; check the model's parameters and the bound"),
         ),
         Failed::Stopped(r) => error(
-            "clarabel",
+            About::Solver,
             format!(
                 "no solution: {}; the data may be badly scaled (very large or very small force or response), try a bound or model units nearer 1",
                 residuals(&r)
@@ -762,7 +824,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.starts_with("--minimize 'max(theta)'") && e.contains("peak(abs(x))"),
+            e.starts_with("objective 'max(theta)'") && e.contains("peak(abs(x))"),
             "{e}"
         );
         let l = Limit::parse("abs(F3) <= 2*Fmax").unwrap();

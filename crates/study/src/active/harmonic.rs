@@ -14,7 +14,7 @@ impl Setup<'_> {
             .ok_or_else(|| {
                 error(
                     self.flag(),
-                    "the forcing is not a sum of sinusoids and constants, so there is no steady state: use --parametrise piecewise-linear with --t-end",
+                    "the forcing is not a sum of sinusoids and constants, so there is no steady state: use `parametrisation` piecewise-linear with `t_end`",
                 )
             })?;
         let n = self.eqs.coordinates.len();
@@ -26,12 +26,12 @@ impl Setup<'_> {
         if (0..n).any(|i| fit.ramp(i).abs() * t1 > 1e-9 * scale) {
             return Err(error(
                 self.flag(),
-                "the forcing grows linearly in t, so there is no steady state: use --parametrise piecewise-linear",
+                "the forcing grows linearly in t, so there is no steady state: use `parametrisation` piecewise-linear",
             ));
         }
         let (m, c, k) = mech
             .matrices()
-            .map_err(|e| error("the model", e.to_string()))?;
+            .map_err(|e| error(About::Model, e.to_string()))?;
         let i = self.objective.coordinate;
         let mut out = Vec::new();
         for (j, &w) in fit.frequencies.iter().enumerate() {
@@ -95,7 +95,7 @@ impl Setup<'_> {
             (self.harmonic_value(xp.norm(), &others), xp)
         } else {
             let mut full = Mechanical::new(&mut self.eqs.clone())
-                .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
+                .map_err(|e| error(About::Model, format!("cannot be compiled: {e}")))?;
             let ss = self.steady_state(&mut full, t1)?;
             let at = ss
                 .iter()
@@ -113,7 +113,7 @@ impl Setup<'_> {
         let (m, c, k) = self
             .base
             .matrices()
-            .map_err(|e| error("the model", e.to_string()))?;
+            .map_err(|e| error(About::Model, e.to_string()))?;
         let n = self.eqs.coordinates.len();
         let b: Vec<C> = (0..n)
             .map(|r| {
@@ -128,7 +128,7 @@ impl Setup<'_> {
         let h = self.rate(hx[self.objective.coordinate], w0);
         if h.norm() == 0.0 {
             return Err(error(
-                format!("--actuator {}", self.problem.actuator),
+                About::Actuator(self.problem.actuator.clone()),
                 format!(
                     "`{}` does not move `{}` at ω = {w0} rad/s (zero frequency response): choose another objective coordinate or actuator",
                     self.problem.actuator, self.objective.signal

@@ -14,7 +14,7 @@ impl Setup<'_> {
             return Err(error(
                 self.flag(),
                 format!(
-                    "the actuator `{}` enters the equations through its rates ({}' or {}''), which a piecewise-linear force makes discontinuous: use --parametrise harmonic, or make it a force",
+                    "the actuator `{}` enters the equations through its rates ({}' or {}''), which a piecewise-linear force makes discontinuous: use `parametrisation` harmonic, or make it a force",
                     self.problem.actuator, self.problem.actuator, self.problem.actuator
                 ),
             ));
@@ -24,13 +24,13 @@ impl Setup<'_> {
         let pieces = self.problem.pieces;
         if !(1..=100_000).contains(&pieces) {
             return Err(error(
-                "--pieces",
+                About::Pieces,
                 format!("{pieces}: give from 1 to 100000 pieces"),
             ));
         }
         if !(t_end.is_finite() && t_end > 0.0) {
             return Err(error(
-                "--t-end",
+                About::TEnd,
                 format!("{t_end}: give a positive end time"),
             ));
         }
@@ -38,7 +38,10 @@ impl Setup<'_> {
         let per_piece = match settings.output_step {
             Some(h) if h > 0.0 && h.is_finite() => ((h_node / h).round() as usize).max(1),
             Some(h) => {
-                return Err(error("--output-step", format!("{h}: give a positive step")));
+                return Err(error(
+                    About::OutputStep,
+                    format!("{h}: give a positive step"),
+                ));
             }
             None => 2000usize.div_ceil(pieces),
         };
@@ -54,8 +57,8 @@ impl Setup<'_> {
         let points = pieces * per_piece + 1;
         if points > 2_000_000 {
             return Err(error(
-                "--output-step",
-                format!("{points} output points: give a larger --output-step or fewer --pieces"),
+                About::OutputStep,
+                format!("{points} output points: give a larger `output_step` or fewer `pieces`"),
             ));
         }
         let rows: Vec<usize> = (0..points)
@@ -63,7 +66,7 @@ impl Setup<'_> {
             .collect();
         if rows.is_empty() {
             return Err(error(
-                "--settle",
+                About::Settle,
                 format!(
                     "{} leaves no output point before the end of the window ({t_end} s)",
                     self.problem.settle
@@ -83,10 +86,10 @@ impl Setup<'_> {
         let flag = self.flag();
         let run = |mech: &mut Mechanical, what: &str| -> Result<Vec<f64>, ActiveError> {
             let sim = simulate(mech, &sim_settings, &mut |_| {})
-                .map_err(|e| error(&flag, format!("the simulation {what} failed: {e}")))?;
+                .map_err(|e| error(flag.clone(), format!("the simulation {what} failed: {e}")))?;
             if sim.t.len() != points {
                 return Err(error(
-                    &flag,
+                    flag.clone(),
                     format!(
                         "the simulation {what} gave {} output points where {points} were expected on a step of {h_out} s",
                         sim.t.len()
@@ -101,14 +104,14 @@ impl Setup<'_> {
             y0.clone()
         } else {
             let mut full = Mechanical::new(&mut self.eqs.clone())
-                .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
+                .map_err(|e| error(About::Model, format!("cannot be compiled: {e}")))?;
             run(&mut full, "of the model as written")?
         };
         // Column j of G: the response to hat j, from rest, by exact discretisation.
         let lti = self.base.linear_form().ok_or_else(|| {
             error(
                 self.flag(),
-                "the mass matrix is singular and cannot be reduced, so the model has no state-space form: use --parametrise harmonic",
+                "the mass matrix is singular and cannot be reduced, so the model has no state-space form: use `parametrisation` harmonic",
             )
         })?;
         let d = lti.a.n();
@@ -116,9 +119,9 @@ impl Setup<'_> {
             .find(|&i| System::label(&self.base, i) == self.objective.signal)
             .ok_or_else(|| {
                 error(
-                    format!("--minimize '{}'", self.objective.text),
+                    About::Objective(self.objective.text.clone()),
                     format!(
-                        "`{}` is a massless coordinate eliminated from the state (static condensation), so its response to the force is not a state: minimise a coordinate with mass, or use --parametrise harmonic",
+                        "`{}` is a massless coordinate eliminated from the state (static condensation), so its response to the force is not a state: minimise a coordinate with mass, or use `parametrisation` harmonic",
                         self.objective.signal
                     ),
                 )
@@ -282,7 +285,7 @@ impl Setup<'_> {
                     self.actuator,
                     |pool| oop.expression(pool),
                 ))
-                .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
+                .map_err(|e| error(About::Model, format!("cannot be compiled: {e}")))?;
                 let y_oop = run(&mut mech, "with the out-of-phase force")?;
                 let unit: Vec<f64> = y_oop.iter().zip(&y0).map(|(a, b)| (a - b) / fmax).collect();
                 let at = |amp: f64| {
@@ -309,7 +312,7 @@ impl Setup<'_> {
                 let mut eqs =
                     with_definition(self.eqs, self.actuator, |pool| force.expression(pool));
                 let mut mech = Mechanical::new(&mut eqs)
-                    .map_err(|e| error("the model", format!("cannot be compiled: {e}")))?;
+                    .map_err(|e| error(About::Model, format!("cannot be compiled: {e}")))?;
                 let s = Settings {
                     method: Method::Dopri5,
                     rtol: Some(1e-10),

@@ -440,7 +440,7 @@ fn piecewise_linear_optimum_is_reproduced_by_an_independent_simulation() {
 }
 
 #[test]
-fn the_actuator_errors_name_the_flag_and_the_fix() {
+fn the_actuator_errors_name_the_part_at_fault_and_the_fix() {
     let disk = model("thesis/disk-newton.yaml", &[]);
     let h = Parametrisation::Harmonic;
     let cases: Vec<(Model, Problem, &str)> = vec![
@@ -497,6 +497,8 @@ fn the_actuator_errors_name_the_flag_and_the_fix() {
     for (m, p, needle) in cases {
         let e = solve(&m, &p).unwrap_err().to_string();
         assert!(e.contains(needle), "{needle}: {e}");
-        assert!(e.starts_with("--") || e.starts_with("the "), "{e}");
+        // The library names the part of the problem at fault (the command line turns it into
+        // the flag that gave it).
+        assert!(!e.starts_with("--"), "{e}");
     }
 }
