@@ -493,42 +493,46 @@ fn slow_sweep(out: &str, extra: &[&str]) -> std::process::Command {
     c
 }
 
+/// Whether this process ignores SIGINT, as a background job of a non-interactive shell does:
+/// its children inherit that, so an interrupt cannot reach them.
+fn sigint_ignored() -> bool {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let mask = status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigIgn:"))
+        .and_then(|m| u64::from_str_radix(m.trim(), 16).ok());
+    mask.is_some_and(|m| m & (1 << (2 - 1)) != 0)
+}
+
 #[test]
 fn an_interrupted_sweep_resumes_to_the_same_bytes() {
     let dir = scratch("resume");
     let reference = dir.join("reference.csv").display().to_string();
     assert!(slow_sweep(&reference, &[]).status().unwrap().success());
     for signal in ["-KILL", "-INT"] {
+        if signal == "-INT" && sigint_ignored() {
+            eprintln!(
+                "note: SIGINT is ignored in this process (a background job), so the sweep cannot be interrupted with it; -KILL was tested"
+            );
+            continue;
+        }
         let out = dir.join(format!("out{signal}.csv")).display().to_string();
         let checkpoint = format!("{out}.partial.json");
-        // Interrupted once a checkpoint with rows in it exists. On a loaded machine the sweep
-        // may finish before the signal is sent; then nothing was interrupted and it runs again.
-        let mut attempts = 0;
-        let mut child = loop {
-            attempts += 1;
-            let mut child = slow_sweep(&out, &[]).spawn().unwrap();
-            let started = std::time::Instant::now();
-            loop {
-                std::thread::sleep(std::time::Duration::from_millis(10));
-                let rows = std::fs::read_to_string(&checkpoint)
-                    .ok()
-                    .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                    .and_then(|c| c["rows"].as_u64())
-                    .unwrap_or(0);
-                if rows > 0 || child.try_wait().unwrap().is_some() {
-                    break;
-                }
-                assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
+        let mut child = slow_sweep(&out, &[]).spawn().unwrap();
+        let started = std::time::Instant::now();
+        // Interrupted once a checkpoint with rows in it exists.
+        loop {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            let rows = std::fs::read_to_string(&checkpoint)
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .and_then(|c| c["rows"].as_u64())
+                .unwrap_or(0);
+            if rows > 0 {
+                break;
             }
-            if child.try_wait().unwrap().is_none() {
-                break child;
-            }
-            assert!(
-                attempts < 5,
-                "{signal}: the sweep always finished before the signal"
-            );
-            let _ = std::fs::remove_file(&out);
-        };
+            assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
+        }
         let pid = child.id().to_string();
         assert!(
             std::process::Command::new("kill")

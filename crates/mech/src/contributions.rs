@@ -107,6 +107,7 @@ pub fn component_matrices(
             .map(|p| (p.name.clone(), p.value))
             .collect(),
         parameter_definitions: sulky_model::ParameterDefinitions::of(model),
+        pinned: Vec::new(),
         initial: model
             .coordinates
             .iter()

@@ -117,6 +117,7 @@ pub fn derive(model: &Model) -> Result<Equations, Diagnostics> {
             .map(|p| (p.name.clone(), p.value))
             .collect(),
         parameter_definitions: sulky_model::ParameterDefinitions::of(model),
+        pinned: Vec::new(),
         initial: model
             .coordinates
             .iter()

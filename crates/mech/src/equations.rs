@@ -28,6 +28,10 @@ pub struct Equations {
     pub parameters: Vec<(String, f64)>,
     /// How the parameters follow from one another (same order as `parameters`).
     pub parameter_definitions: sulky_model::ParameterDefinitions,
+    /// Parameters set by name since loading (indices into `parameters`): their definitions no
+    /// longer apply, so changing what they were defined from leaves them alone. Everything
+    /// built from these equations (the compiled simulation form, a sweep) keeps them so.
+    pub pinned: Vec<usize>,
     /// Initial value and rate of each coordinate (SI), the default operating point.
     pub initial: Vec<(f64, f64)>,
     /// One residual per coordinate.

@@ -190,7 +190,7 @@ impl Evaluator {
         if definitions.names().len() != parameters.len() {
             return Err("the model's parameters differ from those of its equations".into());
         }
-        let derived = definitions.dependents(&swept, &[]);
+        let derived = definitions.dependents(&swept, &eqs.pinned);
         // The tapes' inputs: [q, q', t, parameters, q''] (the accelerations last, filled only
         // when a metric reads them).
         let mut leaves = eqs.coordinate_leaves(0);

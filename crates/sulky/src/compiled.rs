@@ -35,8 +35,6 @@ pub struct Model {
 struct State {
     equations: Equations,
     assembled: Assembled,
-    /// Parameters set by name (indices), which keep their values when others change.
-    pinned: Vec<usize>,
     /// The equations compiled for simulation: made by the first simulation, updated in place
     /// when a parameter changes.
     compiled: Option<Mechanical>,
@@ -50,7 +48,6 @@ impl Clone for Model {
             state: Mutex::new(State {
                 equations: st.equations.clone(),
                 assembled: st.assembled.clone(),
-                pinned: st.pinned.clone(),
                 compiled: st.compiled.clone(),
             }),
         }
@@ -100,7 +97,6 @@ impl Model {
             state: Mutex::new(State {
                 equations,
                 assembled,
-                pinned: Vec::new(),
                 compiled: None,
             }),
         })
@@ -148,8 +144,9 @@ impl Model {
     }
 
     /// The model with parameter `name` set to `value` (SI); the parameters defined from it
-    /// follow, and a parameter set by name keeps its value from then on. Nothing is derived
-    /// again. An unknown name, a value that is not finite, or a derived parameter that cannot
+    /// follow, and a parameter set by name keeps its value from then on (in simulations and
+    /// sweeps too: a swept parameter it was defined from no longer moves it). Nothing is
+    /// derived again. An unknown name, a value that is not finite, or a derived parameter that cannot
     /// be computed with it is an [`Error::Parameter`].
     pub fn with_parameter(mut self, name: &str, value: f64) -> Result<Model> {
         self.set_parameters(&[(name, value)])?;
@@ -166,7 +163,7 @@ impl Model {
     pub fn set_parameters(&mut self, values: &[(&str, f64)]) -> Result<()> {
         let st = self.state.get_mut().unwrap_or_else(PoisonError::into_inner);
         let mut current: Vec<f64> = st.equations.parameters.iter().map(|p| p.1).collect();
-        let mut pinned = st.pinned.clone();
+        let mut pinned = st.equations.pinned.clone();
         st.equations
             .parameter_definitions
             .set(&mut current, &mut pinned, values)
@@ -177,7 +174,7 @@ impl Model {
         for (p, v) in st.equations.parameters.iter_mut().zip(current) {
             p.1 = v;
         }
-        st.pinned = pinned;
+        st.equations.pinned = pinned;
         Ok(())
     }
 
@@ -276,19 +273,8 @@ impl Model {
         let mut guard = self.lock();
         let st = &mut *guard;
         if st.compiled.is_none() {
-            let mut mech = Mechanical::new(&mut st.equations).map_err(Error::Compile)?;
-            // Parameters set by name stay set in the compiled form as in the equations.
-            let set: Vec<(&str, f64)> = st
-                .pinned
-                .iter()
-                .map(|&k| {
-                    let (n, v) = &st.equations.parameters[k];
-                    (n.as_str(), *v)
-                })
-                .collect();
-            if !set.is_empty() {
-                mech.set_parameters(&set).map_err(Error::Parameter)?;
-            }
+            // The compiled form takes the current values and the pinned parameters with them.
+            let mech = Mechanical::new(&mut st.equations).map_err(Error::Compile)?;
             st.compiled = Some(mech);
         }
         let mech = st.compiled.as_mut().expect("compiled above");

@@ -422,3 +422,40 @@ fn one_model_serves_several_threads() {
     });
     assert!(together.iter().all(|e| *e == alone));
 }
+
+#[test]
+fn a_parameter_set_by_name_stays_set_in_sweeps_and_simulations() {
+    // c is defined from k; once set by name it no longer follows k, in a sweep of k ...
+    let mut model = oscillator().with_parameter("c", 1.5).unwrap();
+    let sweep = model
+        .sweep(&["k=[40, 60]"], &["amplitude(x)"], &SweepOptions::default())
+        .unwrap();
+    for (case, a) in sweep
+        .cases
+        .iter()
+        .zip(sweep.column("amplitude(x)").unwrap())
+    {
+        let expect = 0.002 * response(2.0, 1.5, case[0], 3.0).norm();
+        assert!(close(a, expect, 1e-9), "k = {}: {a} vs {expect}", case[0]);
+    }
+    // ... nor in the compiled form, made before k changes.
+    let options = SimulateOptions {
+        t_end: 1.0,
+        output_step: Some(0.01),
+        ..Default::default()
+    };
+    model.simulate(&options).unwrap();
+    model.set_parameter("k", 80.0).unwrap();
+    let changed = model.simulate(&options).unwrap();
+    let written = OSCILLATOR
+        .replace("k: 50 [N/m]", "k: 80 [N/m]")
+        .replace("c: 2*zeta*sqrt(k*m)", "c: 1.5 [N*s/m]");
+    let fresh = Model::from_yaml_str(&written)
+        .unwrap()
+        .simulate(&options)
+        .unwrap();
+    let (a, b) = (changed.column("x").unwrap(), fresh.column("x").unwrap());
+    for (p, q) in a.iter().zip(b) {
+        assert!((p - q).abs() <= 1e-12 * 0.01, "{p} vs {q}");
+    }
+}

@@ -281,7 +281,7 @@ impl Mechanical {
             parameter_leaves: leaves[t_slot + 1..].to_vec(),
             parameter_names,
             definitions: eqs.parameter_definitions.clone(),
-            pinned: Vec::new(),
+            pinned: eqs.pinned.clone(),
             input_names: eqs.inputs.clone(),
             roots: eqs
                 .residuals
