@@ -668,7 +668,7 @@ fn a_set_value_must_have_the_parameters_dimension() {
     let o = sulky(&["simulate", sdof, "--t-end", "0.1", "--set", "k=4000"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("--set k=4000: a number without a unit is read as 4000 [lbf/ft]"),
+        stderr(&o).contains("k=4000: a number without a unit is read as 4000 [lbf/ft]"),
         "{}",
         stderr(&o)
     );
@@ -693,7 +693,7 @@ fn a_set_value_must_have_the_parameters_dimension() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         let err = stderr(&o);
         assert!(
-            err.contains("--set ") && err.contains("dimension"),
+            err.contains("(from --set)") && err.contains("dimension"),
             "{args:?}: {err}"
         );
     }

@@ -358,3 +358,41 @@ fn acceleration_metrics_and_the_iso_2631_weighted_rms() {
         assert!(stderr(&o).contains(words), "{}", stderr(&o));
     }
 }
+
+#[test]
+fn a_bad_shard_is_a_usage_error_that_names_the_flag() {
+    let dir = scratch("bad-shard");
+    let out = dir.join("s.csv");
+    let o = sweep(&out, &["--shard", "5/5"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--shard `5/5`: write i/n with 0 <= i < n"),
+        "{}",
+        stderr(&o)
+    );
+    // `auto` outside a job array: the variables it reads, and the flag for the count.
+    let model = disk();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_sulky"))
+        .args([
+            "sweep",
+            &model,
+            "--vary",
+            VARY_K,
+            "--metric",
+            "amplitude(theta)",
+        ])
+        .args(["-o", out.to_str().unwrap(), "--shard", "auto"])
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env("JOB_COMPLETION_INDEX", "1")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--shard auto: the number of shards is not given")
+            && stderr(&o).contains("--shards N"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+}

@@ -24,7 +24,8 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
-use sulky_ode::{Mechanical, Options, Output, Stepper, System, solve};
+use sulky_ode::{Options, Output, Stepper, solve};
+use sulky_system::{Mechanical, System};
 
 use problems::{Chain, Disk, EightDof, Problem};
 

@@ -62,7 +62,7 @@ pub(crate) fn metric(message: &str, flag: &str) -> String {
 }
 
 /// How active optimisation's messages name its settings, and the flags for them.
-const ACTIVE: [(&str, &str); 5] = [
+const ACTIVE: [(&str, &str); 7] = [
     (
         "`parametrisation` piecewise-linear",
         "--parametrise piecewise-linear",
@@ -71,6 +71,14 @@ const ACTIVE: [(&str, &str); 5] = [
     ("`frequency` W", "--frequency W"),
     ("`pieces`", "--pieces"),
     ("with `t_end`", "with --t-end"),
+    (
+        "and write M, C, K there as",
+        "(`sulky eom MODEL --at COORDINATE=VALUE` prints M, C, K there) and write those as",
+    ),
+    (
+        "tune its passive parameters instead",
+        "tune passive parameters with `sulky optimize --vary`",
+    ),
 ];
 
 /// An active optimisation's error, led by the flag that gave the part at fault.

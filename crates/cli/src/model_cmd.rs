@@ -49,15 +49,29 @@ pub(crate) fn load_model(
     path: &Path,
     overrides: &[(String, String)],
 ) -> Result<Model, sulky_model::LoadError> {
-    load_file_limited(path, overrides, max_input())
+    // The loader's words for what only the command line can change: an override is `--set`'s,
+    // and the input limit is `--max-input`'s.
+    load_file_limited(path, overrides, max_input()).map_err(|mut e| {
+        for d in &mut e.diagnostics.0 {
+            if let Some(help) = d.help.take() {
+                d.help = Some(with_limit_flag(help));
+            }
+            if let Some(label) = &mut d.label {
+                *label = label.replace("(overridden)", "(from --set)");
+            }
+        }
+        e
+    })
 }
 
 /// A text input (a shard, a manifest) within `limit` bytes, or `--max-input` when that is
 /// given: regular files only.
 pub(crate) fn read_limited(path: &Path, limit: u64) -> Result<String, Failure> {
     let limit = MAX_INPUT.get().copied().unwrap_or(limit);
-    sulky_model::read_text(path, limit)
-        .map_err(|e| Failure::error(format!("error: {}\n  = help: {}", e.message, e.help)))
+    sulky_model::read_text(path, limit).map_err(|e| {
+        let help = with_limit_flag(e.help);
+        Failure::error(format!("error: {}\n  = help: {help}", e.message))
+    })
 }
 
 pub(crate) fn load(path: &Path, set: &[String], code: u8) -> Result<Model, Failure> {
@@ -72,16 +86,27 @@ pub(crate) fn load(path: &Path, set: &[String], code: u8) -> Result<Model, Failu
     })
 }
 
-/// Whether an error is about a `--set` value (a usage error, exit 2) rather than the file.
+/// Whether an error is about a `--set` value (a usage error, exit 2) rather than the file: what
+/// the loader says of an override is labelled `(from --set)` by [`load_model`].
 fn blames_set(diagnostics: &[sulky_expr::Diagnostic]) -> bool {
     diagnostics.iter().any(|d| {
         d.severity == sulky_expr::Severity::Error
-            && (d.message.starts_with("--set ")
-                || d.message.starts_with("in --set value")
-                || d.label
-                    .as_deref()
-                    .is_some_and(|l| l.contains("(from --set)")))
+            && d.label
+                .as_deref()
+                .is_some_and(|l| l.contains("(from --set)"))
     })
+}
+
+/// The help for a file refused for its size, with the flag that raises the limit.
+const LIMIT_HELP: &str = "is it the right file? `--max-input MIB` raises the limit";
+
+/// The loader's size-limit help with the flag that raises it.
+fn with_limit_flag(help: String) -> String {
+    if help == sulky_model::LIMIT_HELP {
+        LIMIT_HELP.to_string()
+    } else {
+        help
+    }
 }
 
 /// `1 coordinate`, `3 coordinates`.

@@ -6,7 +6,8 @@ use std::time::{Duration, Instant};
 use serde_json::json;
 use sulky_mech::derive;
 use sulky_model::Model;
-use sulky_ode::{Mechanical, Method, Settings, Simulation, Stopped, simulate_partial};
+use sulky_ode::{Method, Settings, Simulation, Stopped, simulate_partial};
+use sulky_system::Mechanical;
 
 use crate::Failure;
 use crate::args::{SimFormat, SimulateArgs, SolverArgs, Start};

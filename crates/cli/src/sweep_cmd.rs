@@ -38,13 +38,22 @@ pub(crate) fn read_units(
     Ok(notes)
 }
 
+/// `--shard`: a value that cannot be read is a usage error (exit 2), before any work.
 fn shard(args: &SweepArgs) -> Result<Shard, Failure> {
+    let usage = |message: String| Failure {
+        code: crate::output::EXIT_USAGE,
+        message: format!("error: {message}"),
+    };
     match args.shard.as_deref() {
         None => Ok(Shard::ALL),
         Some("auto") => {
-            Shard::from_environment(&|k| std::env::var(k).ok(), args.shards).map_err(fail)
+            Shard::from_environment(&|k| std::env::var(k).ok(), args.shards).map_err(|e| {
+                usage(format!(
+                    "--shard auto: {e}; give the number of shards with --shards N"
+                ))
+            })
         }
-        Some(s) => Shard::parse(s).map_err(fail),
+        Some(s) => Shard::parse(s).map_err(|e| usage(format!("--shard {e}"))),
     }
 }
 

@@ -17,7 +17,6 @@
 mod assemble;
 mod budget;
 pub mod compare;
-mod compile;
 mod component;
 mod contributions;
 mod derive;
@@ -34,7 +33,6 @@ pub use assemble::{
 };
 pub use budget::{MEMORY_BUDGET, bytes_text};
 pub use compare::{CompareError, Comparison, Difference, Measure, Variable, compare};
-pub use compile::Compiled;
 pub use contributions::{ComponentMatrices, component_matrices};
 pub use derive::{derivations_on_this_thread, derive};
 pub use equations::{Equations, Formulation};

@@ -70,7 +70,8 @@ mod validate;
 
 pub use dependents::ParameterDefinitions;
 pub use load::{
-    LoadError, MAX_MODEL_BYTES, ReadError, load_file, load_file_limited, load_str, read_text,
+    LIMIT_HELP, LoadError, MAX_MODEL_BYTES, ReadError, load_file, load_file_limited, load_str,
+    read_text,
 };
 pub use model::{
     Component, ComponentKind, Coordinate, Equation, Expression, Input, Lagrangian, Matrices, Model,

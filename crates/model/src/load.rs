@@ -69,6 +69,10 @@ pub fn load_file_limited(
     }
 }
 
+/// The help of a file refused for its size ([`read_text`]); a caller that lets its user raise
+/// the limit says how in its place.
+pub const LIMIT_HELP: &str = "is it the right file? the size limit can be raised";
+
 /// Why a file could not be read as text, and the fix.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{message}")]
@@ -115,7 +119,7 @@ pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, ReadError> {
                 size as f64 / f64::from(1u32 << 20),
                 max_bytes >> 20
             ),
-            "is it the right file? `--max-input MIB` raises the limit",
+            LIMIT_HELP,
         )
     };
     if meta.len() > max_bytes {

@@ -1,4 +1,4 @@
-//! `parameters:`: parsing, `--set` overrides, cycle detection, dependency order, evaluation
+//! `parameters:`: parsing, overrides (`NAME=VALUE`, the command line's `--set`), cycle detection, dependency order, evaluation
 //! (once, checked) and dimensions.
 
 use std::collections::HashMap;
@@ -11,7 +11,7 @@ use crate::model::{Expression, Parameter, UnitSystem};
 use crate::names::{Allowed, Symbols};
 
 /// Reads, orders and evaluates the parameters; their values and dimensions go into `syms`.
-/// Returns them in dependency order (those with errors left out). An unknown `--set` name is
+/// Returns them in dependency order (those with errors left out). An unknown overridden name is
 /// reported at `anchor` (the `parameters` key, or the file's start).
 pub(crate) fn parameters(
     cx: &mut Ctx,
@@ -27,13 +27,13 @@ pub(crate) fn parameters(
     for (name, value) in overrides {
         if !known.contains(name.as_str()) {
             let help = match crate::ctx::did_you_mean(name, names.iter().copied()) {
-                Some(s) => format!("did you mean `--set {s}={value}`?"),
+                Some(s) => format!("did you mean `{s}={value}`?"),
                 None => format!("the parameters are {}", crate::ctx::list(&names)),
             };
             cx.error(
                 anchor,
-                "parameters",
-                format!("--set {name}: there is no parameter named `{name}`"),
+                "parameters (overridden)",
+                format!("`{name}={value}`: there is no parameter named `{name}`"),
                 &help,
             );
         }
@@ -137,7 +137,7 @@ pub(crate) fn written_unit(text: &str) -> Option<(String, Dim)> {
     Some((unit, dim))
 }
 
-/// The expression of `--set NAME=text`; its diagnostics point at the value it replaces. Under
+/// The expression of the override `NAME=text`; its diagnostics point at the value it replaces. Under
 /// `units: si` a bare number is read in the unit the model writes the parameter in (said in a
 /// warning), and a literal of another dimension than the model's value is an error: a value on
 /// the command line must mean what the model means.
@@ -149,7 +149,7 @@ fn override_expr(
     path: &str,
     written: Option<&(String, Dim)>,
 ) -> Option<Expression> {
-    let path = format!("{path} (from --set)");
+    let path = format!("{path} (overridden)");
     match sulky_expr::parse(text) {
         Ok(ast) => {
             if cx.units == UnitSystem::None && !ast.units().is_empty() {
@@ -157,7 +157,7 @@ fn override_expr(
                     replaces,
                     &path,
                     "units: none takes plain numbers, not quantities with units",
-                    "remove the unit from the --set value",
+                    "remove the unit from the value",
                 );
                 return None;
             }
@@ -173,10 +173,10 @@ fn override_expr(
                             replaces,
                             &path,
                             format!(
-                                "--set {name}={}: a number without a unit is read as {with_unit}, the unit the model writes `{name}` in",
+                                "{name}={}: a number without a unit is read as {with_unit}, the unit the model writes `{name}` in",
                                 text.trim()
                             ),
-                            &format!("write the unit to say so: --set \"{name}={with_unit}\""),
+                            &format!("write the unit to say so: \"{name}={with_unit}\""),
                         );
                         text = with_unit;
                         ast = parsed;
@@ -194,7 +194,7 @@ fn override_expr(
                         replaces,
                         &path,
                         format!(
-                            "--set {name}={}: `{name}` is {expected}, but the value has dimension {found}",
+                            "{name}={}: `{name}` is {expected}, but the value has dimension {found}",
                             text.trim()
                         ),
                         &format!(
@@ -202,7 +202,7 @@ fn override_expr(
                             if unit.is_empty() {
                                 String::new()
                             } else {
-                                format!(", such as --set \"{name}=1 [{unit}]\"")
+                                format!(", such as \"{name}=1 [{unit}]\"")
                             }
                         ),
                     );
@@ -218,7 +218,7 @@ fn override_expr(
         }
         Err(errs) => {
             for d in errs.0 {
-                let message = format!("in --set value `{text}`: {}", d.message);
+                let message = format!("in the value `{text}` given for `{name}`: {}", d.message);
                 cx.push(at_path(
                     sulky_expr::Diagnostic {
                         message,
@@ -226,7 +226,7 @@ fn override_expr(
                         ..d
                     },
                     &path,
-                    "fix the --set value",
+                    "fix the value",
                 ));
             }
             None

@@ -25,7 +25,8 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
-use sulky_ode::{Mechanical, Method, Options, Output, Settings, Stats, simulate, solve};
+use sulky_ode::{Method, Options, Output, Settings, Stats, simulate, solve};
+use sulky_system::Mechanical;
 
 /// `models/<path>` compiled, with parameter overrides.
 fn mechanical(path: &str, overrides: &[(&str, &str)]) -> Mechanical {

@@ -2,9 +2,11 @@
 //!
 //! Every method implements [`Stepper`] and runs under one driver, [`solve`], which writes
 //! output on the requested grid through the method's dense output and checks the state after
-//! every step. Problems are first-order systems `E·y' = f(t, y)` ([`System`]); mechanical
-//! models also expose their second-order residual form ([`SecondOrder`]) for the Newmark
-//! family. [`Mechanical`] turns derived equations of motion into both.
+//! every step. The problems are those of the compiled model, `sulky-system`: first-order
+//! systems `E·y' = f(t, y)` ([`System`]) and, for the Newmark family, the second-order residual
+//! form ([`SecondOrder`]), both of which [`Mechanical`] implements. [`simulate`] is the plan
+//! from user settings ([`Settings`]) to a trajectory: it picks the method, checks the settings
+//! and writes the outputs.
 //!
 //! | method | file | kind |
 //! |---|---|---|
@@ -23,7 +25,8 @@
 //! derivation) and integrate again:
 //!
 //! ```
-//! use sulky_ode::{Mechanical, Options, dopri5::Dopri5, solve};
+//! use sulky_ode::{Options, dopri5::Dopri5, solve};
+//! use sulky_system::Mechanical;
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let text = "
 //! sulky: 1
@@ -57,22 +60,20 @@
     reason = "index loops over several parallel arrays read clearer in numerical kernels"
 )]
 
-// The source is grouped by role: `methods/` (one file per method), `driver/` (the solve loop
-// and the plan from settings to a trajectory) and `problem/` (the compiled model and the
-// linear algebra under it). The modules keep their paths at the crate root.
+// The source is grouped by role: `methods/` (one file per method, and Dormand–Prince's
+// fixed-size kernel) and `driver/` (the solve loop and the plan from settings to a
+// trajectory). The modules keep their paths at the crate root. The problems and the linear
+// algebra under them are `sulky-system`'s.
 mod driver;
 mod methods;
-mod problem;
 
 use driver::{error, outputs, plan, solve, stats};
+use methods::fixed_rhs;
 pub use methods::{alpha, dopri5, exact, expm, generalized_alpha, hht, newmark, rk4, rodas4};
-use problem::{affine, linear_rhs, mechanical, rows, system};
-pub use problem::{factor, harmonic, linalg, sparse};
 
-pub use error::{EvalError, SolveError};
+pub use error::SolveError;
 
-pub use linear_rhs::{LinearRhs, MAX_FIXED, Wave};
-pub use mechanical::{Lti, Mechanical};
+pub use fixed_rhs::MAX_FIXED;
 pub use outputs::Outputs;
 pub use plan::{
     EXACT_AUTO_LIMIT, MAX_ROWS, Method, RTOL_MIN, Setting, Settings, SettingsError, Simulation,
@@ -83,4 +84,5 @@ pub use stats::Stats;
 /// The most memory a solve's matrices may take (1 GiB). A method whose matrices would need more
 /// refuses at its start, before allocating, with the figure and the methods that fit.
 pub use sulky_mech::MEMORY_BUDGET;
-pub use system::{JacobianWork, SecondOrder, System};
+#[doc(no_inline)]
+pub use sulky_system::{Mechanical, SecondOrder, System};

@@ -29,7 +29,8 @@
 use sulky_expr::{Ast, Expr, Func, Leaf, NoUnits, Pool, UnitResolver, parse};
 use sulky_mech::Equations;
 use sulky_model::{Model, UnitSystem};
-use sulky_ode::{Mechanical, Method, Settings, System, simulate};
+use sulky_ode::{Method, Settings, simulate};
+use sulky_system::{Mechanical, System};
 
 use crate::conic::{Failed, SolverReport};
 
@@ -556,7 +557,7 @@ pub fn optimise(model: &Model, eqs: &Equations, problem: &Problem) -> Result<Act
         return Err(error(
             About::Actuator(problem.actuator.clone()),
             format!(
-                "active optimisation needs a linear model, whose response is affine in the actuator force so that choosing the force is a convex problem; this model is nonlinear: the equation of `{}` contains `{}`. Linearise it about an operating point (`sulky eom MODEL --at COORDINATE=VALUE` prints M, C, K there) and write those as a `matrices:` model, or tune passive parameters with `sulky optimize --vary`",
+                "active optimisation needs a linear model, whose response is affine in the actuator force so that choosing the force is a convex problem; this model is nonlinear: the equation of `{}` contains `{}`. Linearise it about an operating point and write M, C, K there as a `matrices:` model, or tune its passive parameters instead",
                 eqs.coordinates[i],
                 full.pool.to_text(culprit)
             ),

@@ -2,7 +2,7 @@
 //! parameters set (never re-derived), the fast path chosen once for the whole sweep.
 //!
 //! * `amplitude(COORD)`: the inputs' forcing F(t) is written exactly as a combination of
-//!   constants and sinusoids (see `sulky_ode::harmonic`); for each frequency ω the complex
+//!   constants and sinusoids (see `sulky_system::harmonic`); for each frequency ω the complex
 //!   amplitude X = (K − ω²M + iωC)⁻¹ F̂ gives the steady state, and the amplitude is Σ_ω |X|,
 //!   the supremum over time of the steady-state response (attained for incommensurate
 //!   frequencies; an upper bound otherwise).
@@ -15,7 +15,8 @@ use sulky_expr::{NoUnits, Tape, TapeWorkspace};
 use sulky_mech::{Equations, bytes_text};
 use sulky_modal::c64;
 use sulky_model::{Model, ParameterDefinitions};
-use sulky_ode::{Mechanical, Settings, simulate};
+use sulky_ode::{Settings, simulate};
+use sulky_system::Mechanical;
 
 use crate::metric::{Metric, Part, placeholder};
 use fast_amplitude::{self as family, Family, LANES, NOT_HARMONIC};
@@ -140,7 +141,7 @@ pub struct Evaluator {
 struct Fit {
     frequencies: Vec<f64>,
     /// One row per coordinate, one column per basis function.
-    coefficients: sulky_ode::linalg::Rect,
+    coefficients: sulky_system::linalg::Rect,
 }
 
 /// Interpolation of the forcing on a fixed basis: F at nb sample times determines its nb
@@ -149,7 +150,7 @@ struct Fit {
 #[derive(Clone, Debug)]
 struct Interpolation {
     times: Vec<f64>,
-    lu: sulky_ode::linalg::Lu,
+    lu: sulky_system::linalg::Lu,
     check_time: f64,
     check_basis: Vec<f64>,
     samples: Vec<Vec<f64>>,
@@ -277,7 +278,7 @@ impl Evaluator {
                 amplitude_of.push(amp);
             }
         }
-        let mech = Mechanical::new(eqs)?;
+        let mech = Mechanical::new(eqs).map_err(|e| e.to_string())?;
         // The frequency response and the exact discretisation are dense in the coordinates
         // (and each worker thread has its own copy): refused before any of it is allocated
         // when it would not fit. Simulations by a sparse method (newmark, dopri5, rodas4)

@@ -226,7 +226,7 @@ impl Shard {
 
     /// Reads `i/n` (0 ≤ i < n).
     pub fn parse(text: &str) -> Result<Shard, String> {
-        let bad = || format!("--shard {text}: write i/n with 0 <= i < n, such as 3/16");
+        let bad = || format!("`{text}`: write i/n with 0 <= i < n, such as 3/16");
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (index, count): (usize, usize) = (
             i.trim().parse().map_err(|_| bad())?,
@@ -238,7 +238,7 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
-    /// `--shard auto`: the task index of a Slurm job array (SLURM_ARRAY_TASK_ID, with
+    /// The shard of this task of a job array: the task index of a Slurm job array (SLURM_ARRAY_TASK_ID, with
     /// SLURM_ARRAY_TASK_COUNT) or a Kubernetes indexed Job (JOB_COMPLETION_INDEX, with the
     /// count given).
     pub fn from_environment(
@@ -247,12 +247,12 @@ impl Shard {
     ) -> Result<Shard, String> {
         let index = get("SLURM_ARRAY_TASK_ID")
             .or_else(|| get("JOB_COMPLETION_INDEX"))
-            .ok_or("--shard auto: neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set")?;
+            .ok_or("neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set")?;
         let count = match count {
             Some(c) => c,
             None => get("SLURM_ARRAY_TASK_COUNT")
                 .and_then(|c| c.trim().parse().ok())
-                .ok_or("--shard auto: give the number of shards with --shards N (SLURM_ARRAY_TASK_COUNT is not set)")?,
+                .ok_or("the number of shards is not given and SLURM_ARRAY_TASK_COUNT is not set")?,
         };
         Shard::parse(&format!("{}/{count}", index.trim()))
     }
@@ -342,6 +342,12 @@ mod tests {
             Shard::from_environment(&k8s, Some(4)).unwrap(),
             Shard { index: 1, count: 4 }
         );
-        assert!(Shard::from_environment(&k8s, None).is_err());
+        let err = Shard::from_environment(&k8s, None).unwrap_err();
+        assert!(
+            err.contains("SLURM_ARRAY_TASK_COUNT") && !err.contains("--"),
+            "{err}"
+        );
+        let err = Shard::parse("5/5").unwrap_err();
+        assert_eq!(err, "`5/5`: write i/n with 0 <= i < n, such as 3/16");
     }
 }

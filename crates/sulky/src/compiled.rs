@@ -7,7 +7,7 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use sulky_mech::{Assembled, Equations, OperatingPoint, derive};
 use sulky_modal::{FrfSolver, System};
-use sulky_ode::Mechanical;
+use sulky_system::Mechanical;
 
 use crate::error::{Error, Result};
 use crate::results::{Matrices, Mck, Modes, Simulation, SparseMatrices, dense, sparse};
@@ -169,7 +169,7 @@ impl Model {
             .set(&mut current, &mut pinned, values)
             .map_err(Error::Parameter)?;
         if let Some(mech) = &mut st.compiled {
-            mech.set_parameters(values).map_err(Error::Parameter)?;
+            mech.set_parameters(values).map_err(Error::Compile)?;
         }
         for (p, v) in st.equations.parameters.iter_mut().zip(current) {
             p.1 = v;

@@ -24,9 +24,10 @@ pub enum Error {
     /// A name or expression the model does not know: a coordinate, input, output or quantity.
     #[error("{0}")]
     Name(String),
-    /// The equations cannot be compiled for simulation.
+    /// The equations cannot be compiled for simulation, or the compiled form cannot take a
+    /// parameter's new value.
     #[error("the model cannot be simulated: {0}")]
-    Compile(String),
+    Compile(#[source] sulky_system::CompileError),
     /// A simulation setting out of range.
     #[error("{0}")]
     Settings(#[from] sulky_ode::SettingsError),

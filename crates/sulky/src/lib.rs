@@ -62,6 +62,7 @@
 //! | [`units`] | sulky-units | dimensions and units |
 //! | [`model`] | sulky-model | YAML model files, validated, with located diagnostics |
 //! | [`mech`] | sulky-mech | equations of motion, M, C, K, linearisation, comparison |
+//! | [`system`] | sulky-system | the compiled model: numeric M, C, K, forcing, first-order form |
 //! | [`ode`] | sulky-ode | time integration |
 //! | [`modal`] | sulky-modal | modes, stability, diagnosis, frequency response |
 //! | [`study`] | sulky-study | sweeps and optimisation |
@@ -103,4 +104,5 @@ pub use sulky_modal as modal;
 pub use sulky_model as model;
 pub use sulky_ode as ode;
 pub use sulky_study as study;
+pub use sulky_system as system;
 pub use sulky_units as units;

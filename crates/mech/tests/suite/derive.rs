@@ -159,61 +159,6 @@ fn appendix_b_as_coded_has_a_negative_stiffness_on_the_diagonal() {
     assert!(n.k.rows[2].is_empty() && n.k.rows[3].is_empty());
 }
 
-#[test]
-fn compiled_tape_agrees_with_the_symbolic_residuals() {
-    // Double pendulum: the tape's residuals and M entries equal the DAG's at random states.
-    let mut eq = load("examples/double-pendulum.yaml");
-    let compiled = eq.compile().unwrap();
-    let mut ws = compiled.tape.workspace();
-    let mut out = vec![0.0; compiled.tape.outputs()];
-    let a = eq.assemble();
-    for seed in 0..20u32 {
-        let inputs: Vec<f64> = compiled
-            .slots
-            .iter()
-            .enumerate()
-            .map(|(k, name)| {
-                eq.parameter(name)
-                    .unwrap_or(((seed * 7 + k as u32) % 13) as f64 / 6.5 - 1.0)
-            })
-            .collect();
-        compiled.tape.eval(&inputs, &mut ws, &mut out);
-        let lookup = |leaf: Leaf| {
-            let name = match leaf {
-                Leaf::Sym(n, o) => format!("{}{}", eq.pool.name_str(n), "'".repeat(o as usize)),
-                Leaf::Time => "t".to_string(),
-            };
-            compiled
-                .slots
-                .iter()
-                .position(|s| *s == name)
-                .map(|k| inputs[k])
-        };
-        for (i, &r) in eq.residuals.iter().enumerate() {
-            let v = eq.pool.eval(r, &lookup).unwrap();
-            assert!(
-                (v - out[i]).abs() <= 1e-12 * (1.0 + v.abs()),
-                "residual {i}: {v} vs {}",
-                out[i]
-            );
-        }
-        for (k, &(i, j)) in compiled.mass.iter().enumerate() {
-            let e = a.m.rows[i]
-                .iter()
-                .find(|&&(c, _)| c == j)
-                .map(|&(_, e)| e)
-                .unwrap();
-            let v = eq.pool.eval(e, &lookup).unwrap();
-            let t = out[eq.residuals.len() + k];
-            assert!(
-                (v - t).abs() <= 1e-12 * (1.0 + v.abs()),
-                "M[{i}][{j}]: {v} vs {t}"
-            );
-        }
-    }
-    assert_eq!(compiled.mass.len(), 4);
-}
-
 /// An elastic pendulum (r, θ), whose mass matrix diag(m, m·r²) depends on r.
 const ELASTIC_PENDULUM: &str = "sulky: 1\nunits: none\nparameters: {m: 1.3, k: 40, L: 1.2, g: 9.81}\ncoordinates: {r: {initial: 1.2}, theta: {}}\nlagrangian:\n  kinetic: 1/2*m*(r'^2 + r^2*theta'^2)\n  potential: 1/2*k*(r - L)^2 - m*g*r*cos(theta)\n";
 

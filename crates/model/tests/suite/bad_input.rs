@@ -325,10 +325,12 @@ fn formulations_do_not_mix() {
 #[test]
 fn unknown_override_suggests() {
     let r = fails_with(&format!("{BASE}{MASS}"), &[("kk", "3 [N/m]")]);
-    has(&r, "2:1", "--set kk: there is no parameter named `kk`");
-    assert!(r.contains("did you mean `--set k=3 [N/m]`?"), "{r}");
+    has(&r, "2:1", "`kk=3 [N/m]`: there is no parameter named `kk`");
+    assert!(r.contains("did you mean `k=3 [N/m]`?"), "{r}");
+    // The library speaks of the override, not of the flag that gave it.
+    assert!(!r.contains("--set"), "{r}");
     let r = fails_with(&format!("{BASE}{MASS}"), &[("k", "3 * *")]);
-    has(&r, "4:6", "in --set value `3 * *`");
+    has(&r, "4:6", "in the value `3 * *` given for `k`");
 }
 
 #[test]

@@ -1,5 +1,7 @@
 //! Why a solve stopped, with where and when.
 
+use sulky_system::{EvalError, ProblemError};
+
 /// A failed solve. Every variant says the time reached and, where it applies, the step size and
 /// the state component at fault, in the model's own names (`theta`, `x2'`).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -118,14 +120,20 @@ pub enum SolveError {
     Model(String),
 }
 
-/// A right-hand side that could not be evaluated.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct EvalError(pub String);
-
 impl SolveError {
     /// An evaluation failure at time t.
     pub fn evaluation(t: f64, e: EvalError) -> Self {
         SolveError::Evaluation { t, message: e.0 }
+    }
+}
+
+/// The problem's own failures, as the solve reports them: an evaluation at time t, or a form
+/// too large for memory (which this method then cannot use).
+impl From<ProblemError> for SolveError {
+    fn from(e: ProblemError) -> Self {
+        match e {
+            ProblemError::Evaluation { t, failure } => SolveError::evaluation(t, failure),
+            ProblemError::TooLarge(message) => SolveError::Unsupported(message),
+        }
     }
 }

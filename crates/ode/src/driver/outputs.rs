@@ -7,8 +7,8 @@ use sulky_mech::Equations;
 use sulky_model::Model;
 use sulky_units::Dim;
 
-use crate::mechanical::Mechanical;
 use crate::plan::Simulation;
+use sulky_system::Mechanical;
 
 /// Compiled output quantities.
 #[derive(Clone, Debug)]

@@ -2,10 +2,10 @@
 //! equations, running the solve, and writing the result in the model's coordinates.
 
 use crate::error::SolveError;
-use crate::mechanical::Mechanical;
 use crate::solve::{Options, Output, Stepper, solve_partial};
 use crate::stats::Stats;
-use crate::system::System;
+use sulky_system::Mechanical;
+use sulky_system::System;
 
 /// The integration methods, as the command line and `simulate: method:` spell them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -490,8 +490,8 @@ impl System for FullState<'_> {
         2 * self.0.coordinates().len()
     }
 
-    fn rhs(&mut self, _t: f64, _y: &[f64], _dy: &mut [f64]) -> Result<(), crate::EvalError> {
-        Err(crate::EvalError(
+    fn rhs(&mut self, _t: f64, _y: &[f64], _dy: &mut [f64]) -> Result<(), sulky_system::EvalError> {
+        Err(sulky_system::EvalError(
             "the second-order methods do not evaluate a first-order right-hand side".into(),
         ))
     }
@@ -506,7 +506,7 @@ impl System for FullState<'_> {
         }
     }
 
-    fn second_order(&mut self) -> Option<&mut dyn crate::system::SecondOrder> {
+    fn second_order(&mut self) -> Option<&mut dyn sulky_system::SecondOrder> {
         Some(self.0)
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::error::SolveError;
 use crate::stats::Stats;
-use crate::system::System;
+use sulky_system::System;
 
 /// Where output is written.
 #[derive(Clone, Copy, Debug, PartialEq)]

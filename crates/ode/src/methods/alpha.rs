@@ -23,12 +23,12 @@
 //! their initial accelerations are taken as zero.
 
 use crate::error::SolveError;
-use crate::factor::Factor;
 use crate::rk4::hermite;
 use crate::solve::{Options, Stepper};
-use crate::sparse::Sparse;
 use crate::stats::Stats;
-use crate::system::{SecondOrder, System};
+use sulky_system::factor::Factor;
+use sulky_system::sparse::Sparse;
+use sulky_system::{SecondOrder, System};
 
 /// The four parameters of the family.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -15,7 +15,7 @@
 //! 1000th accepted step, then at every step while one looks stiff.
 //!
 //! A linear system of up to [`MAX_FIXED`] states with a constant, ramp or sinusoidal forcing
-//! ([`System::linear_rhs`]) is stepped over fixed-size arrays (`crate::linear_rhs`): the
+//! ([`System::linear_rhs`]) is stepped over fixed-size arrays (`crate::fixed_rhs`): the
 //! stages and the right-hand side then run as loops of compile-time length, inlined into one
 //! another, as they would for a right-hand side written by hand over stack vectors, and the
 //! forcing's sines and cosines are rotated from stage to stage and step to step instead of
@@ -25,11 +25,12 @@
 
 use std::cell::{Cell, RefCell};
 
-use crate::error::{EvalError, SolveError};
-use crate::linear_rhs::{self, FixedRhs, MAX_FIXED, Phases, with_fixed};
+use crate::error::SolveError;
+use crate::fixed_rhs::{self, FixedRhs, MAX_FIXED, Phases, with_fixed};
 use crate::solve::{InitialStepWork, Options, Stepper, initial_step, worst};
 use crate::stats::Stats;
-use crate::system::System;
+use sulky_system::EvalError;
+use sulky_system::System;
 
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [
@@ -426,7 +427,7 @@ const REANCHOR: u32 = 16;
 /// The forcing's phases at time `t`, and how many rotations they are from a direct evaluation.
 ///
 /// A step of the fixed form needs sin(ω·t) and cos(ω·t) at six stage times. It takes them at the
-/// step's start t and rotates them by ω·c·h to each stage ([`linear_rhs::Fixed::phases_after`],
+/// step's start t and rotates them by ω·c·h to each stage ([`fixed_rhs::Fixed::phases_after`],
 /// a short series), so that `sin_cos` is called once per step, not five times; and the last
 /// stage is the next step's start, so the next step starts from those phases instead of
 /// calling it at all. Each rotation rounds by about an ulp, so every [`REANCHOR`] steps the
@@ -443,14 +444,14 @@ impl Anchor {
     /// Held at no time.
     const NONE: Anchor = Anchor {
         t: f64::NAN,
-        phases: [[0.0; 2]; linear_rhs::MAX_RATES],
+        phases: [[0.0; 2]; fixed_rhs::MAX_RATES],
         age: 0,
     };
 }
 
 /// The system's fixed-size linear form, over vectors of length N.
 struct Fixed<'a, const N: usize> {
-    rhs: &'a linear_rhs::Fixed<N>,
+    rhs: &'a fixed_rhs::Fixed<N>,
     sys: &'a dyn System,
     /// The phases at the current attempt's start.
     anchor: &'a mut Anchor,
@@ -461,13 +462,13 @@ struct Fixed<'a, const N: usize> {
 }
 
 impl<'a, const N: usize> Fixed<'a, N> {
-    fn new(rhs: &'a linear_rhs::Fixed<N>, sys: &'a dyn System, anchor: &'a mut Anchor) -> Self {
+    fn new(rhs: &'a fixed_rhs::Fixed<N>, sys: &'a dyn System, anchor: &'a mut Anchor) -> Self {
         Fixed {
             rhs,
             sys,
             anchor,
             h: 0.0,
-            current: [[0.0; 2]; linear_rhs::MAX_RATES],
+            current: [[0.0; 2]; fixed_rhs::MAX_RATES],
         }
     }
 }
@@ -738,8 +739,8 @@ fn combination(out: &mut [f64], h: f64, c: &[f64; 7], k: [&[f64]; 7]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linalg::Dense;
-    use crate::linear_rhs::{LinearRhs, Wave};
+    use sulky_system::linalg::Dense;
+    use sulky_system::{LinearRhs, Wave};
 
     /// A system with nothing but sin(ω·t) and cos(ω·t) in its forcing, as a stand-in for the
     /// solver in [`Stages::label`].

@@ -32,12 +32,12 @@ use crate::expm::expm_checked;
 /// 1 ms step, 10⁶ rad per step), and a disagreement this large means rounding already
 /// dominates a single step.
 const EXPM_TRUST: f64 = 1e-8;
-use crate::linalg::{Dense, Rect, dot};
-use crate::mechanical::Lti;
 use crate::rk4::hermite;
 use crate::solve::{Options, Output, Stepper};
 use crate::stats::Stats;
-use crate::system::System;
+use sulky_system::Lti;
+use sulky_system::System;
+use sulky_system::linalg::{Dense, Rect, dot};
 
 /// How the input was represented.
 #[derive(Clone, Debug, PartialEq)]
@@ -162,7 +162,7 @@ impl Exact {
         lti.a.mul_vec(&self.x, &mut self.dx);
         match &self.hold {
             Some(Hold::Exact(w)) => {
-                crate::harmonic::basis(w, t, &mut self.basis);
+                sulky_system::harmonic::basis(w, t, &mut self.basis);
                 for (i, d) in self.dx.iter_mut().enumerate() {
                     *d += dot(self.bp.row(i), &self.basis);
                 }
@@ -241,7 +241,7 @@ impl Stepper for Exact {
         let fitted = if self.hold.is_some() {
             None
         } else {
-            crate::harmonic::fit(
+            sulky_system::harmonic::fit(
                 sys,
                 &w,
                 m,
@@ -254,7 +254,7 @@ impl Stepper for Exact {
         // pulse between its sample times would vanish.
         let fitted = match fitted {
             Some(h)
-                if crate::harmonic::matches_on_grid(
+                if sulky_system::harmonic::matches_on_grid(
                     &h,
                     sys,
                     options.t0,

@@ -15,7 +15,7 @@
 //! (e^{A/3})³, a second scaling of the same problem whose rounding is independent: the two
 //! agree to a few units of roundoff times the squarings when the result can be trusted.
 
-use crate::linalg::{Dense, Lu, Singular};
+use sulky_system::linalg::{Dense, Lu, Singular};
 
 /// Higham's θ₁₃: the largest ‖A‖₁ for which r₁₃ has backward error below 2⁻⁵³.
 const THETA_13: f64 = 5.371_920_351_148_152;

@@ -4,6 +4,7 @@ pub mod alpha;
 pub mod dopri5;
 pub mod exact;
 pub mod expm;
+pub(crate) mod fixed_rhs;
 pub mod generalized_alpha;
 pub mod hht;
 pub mod newmark;

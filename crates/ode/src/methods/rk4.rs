@@ -6,7 +6,7 @@
 use crate::error::SolveError;
 use crate::solve::{Options, Stepper};
 use crate::stats::Stats;
-use crate::system::System;
+use sulky_system::System;
 
 /// Fixed-step RK4.
 #[derive(Debug, Default)]

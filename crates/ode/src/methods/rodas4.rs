@@ -38,11 +38,11 @@
 //!   methods", ACM Trans. Math. Software 20 (1994): the predictive controller.
 
 use crate::error::SolveError;
-use crate::factor::Factor;
 use crate::solve::{InitialStepWork, Options, Stepper, initial_step, rms_norm, worst};
-use crate::sparse::Sparse;
 use crate::stats::Stats;
-use crate::system::{JacobianWork, System};
+use sulky_system::factor::Factor;
+use sulky_system::sparse::Sparse;
+use sulky_system::{JacobianWork, System};
 
 /// The diagonal γ of the method.
 const GAMMA: f64 = 0.25;
@@ -257,7 +257,7 @@ impl Rodas4 {
     }
 
     /// Factors E/(hγ) − J.
-    fn factor(&mut self, h: f64) -> Result<(), crate::linalg::Singular> {
+    fn factor(&mut self, h: f64) -> Result<(), sulky_system::linalg::Singular> {
         let inv = 1.0 / (h * GAMMA);
         let values = self.iteration.values_mut();
         values.fill(0.0);

@@ -76,7 +76,7 @@ fn no_method_allocates_inside_a_step() {
 fn refactoring_a_banded_matrix_allocates_nothing() {
     // A Newton iteration on a large nonlinear model refactors its banded iteration matrix
     // inside a step: the factorisation reuses its buffers.
-    use sulky_ode::linalg::{Dense, Lu};
+    use sulky_system::linalg::{Dense, Lu};
     let n = 200;
     let mut a = Dense::zeros(n);
     for i in 0..n {

@@ -4,7 +4,8 @@
 use crate::common;
 
 use sulky_ode::alpha::AlphaMethod;
-use sulky_ode::{Mechanical, Options, Output, Stepper, solve};
+use sulky_ode::{Options, Output, Stepper, solve};
+use sulky_system::Mechanical;
 
 fn oscillator(k: f64) -> Mechanical {
     let mut eqs = common::equations_text(&format!(

@@ -8,7 +8,8 @@ use crate::common;
 
 use common::General;
 use sulky_ode::dopri5::Dopri5;
-use sulky_ode::{MAX_FIXED, Mechanical, Options, Solution, System, solve};
+use sulky_ode::{MAX_FIXED, Options, Solution, solve};
+use sulky_system::{Mechanical, System};
 
 fn compiled(path: &str, overrides: &[(&str, &str)]) -> Mechanical {
     let file = format!("{}/../../models/{path}", env!("CARGO_MANIFEST_DIR"));

@@ -4,7 +4,8 @@
 
 use crate::common;
 
-use sulky_ode::{Mechanical, Options, Output, Stepper, System, solve};
+use sulky_ode::{Options, Output, Stepper, solve};
+use sulky_system::{Mechanical, System};
 
 /// The closed-form solution of m x'' + c x' + k x = k X sin wt + c X w cos wt.
 struct Closed {
@@ -195,15 +196,15 @@ impl System for Fitted<'_> {
         self.0.dim()
     }
 
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), sulky_ode::EvalError> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), sulky_system::EvalError> {
         self.0.rhs(t, y, dy)
     }
 
-    fn lti(&mut self) -> Option<sulky_ode::Lti> {
+    fn lti(&mut self) -> Option<sulky_system::Lti> {
         self.0.lti()
     }
 
-    fn lti_input(&mut self, t: f64, g: &mut [f64]) -> Result<(), sulky_ode::EvalError> {
+    fn lti_input(&mut self, t: f64, g: &mut [f64]) -> Result<(), sulky_system::EvalError> {
         self.0.lti_input(t, g)
     }
 }
@@ -303,7 +304,7 @@ impl System for Rational {
         2
     }
 
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), sulky_ode::EvalError> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), sulky_system::EvalError> {
         dy[0] = y[1] / t;
         dy[1] = y[1] * (y[0] + 2.0 * y[1] - 1.0) / (t * (y[0] - 1.0));
         Ok(())
@@ -368,7 +369,7 @@ components:
     use sulky_ode::{Method, Settings};
     let peak = |method: Method, dt: Option<f64>| {
         let mut eqs = common::equations_text(yaml);
-        let mut mech = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+        let mut mech = sulky_system::Mechanical::new(&mut eqs).unwrap();
         let s = Settings {
             method,
             t_end: 1.0,

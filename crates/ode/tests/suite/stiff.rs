@@ -12,12 +12,11 @@
 //! numbers are quoted where they are used.
 
 use sulky_ode::dopri5::Dopri5;
-use sulky_ode::linalg::Dense;
 use sulky_ode::rodas4::Rodas4;
-use sulky_ode::sparse::Sparse;
-use sulky_ode::{
-    EvalError, JacobianWork, Options, Output, Solution, SolveError, Stats, Stepper, System, solve,
-};
+use sulky_ode::{Options, Output, Solution, SolveError, Stats, Stepper, solve};
+use sulky_system::linalg::Dense;
+use sulky_system::sparse::Sparse;
+use sulky_system::{EvalError, JacobianWork, System};
 
 fn run(sys: &mut dyn System, y0: &[f64], options: &Options) -> Result<Solution, SolveError> {
     solve(&mut Rodas4::new(), sys, y0, options, &mut |_| {})

@@ -115,8 +115,8 @@ components:
 fn massless_node_between_springs_matches_its_hand_condensed_twin() {
     let mut a = common::equations_text(CONDENSED);
     let mut b = common::equations_text(TWIN);
-    let mut ma = sulky_ode::Mechanical::new(&mut a).unwrap();
-    let mut mb = sulky_ode::Mechanical::new(&mut b).unwrap();
+    let mut ma = sulky_system::Mechanical::new(&mut a).unwrap();
+    let mut mb = sulky_system::Mechanical::new(&mut b).unwrap();
     assert!(
         ma.treatment().concat().contains("static condensation"),
         "{:?}",
@@ -160,8 +160,8 @@ fn massless_node_between_springs_matches_its_hand_condensed_twin() {
 fn newmark_integrates_massless_coordinates_directly() {
     let mut a = common::equations_text(CONDENSED);
     let mut b = common::equations_text(TWIN);
-    let mut ma = sulky_ode::Mechanical::new(&mut a).unwrap();
-    let mut mb = sulky_ode::Mechanical::new(&mut b).unwrap();
+    let mut ma = sulky_system::Mechanical::new(&mut a).unwrap();
+    let mut mb = sulky_system::Mechanical::new(&mut b).unwrap();
     let s = Settings {
         method: Method::Newmark,
         t_end: 1.0,
@@ -211,7 +211,7 @@ fn solver_statistics_snapshot() {
 #[test]
 fn horse_attachment_rodas4_and_newmark_agree_with_exact() {
     let (mut mech, _) = common::mechanical("thesis/eight-dof-wheels.yaml");
-    let run = |mech: &mut sulky_ode::Mechanical, method, dt| {
+    let run = |mech: &mut sulky_system::Mechanical, method, dt| {
         let s = Settings {
             method,
             t_end: 5.0,
@@ -253,7 +253,7 @@ components:
 #[test]
 fn nonlinear_massless_node_is_a_dae_for_rodas4_and_direct_for_newmark() {
     let mut eqs = common::equations_text(NONLINEAR_DAMPED_NODE);
-    let mut dae = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+    let mut dae = sulky_system::Mechanical::new(&mut eqs).unwrap();
     assert!(dae.needs_dae_solver());
     // The reference: the same node with a mass of 1e-7, an ordinary (stiff) ODE.
     let twin = NONLINEAR_DAMPED_NODE.replace(
@@ -261,7 +261,7 @@ fn nonlinear_massless_node_is_a_dae_for_rodas4_and_direct_for_newmark() {
         "  - {type: mass, coordinate: x, value: 1}\n  - {type: mass, coordinate: p, value: 1e-7}\n",
     );
     let mut eqs = common::equations_text(&twin);
-    let mut ode = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+    let mut ode = sulky_system::Mechanical::new(&mut eqs).unwrap();
     assert!(!ode.needs_dae_solver());
     let s = Settings {
         method: Method::Rodas4,
@@ -311,7 +311,7 @@ fn nonlinear_massless_node_is_a_dae_for_rodas4_and_direct_for_newmark() {
     let undamped =
         NONLINEAR_DAMPED_NODE.replace("  - {type: damper, between: [p, 0], coefficient: 5}\n", "");
     let mut eqs = common::equations_text(&undamped);
-    let mut m = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+    let mut m = sulky_system::Mechanical::new(&mut eqs).unwrap();
     let err = simulate(&mut m, &s, &mut |_| {}).unwrap_err().to_string();
     assert!(
         err.contains("massless coordinates p") && err.contains("`method` newmark"),
@@ -325,7 +325,7 @@ fn time_varying_coefficients_are_not_treated_as_time_invariant() {
     let mut eqs = common::equations_text(
         "sulky: 1\nunits: none\ncoordinates:\n  x: {initial: 1}\ncomponents:\n  - {type: mass, coordinate: x, value: 1}\n  - {type: spring, between: [x, 0], stiffness: 4*(1 + 0.5*sin(3*t))}\n",
     );
-    let mut mech = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+    let mut mech = sulky_system::Mechanical::new(&mut eqs).unwrap();
     assert!(!mech.is_linear());
     let s = Settings {
         t_end: 5.0,
@@ -371,7 +371,7 @@ fn massless_rates_under_the_newmark_family_follow_their_constraint() {
     // between steps the rate is recovered from the constraint, so it is as accurate as the
     // positions (second order), not first order as an interpolant of the rate would be.
     let mut eqs = common::equations_text(MASSLESS_DAMPED_NODE);
-    let mut mech = sulky_ode::Mechanical::new(&mut eqs).unwrap();
+    let mut mech = sulky_system::Mechanical::new(&mut eqs).unwrap();
     let reference = simulate(
         &mut mech,
         &Settings {

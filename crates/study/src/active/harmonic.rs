@@ -240,9 +240,9 @@ impl Setup<'_> {
 
 /// K − ω²M + iωC, row-major.
 fn dynamic_stiffness(
-    m: &sulky_ode::linalg::Dense,
-    c: &sulky_ode::linalg::Dense,
-    k: &sulky_ode::linalg::Dense,
+    m: &sulky_system::linalg::Dense,
+    c: &sulky_system::linalg::Dense,
+    k: &sulky_system::linalg::Dense,
     w: f64,
 ) -> Vec<C> {
     let n = m.n();

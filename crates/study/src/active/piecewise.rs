@@ -128,7 +128,7 @@ impl Setup<'_> {
             })?;
         let mut bu = vec![0.0; d];
         lti.b.mul_vec(&self.columns[0], &mut bu);
-        let mut generator = sulky_ode::linalg::Dense::zeros(d + 2);
+        let mut generator = sulky_system::linalg::Dense::zeros(d + 2);
         for i in 0..d {
             for j in 0..d {
                 generator[(i, j)] = lti.a[(i, j)] * h_out;
@@ -147,7 +147,7 @@ impl Setup<'_> {
                 let (uk, du) = (u(k), u(k + 1) - u(k));
                 for (i, v) in next.iter_mut().enumerate() {
                     let row = phi.row(i);
-                    *v = sulky_ode::linalg::dot(&row[..d], &x) + row[d] * uk + row[d + 1] * du;
+                    *v = sulky_system::linalg::dot(&row[..d], &x) + row[d] * uk + row[d + 1] * du;
                 }
                 std::mem::swap(&mut x, &mut next);
                 out.push(x[state]);

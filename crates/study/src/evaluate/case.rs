@@ -14,7 +14,9 @@ impl Evaluator {
             .chain(&self.derived)
             .map(|&k| (self.parameters[k].0.as_str(), self.parameters[k].1))
             .collect();
-        self.mech.set_parameters(&changed)?;
+        self.mech
+            .set_parameters(&changed)
+            .map_err(|e| e.to_string())?;
         let parts = self.reductions.len();
         let mut part_values = vec![0.0; parts];
         let mut done = vec![false; parts];
@@ -190,18 +192,18 @@ impl Evaluator {
         }
         let nb = 2 + 2 * w.len();
         let (times, check_time) = family::sample_times(nb, t_end);
-        let mut phi = sulky_ode::linalg::Dense::zeros(nb);
+        let mut phi = sulky_system::linalg::Dense::zeros(nb);
         let mut row = vec![0.0; nb];
         for (s, &t) in times.iter().enumerate() {
-            sulky_ode::harmonic::basis(&w, t, &mut row);
+            sulky_system::harmonic::basis(&w, t, &mut row);
             phi.row_mut(s).copy_from_slice(&row);
         }
-        let mut lu = sulky_ode::linalg::Lu::new(nb);
+        let mut lu = sulky_system::linalg::Lu::new(nb);
         if lu.factor(&phi).is_err() {
             return Ok(());
         }
         let mut check_basis = vec![0.0; nb];
-        sulky_ode::harmonic::basis(&w, check_time, &mut check_basis);
+        sulky_system::harmonic::basis(&w, check_time, &mut check_basis);
         self.interpolation = Some(Interpolation {
             times,
             lu,
@@ -221,7 +223,7 @@ impl Evaluator {
     /// Per coordinate, the steady-state amplitude of the coordinate, its rate and its
     /// acceleration: Σ_j ω_j^order·|X_j| over the forcing's frequencies.
     pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<[f64; 3]>, String> {
-        let (m, c, k) = self.mech.matrices()?;
+        let (m, c, k) = self.mech.matrices().map_err(|e| e.to_string())?;
         let n = m.n();
         let t_end = self.settings.t_end.max(1.0);
         self.forcing_coefficients(t_end)?;
@@ -281,7 +283,7 @@ impl Evaluator {
             .mech
             .matrices()
             .map_err(|e| format!("max_re_eigenvalue and min_damping_ratio: {e}"))?;
-        let rows = |d: &sulky_ode::linalg::Dense| -> Vec<Vec<f64>> {
+        let rows = |d: &sulky_system::linalg::Dense| -> Vec<Vec<f64>> {
             (0..d.n()).map(|i| d.row(i).to_vec()).collect()
         };
         let names: Vec<&str> = self.mech.coordinates().iter().map(String::as_str).collect();

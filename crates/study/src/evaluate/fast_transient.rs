@@ -32,7 +32,7 @@
 
 use sulky_expr::{Expr, Func, Leaf, Node, Pool};
 use sulky_modal::c64;
-use sulky_ode::linalg::{Dense, Lu};
+use sulky_system::linalg::{Dense, Lu};
 
 use super::fast_amplitude::Family;
 use crate::evaluate::complex_solve;
@@ -582,7 +582,7 @@ pub(crate) fn exp2(b: &Dense) -> Dense {
 #[cfg(test)]
 mod tests {
     use super::exp2;
-    use sulky_ode::linalg::Dense;
+    use sulky_system::linalg::Dense;
 
     /// The closed form against the Padé exponential, in each regime (complex, real and nearly
     /// repeated eigenvalues).

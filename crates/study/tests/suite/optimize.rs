@@ -5,10 +5,11 @@
 
 use sulky_expr::NoUnits;
 use sulky_model::Model;
-use sulky_ode::{Mechanical, Method, Settings, simulate};
+use sulky_ode::{Method, Settings, simulate};
 use sulky_study::active::{self, Force, Limit, Parametrisation, Problem};
 use sulky_study::optimize::{self, Bound, Side, Space};
 use sulky_study::{Evaluator, Grid, Metric, Range, Shard};
+use sulky_system::Mechanical;
 
 fn model(path: &str, set: &[(&str, &str)]) -> Model {
     let file = format!("{}/../../models/{path}", env!("CARGO_MANIFEST_DIR"));

@@ -3,7 +3,7 @@
 #![allow(dead_code, reason = "each test file uses part of it")]
 
 use sulky_mech::Equations;
-use sulky_ode::{EvalError, Mechanical, System};
+use sulky_system::{EvalError, Mechanical, System};
 
 /// The derived equations of `models/<path>`.
 pub fn equations(path: &str) -> Equations {

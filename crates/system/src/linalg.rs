@@ -39,16 +39,19 @@ impl Dense {
     }
 
     /// The number of rows (and columns).
+    #[inline]
     pub fn n(&self) -> usize {
         self.n
     }
 
     /// Row `i`.
+    #[inline]
     pub fn row(&self, i: usize) -> &[f64] {
         &self.data[i * self.n..(i + 1) * self.n]
     }
 
     /// Row `i`, mutable.
+    #[inline]
     pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
         &mut self.data[i * self.n..(i + 1) * self.n]
     }
@@ -118,6 +121,7 @@ impl Dense {
     }
 
     /// All entries, row-major.
+    #[inline]
     pub fn as_slice(&self) -> &[f64] {
         &self.data
     }
@@ -137,12 +141,14 @@ impl Default for Rect {
 
 impl std::ops::Index<(usize, usize)> for Dense {
     type Output = f64;
+    #[inline]
     fn index(&self, (i, j): (usize, usize)) -> &f64 {
         &self.data[i * self.n + j]
     }
 }
 
 impl std::ops::IndexMut<(usize, usize)> for Dense {
+    #[inline]
     fn index_mut(&mut self, (i, j): (usize, usize)) -> &mut f64 {
         &mut self.data[i * self.n + j]
     }
@@ -495,16 +501,19 @@ impl Rect {
     }
 
     /// Entry (i, j).
+    #[inline]
     pub fn get(&self, i: usize, j: usize) -> f64 {
         self.data[i * self.cols + j]
     }
 
     /// Sets entry (i, j).
+    #[inline]
     pub fn set(&mut self, i: usize, j: usize, v: f64) {
         self.data[i * self.cols + j] = v;
     }
 
     /// Row i.
+    #[inline]
     pub fn row(&self, i: usize) -> &[f64] {
         &self.data[i * self.cols..(i + 1) * self.cols]
     }

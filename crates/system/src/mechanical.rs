@@ -35,7 +35,7 @@ use sulky_mech::Equations;
 use sulky_model::ParameterDefinitions;
 
 use crate::affine::Affine;
-use crate::error::EvalError;
+use crate::error::{CompileError, EvalError};
 use crate::factor::Factor;
 use crate::linalg::{Dense, Rect};
 use crate::linear_rhs::LinearRhs;
@@ -134,7 +134,7 @@ pub struct Mechanical {
 
 impl Mechanical {
     /// Compiles `eqs` (with its parameter values) for integration.
-    pub fn new(eqs: &mut Equations) -> Result<Mechanical, String> {
+    pub fn new(eqs: &mut Equations) -> Result<Mechanical, CompileError> {
         let n = eqs.coordinates.len();
         let ni = eqs.inputs.len();
         let mut leaves: Vec<Leaf> = Vec::with_capacity(3 * n + 3 * ni + 1);
@@ -166,16 +166,21 @@ impl Mechanical {
         input_outputs.extend(second);
         let inputs =
             Tape::compile_split(&eqs.pool, &input_outputs, &leaves[t_slot..], 1).map_err(|e| {
-                format!(
-                    "an input definition uses `{}`, which is not a parameter",
-                    e.name
-                )
+                CompileError::Undefined {
+                    place: "an input definition",
+                    name: e.name,
+                    expected: "a parameter",
+                }
             })?;
 
         // Residuals, and the tangents of each by the coordinates it contains.
         // Every tape reads the slots; those after t (the parameters) are its fixed inputs.
         let residual = Tape::compile_split(&eqs.pool, &eqs.residuals, &leaves, t_slot + 1)
-            .map_err(|e| format!("the equations use `{}`, which is not defined", e.name))?;
+            .map_err(|e| CompileError::Undefined {
+                place: "the equations",
+                name: e.name,
+                expected: "defined",
+            })?;
         let mut mass_entries = Vec::new();
         let mut mass_exprs = Vec::new();
         let mut tangent_entries = Vec::new();
@@ -232,8 +237,13 @@ impl Mechanical {
             None
         };
         let compile = |outputs: &[Expr]| {
-            Tape::compile_split(&eqs.pool, outputs, &leaves, t_slot + 1)
-                .map_err(|e| format!("the equations use `{}`, which is not defined", e.name))
+            Tape::compile_split(&eqs.pool, outputs, &leaves, t_slot + 1).map_err(|e| {
+                CompileError::Undefined {
+                    place: "the equations",
+                    name: e.name,
+                    expected: "defined",
+                }
+            })
         };
         let mass = compile(&mass_exprs)?;
         let tangent = compile(&tangent_exprs)?;
@@ -336,7 +346,7 @@ impl Mechanical {
 
     /// Re-evaluates what depends on the parameters: called by [`Mechanical::new`] and after
     /// [`Mechanical::set_parameter`].
-    fn prepare(&mut self) -> Result<(), String> {
+    fn prepare(&mut self) -> Result<(), CompileError> {
         self.diagonal = None;
         self.mode = Mode::Ordinary;
         self.dae_problem = None;
@@ -355,10 +365,12 @@ impl Mechanical {
             return Ok(());
         }
         let zero = vec![0.0; self.n];
-        self.fill_mass(0.0, &zero).map_err(|e| e.0)?;
+        self.fill_mass(0.0, &zero)
+            .map_err(|e| CompileError::Model(e.0))?;
         self.find_damped_massless();
         if self.affine.is_some() {
-            self.set_state(0.0, &zero, &zero, &zero).map_err(|e| e.0)?;
+            self.set_state(0.0, &zero, &zero, &zero)
+                .map_err(|e| CompileError::Model(e.0))?;
             self.tangent.eval_varying(
                 &self.slots[..=self.t_slot()],
                 &mut self.tangent_ws,
@@ -366,13 +378,13 @@ impl Mechanical {
             );
             if let Some(k) = self.tangent_out.iter().position(|v| !v.is_finite()) {
                 let (i, j, which) = self.tangent_entries[k];
-                return Err(format!(
+                return Err(CompileError::Model(format!(
                     "∂r/∂{}{} in the equation of {} is {}",
                     self.names[j],
                     if which == 1 { "'" } else { "" },
                     self.names[i],
                     self.tangent_out[k]
-                ));
+                )));
             }
             // Invariant: this branch runs only when the affine form exists (tested before it).
             let affine = self.affine.as_mut().expect("checked above");
@@ -388,7 +400,7 @@ impl Mechanical {
             return Ok(());
         }
         if self.mass_factor.factor(&self.m).is_err() {
-            self.mode = self.singular_mode()?;
+            self.mode = self.singular_mode().map_err(CompileError::Model)?;
         }
         if let (Mode::Reduced(red), Some(affine)) = (&mut self.mode, &self.affine) {
             red.pf = affine
@@ -430,7 +442,7 @@ impl Mechanical {
     /// Sets a parameter by name; the parameters the model defines from it (such as
     /// `c: 2*zeta*sqrt(k*m)` when `zeta` is set) are recomputed, and the equations are not
     /// re-derived.
-    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), String> {
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), CompileError> {
         self.set_parameters(&[(name, value)])
     }
 
@@ -438,11 +450,13 @@ impl Mechanical {
     /// parameter the model defines from them is recomputed from its definition, except those
     /// set here or earlier by name: a parameter set by name keeps its value from then on. An
     /// unknown name or a derived value that cannot be computed changes nothing.
-    pub fn set_parameters(&mut self, values: &[(&str, f64)]) -> Result<(), String> {
+    pub fn set_parameters(&mut self, values: &[(&str, f64)]) -> Result<(), CompileError> {
         let t_slot = 3 * self.n + 3 * self.n_inputs;
         let np = self.parameter_names.len();
         let slots = &mut self.slots[t_slot + 1..t_slot + 1 + np];
-        self.definitions.set(slots, &mut self.pinned, values)?;
+        self.definitions
+            .set(slots, &mut self.pinned, values)
+            .map_err(CompileError::Parameter)?;
         self.prepare()
     }
 
@@ -636,14 +650,15 @@ impl Mechanical {
     }
 
     /// M, C and K of a linear model at the current parameter values (dense).
-    pub fn matrices(&mut self) -> Result<(Dense, Dense, Dense), String> {
+    pub fn matrices(&mut self) -> Result<(Dense, Dense, Dense), CompileError> {
         if !self.linear {
-            return Err("the model is nonlinear: M, C, K depend on the state".into());
+            return Err(CompileError::Nonlinear);
         }
         let zero = vec![0.0; self.n];
-        self.fill_mass(0.0, &zero).map_err(|e| e.0)?;
+        self.fill_mass(0.0, &zero)
+            .map_err(|e| CompileError::Model(e.0))?;
         self.fill_tangent(0.0, &zero, &zero, &zero)
-            .map_err(|e| e.0)?;
+            .map_err(|e| CompileError::Model(e.0))?;
         Ok((self.m.to_dense(), self.ct.to_dense(), self.kt.to_dense()))
     }
 
@@ -653,7 +668,7 @@ impl Mechanical {
         &mut self,
         t0: f64,
         t1: f64,
-    ) -> Result<Option<crate::harmonic::Harmonic>, crate::SolveError> {
+    ) -> Result<Option<crate::harmonic::Harmonic>, crate::ProblemError> {
         let w = self.frequencies();
         let n = self.n;
         let mut evaluations = 0;
@@ -1161,7 +1176,7 @@ impl System for Mechanical {
         self.rhs_general(t, y, dy)
     }
 
-    fn jacobian_pattern(&mut self) -> Result<Sparse, crate::SolveError> {
+    fn jacobian_pattern(&mut self) -> Result<Sparse, crate::ProblemError> {
         let n = self.n;
         if let Mode::Reduced(red) = &self.mode {
             return Ok(Sparse::full(red.lti.a.n()));
@@ -1179,11 +1194,11 @@ impl System for Mechanical {
         // M⁻¹ fills the lower rows.
         let bytes = 2 * n * n * 16;
         if bytes as u64 > crate::MEMORY_BUDGET {
-            return Err(crate::SolveError::Unsupported(format!(
+            return Err(crate::ProblemError::TooLarge(format!(
                 "the Jacobian of this model is dense in its {n} acceleration rows (M is not diagonal, so M⁻¹K fills them): {} for {} states, above the {} budget; integrate it with a second-order method (newmark, hht or generalized-alpha) with a fixed step, which works on M, C and K directly",
-                crate::plan::bytes_text(bytes as u64),
+                sulky_mech::bytes_text(bytes as u64),
                 2 * n,
-                crate::plan::bytes_text(crate::MEMORY_BUDGET)
+                sulky_mech::bytes_text(crate::MEMORY_BUDGET)
             )));
         }
         let lower = (n..2 * n).flat_map(|i| (0..2 * n).map(move |j| (i, j)));
@@ -1382,5 +1397,93 @@ impl SecondOrder for Mechanical {
 
     fn label(&self, i: usize) -> String {
         self.names[i].clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use sulky_expr::Leaf;
+
+    use super::Mechanical;
+    use crate::system::SecondOrder;
+
+    /// The compiled tapes against the derived equations evaluated as expressions: on a
+    /// nonlinear model (the double pendulum, whose M depends on the angles), the residuals and
+    /// M = ∂r/∂q'' at assorted states equal the symbolic DAG's values, and K = ∂r/∂q and
+    /// C = ∂r/∂q' equal central differences of the residual.
+    #[test]
+    fn the_tapes_agree_with_the_symbolic_equations() {
+        let file = format!(
+            "{}/../../models/examples/double-pendulum.yaml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let model = sulky_model::load_file(std::path::Path::new(&file), &[]).unwrap();
+        let mut eq = sulky_mech::derive(&model).unwrap();
+        let mut mech = Mechanical::new(&mut eq).unwrap();
+        let assembled = eq.assemble();
+        let n = eq.coordinates.len();
+        let (mut m, mut c, mut k) = (mech.pattern(), mech.pattern(), mech.pattern());
+        let mut r = vec![0.0; n];
+        for seed in 0..20u32 {
+            let value = |k: u32| ((seed * 7 + k) % 13) as f64 / 6.5 - 1.0;
+            let q: Vec<f64> = (0..n as u32).map(value).collect();
+            let v: Vec<f64> = (0..n as u32).map(|i| value(i + 5)).collect();
+            let a: Vec<f64> = (0..n as u32).map(|i| value(i + 9)).collect();
+            let t = f64::from(seed) * 0.1;
+            let lookup = |leaf: Leaf| match leaf {
+                Leaf::Time => Some(t),
+                Leaf::Sym(name, order) => {
+                    let name = eq.pool.name_str(name);
+                    match eq.coordinates.iter().position(|c| c == name) {
+                        Some(i) => Some([q[i], v[i], a[i]][usize::from(order)]),
+                        None => eq.parameter(name),
+                    }
+                }
+            };
+            mech.residual(t, &q, &v, &a, &mut r).unwrap();
+            mech.tangent(t, &q, &v, &a, &mut m, &mut c, &mut k).unwrap();
+            for (i, &e) in eq.residuals.iter().enumerate() {
+                let expected = eq.pool.eval(e, &lookup).unwrap();
+                assert!(
+                    (expected - r[i]).abs() <= 1e-12 * (1.0 + expected.abs()),
+                    "residual {i}: {expected} vs {}",
+                    r[i]
+                );
+            }
+            for (i, row) in assembled.m.rows.iter().enumerate() {
+                for &(j, e) in row {
+                    let expected = eq.pool.eval(e, &lookup).unwrap();
+                    let got = m.get(i, j);
+                    assert!(
+                        (expected - got).abs() <= 1e-12 * (1.0 + expected.abs()),
+                        "M[{i}][{j}]: {expected} vs {got}"
+                    );
+                }
+            }
+            // Central differences, error O(h²) ≈ 1e-8 at h = 1e-4.
+            let h = 1e-4;
+            for j in 0..n {
+                for (which, tangent) in [(0, &k), (1, &c)] {
+                    let (mut plus, mut minus) = (vec![0.0; n], vec![0.0; n]);
+                    let mut moved = [q.clone(), v.clone()];
+                    moved[which][j] += h;
+                    mech.residual(t, &moved[0], &moved[1], &a, &mut plus)
+                        .unwrap();
+                    moved[which][j] -= 2.0 * h;
+                    mech.residual(t, &moved[0], &moved[1], &a, &mut minus)
+                        .unwrap();
+                    for i in 0..n {
+                        let fd = (plus[i] - minus[i]) / (2.0 * h);
+                        let got = tangent.get(i, j);
+                        assert!(
+                            (fd - got).abs() <= 1e-6 * (1.0 + fd.abs()),
+                            "∂r{i}/∂{}{j}: {fd} vs {got}",
+                            ["q", "q'"][which]
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(assembled.m.rows.iter().map(Vec::len).sum::<usize>(), 4);
     }
 }

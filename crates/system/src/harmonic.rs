@@ -4,7 +4,7 @@
 //! φ part of the state; steady-state (frequency-response) metrics read the sine and cosine
 //! coefficients.
 
-use crate::error::SolveError;
+use crate::error::ProblemError;
 use crate::linalg::Rect;
 use crate::system::System;
 
@@ -55,7 +55,7 @@ pub fn fit(
     t0: f64,
     t1: f64,
     evaluations: &mut u64,
-) -> Result<Option<Harmonic>, SolveError> {
+) -> Result<Option<Harmonic>, ProblemError> {
     let nb = 2 + 2 * w.len();
     let samples = 3 * nb + 8;
     let span = t1 - t0;
@@ -68,7 +68,7 @@ pub fn fit(
     for k in 0..samples {
         let t = point(k, 0.5);
         sys.lti_input(t, &mut gk)
-            .map_err(|e| SolveError::evaluation(t, e))?;
+            .map_err(|e| ProblemError::evaluation(t, e))?;
         *evaluations += 1;
         basis(w, t, &mut row);
         for (j, &r) in row.iter().enumerate() {
@@ -86,7 +86,7 @@ pub fn fit(
     for k in 0..samples {
         let t = point(k, 0.25);
         sys.lti_input(t, &mut gk)
-            .map_err(|e| SolveError::evaluation(t, e))?;
+            .map_err(|e| ProblemError::evaluation(t, e))?;
         *evaluations += 1;
         basis(w, t, &mut row);
         for (i, f) in fitted.iter_mut().enumerate() {
@@ -120,7 +120,7 @@ pub fn matches_on_grid(
     t1: f64,
     step: f64,
     evaluations: &mut u64,
-) -> Result<bool, SolveError> {
+) -> Result<bool, ProblemError> {
     let m = h.coefficients.rows;
     let nb = h.coefficients.cols;
     let steps = ((t1 - t0) / step).ceil().max(0.0) as usize;
@@ -135,7 +135,7 @@ pub fn matches_on_grid(
     for k in (0..=steps).step_by(stride) {
         let t = (t0 + k as f64 * step).min(t1);
         sys.lti_input(t, &mut g)
-            .map_err(|e| SolveError::evaluation(t, e))?;
+            .map_err(|e| ProblemError::evaluation(t, e))?;
         *evaluations += 1;
         basis(&h.frequencies, t, &mut row);
         for (i, &gi) in g.iter().enumerate() {

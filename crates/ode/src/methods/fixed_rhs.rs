@@ -7,8 +7,8 @@
 //! y' = A·y + c + d·t + Σ_r (s_r·sin(ω_r·t) + k_r·cos(ω_r·t))
 //! ```
 //!
-//! with every coefficient a number ([`LinearRhs`], which [`crate::System::linear_rhs`] gives).
-//! [`crate::Mechanical`] evaluates that through its general machinery: the forcing's
+//! with every coefficient a number ([`LinearRhs`], which [`sulky_system::System::linear_rhs`] gives).
+//! [`sulky_system::Mechanical`] evaluates that through its general machinery: the forcing's
 //! coefficients in the residual's rows, sparse products by rows, the division by the mass, a
 //! finiteness check and a dispatch on the model's form at every call. For a handful of states
 //! that machinery costs more than the arithmetic, where a right-hand side written by hand
@@ -23,76 +23,12 @@
 //! by a short series), so that Dormand–Prince calls `sin_cos` once per step rather than at
 //! every stage. The padding stays zero (its rows of A and of the forcing are zero). Nothing is
 //! checked: a value that is not finite shows in the step's error estimate, and the method then
-//! repeats the step through [`crate::System::rhs`], which names the equation and the cause.
+//! repeats the step through [`sulky_system::System::rhs`], which names the equation and the cause.
 
-use crate::linalg::Dense;
+use sulky_system::LinearRhs;
 
-/// The most states the fixed-size form (`Fixed`) takes.
+/// The most states the fixed-size form ([`Fixed`]) takes.
 pub const MAX_FIXED: usize = 16;
-
-/// f(t, y) = A·y + c + d·t + Σ_r (s_r·sin(ω_r·t) + k_r·cos(ω_r·t)), every coefficient a number.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LinearRhs {
-    /// A (state × state).
-    pub a: Dense,
-    /// c.
-    pub constant: Vec<f64>,
-    /// d (all zero when there is no ramp).
-    pub slope: Vec<f64>,
-    /// The sinusoids, one per rate ω_r.
-    pub waves: Vec<Wave>,
-}
-
-/// s·sin(ω·t) + k·cos(ω·t), by state component.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Wave {
-    /// ω.
-    pub rate: f64,
-    /// s.
-    pub on_sin: Vec<f64>,
-    /// k.
-    pub on_cos: Vec<f64>,
-}
-
-impl LinearRhs {
-    /// The number of states.
-    pub fn dim(&self) -> usize {
-        self.a.n()
-    }
-
-    /// f(t, y), summed as the fixed-size form sums it (for systems of any size, and for tests).
-    pub fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        let n = self.dim();
-        dy.copy_from_slice(&self.constant);
-        for i in 0..n {
-            dy[i] += self.slope[i] * t;
-        }
-        for w in &self.waves {
-            let (sin, cos) = (w.rate * t).sin_cos();
-            for i in 0..n {
-                dy[i] += w.on_sin[i] * sin + w.on_cos[i] * cos;
-            }
-        }
-        for j in 0..n {
-            for i in 0..n {
-                dy[i] += self.a[(i, j)] * y[j];
-            }
-        }
-    }
-
-    /// Whether every coefficient is finite and the vectors have the state's length.
-    fn is_consistent(&self) -> bool {
-        let n = self.dim();
-        let finite = |v: &[f64]| v.len() == n && v.iter().all(|x| x.is_finite());
-        self.a.as_slice().iter().all(|x| x.is_finite())
-            && finite(&self.constant)
-            && finite(&self.slope)
-            && self
-                .waves
-                .iter()
-                .all(|w| w.rate.is_finite() && finite(&w.on_sin) && finite(&w.on_cos))
-    }
-}
 
 /// A [`LinearRhs`] of at most N states over arrays of length N (see the module documentation).
 ///
@@ -376,6 +312,8 @@ impl FixedRhs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sulky_system::Wave;
+    use sulky_system::linalg::Dense;
 
     /// A 3-state system with a ramp and two rates (no copied rows), padded to 4.
     fn example() -> LinearRhs {

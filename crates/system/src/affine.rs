@@ -356,6 +356,7 @@ impl Sinusoids {
 
 #[cfg(test)]
 mod tests {
+    use crate::CompileError;
     use crate::mechanical::Mechanical;
     use crate::system::{SecondOrder, System};
 
@@ -541,6 +542,8 @@ mod tests {
         // A derived value that cannot be computed changes nothing.
         let mut fast = compiled(model, &[]);
         let err = fast.set_parameter("k", -8.0).unwrap_err();
+        assert!(matches!(err, CompileError::Parameter(_)), "{err:?}");
+        let err = err.to_string();
         assert!(err.contains("`c`") && err.contains("k = -8"), "{err}");
         assert_eq!(fast.parameters()[1].1.to_bits(), 8f64.to_bits());
     }

@@ -6,7 +6,7 @@
 //! `r(t, q, q', q'') = 0` ([`SecondOrder`]), which [`System::second_order`] exposes when the
 //! problem has one.
 
-use crate::error::{EvalError, SolveError};
+use crate::error::{EvalError, ProblemError};
 use crate::linear_rhs::LinearRhs;
 use crate::sparse::Sparse;
 
@@ -22,14 +22,14 @@ pub trait System {
     /// default is every entry; a model whose Jacobian is sparse says so, so that a stiff
     /// method stores and factors only those. An error when the Jacobian would not fit in
     /// memory ([`crate::MEMORY_BUDGET`]).
-    fn jacobian_pattern(&mut self) -> Result<Sparse, SolveError> {
+    fn jacobian_pattern(&mut self) -> Result<Sparse, ProblemError> {
         let n = self.dim();
         let bytes = (n as u64) * (n as u64) * 16;
         if bytes > crate::MEMORY_BUDGET {
-            return Err(SolveError::Unsupported(format!(
+            return Err(ProblemError::TooLarge(format!(
                 "a dense Jacobian of {n} states needs {}, above the {} budget",
-                crate::plan::bytes_text(bytes),
-                crate::plan::bytes_text(crate::MEMORY_BUDGET)
+                sulky_mech::bytes_text(bytes),
+                sulky_mech::bytes_text(crate::MEMORY_BUDGET)
             )));
         }
         Ok(Sparse::full(n))
@@ -87,7 +87,7 @@ pub trait System {
     }
 
     /// The linear time-invariant form x' = A x + B g(t), when the system is one.
-    fn lti(&mut self) -> Option<crate::mechanical::Lti> {
+    fn lti(&mut self) -> Option<crate::Lti> {
         None
     }
 

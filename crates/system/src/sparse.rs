@@ -80,47 +80,56 @@ impl Sparse {
     }
 
     /// The number of rows and columns.
+    #[inline]
     pub fn n(&self) -> usize {
         self.n
     }
 
     /// The number of stored entries.
+    #[inline]
     pub fn nnz(&self) -> usize {
         self.values.len()
     }
 
     /// Where entry (i, j) is stored, when it is in the pattern.
+    #[inline]
     pub fn find(&self, i: usize, j: usize) -> Option<usize> {
         let (a, b) = (self.start[i], self.start[i + 1]);
         self.cols[a..b].binary_search(&j).ok().map(|k| a + k)
     }
 
     /// Entry (i, j): zero outside the pattern.
+    #[inline]
     pub fn get(&self, i: usize, j: usize) -> f64 {
         self.find(i, j).map_or(0.0, |k| self.values[k])
     }
 
     /// Where each row's entries start (n + 1 offsets; the compressed-row layout).
+    #[inline]
     pub fn row_starts(&self) -> &[usize] {
         &self.start
     }
 
     /// The column of every stored entry, row by row.
+    #[inline]
     pub fn columns(&self) -> &[usize] {
         &self.cols
     }
 
     /// The stored values, row by row.
+    #[inline]
     pub fn values(&self) -> &[f64] {
         &self.values
     }
 
     /// The stored values, to overwrite in place.
+    #[inline]
     pub fn values_mut(&mut self) -> &mut [f64] {
         &mut self.values
     }
 
     /// Row i: its columns and values.
+    #[inline]
     pub fn row(&self, i: usize) -> (&[usize], &[f64]) {
         let (a, b) = (self.start[i], self.start[i + 1]);
         (&self.cols[a..b], &self.values[a..b])
@@ -231,6 +240,7 @@ impl Index<(usize, usize)> for Sparse {
     ///
     /// # Panics
     /// When (i, j) is not in the pattern.
+    #[inline]
     fn index(&self, (i, j): (usize, usize)) -> &f64 {
         let k = self
             .find(i, j)
@@ -244,6 +254,7 @@ impl IndexMut<(usize, usize)> for Sparse {
     ///
     /// # Panics
     /// When (i, j) is not in the pattern.
+    #[inline]
     fn index_mut(&mut self, (i, j): (usize, usize)) -> &mut f64 {
         let k = self
             .find(i, j)
