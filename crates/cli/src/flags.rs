@@ -52,12 +52,15 @@ pub(crate) fn in_flags(message: &str) -> String {
     out
 }
 
-/// A metric's message (`metric 'rms(x)': ...`), named by the flag that gave the metric
-/// (`--metric`, or `--minimize` for an objective), with its settings as flags.
-pub(crate) fn metric(message: &str, flag: &str) -> String {
-    match message.strip_prefix("metric '") {
-        Some(rest) => in_flags(&format!("{flag} '{rest}")),
-        None => in_flags(message),
+/// A metric that cannot be read or an evaluator that cannot be set up, the metric named by the
+/// flag that gave it (`--metric`, or `--minimize` for an objective), with its settings as
+/// flags.
+pub(crate) fn setup(e: &sulky_study::SetupError, flag: &str) -> String {
+    match e {
+        sulky_study::SetupError::Metric { metric, reason } => {
+            in_flags(&format!("{flag} '{metric}': {reason}"))
+        }
+        other => in_flags(&other.to_string()),
     }
 }
 
@@ -123,8 +126,12 @@ mod tests {
             in_flags("rk4 is a fixed-step method: give `dt`"),
             "rk4 is a fixed-step method: give --dt"
         );
+        let e = sulky_study::SetupError::Metric {
+            metric: "rms_wk(x)".into(),
+            reason: "give `output_step`".into(),
+        };
         assert_eq!(
-            metric("metric 'rms_wk(x)': give `output_step`", "--minimize"),
+            setup(&e, "--minimize"),
             "--minimize 'rms_wk(x)': give --output-step"
         );
         let e = sulky_study::ActiveError {

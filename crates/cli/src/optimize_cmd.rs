@@ -116,7 +116,7 @@ fn run_passive(
         }
     }
     let metric =
-        Metric::parse(&args.minimize).map_err(|e| fail(crate::flags::metric(&e, "--minimize")))?;
+        Metric::parse(&args.minimize).map_err(|e| fail(crate::flags::setup(&e, "--minimize")))?;
     let params = |n: &str| model.parameter(n).map(|p| p.value);
     let space = Space {
         bounds: &bounds,
@@ -130,7 +130,7 @@ fn run_passive(
     let mut eqs = derive(model).map_err(|d| Failure::error(model.source.render(&d)))?;
     let names: Vec<String> = bounds.iter().map(|b| b.name.clone()).collect();
     let mut evaluator = Evaluator::new(model, &mut eqs, &names, &[metric], settings, args.settle)
-        .map_err(|e| fail(crate::flags::metric(&e, "--minimize")))?;
+        .map_err(|e| fail(crate::flags::setup(&e, "--minimize")))?;
     let path = evaluator.path_description();
     let search = optimize::Settings {
         grid: args.grid.unwrap_or(0),

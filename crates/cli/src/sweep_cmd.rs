@@ -80,7 +80,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .iter()
         .map(|m| Metric::parse(m))
         .collect::<Result<_, _>>()
-        .map_err(|e| fail(crate::flags::metric(&e, "--metric")))?;
+        .map_err(|e| fail(crate::flags::setup(&e, "--metric")))?;
     if metrics.is_empty() {
         return Err(fail(
             "give at least one --metric, such as 'amplitude(theta)' or 'peak(abs(theta))'",
@@ -107,7 +107,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         settings,
         args.settle,
     )
-    .map_err(|e| fail(crate::flags::metric(&e, "--metric")))?;
+    .map_err(|e| fail(crate::flags::setup(&e, "--metric")))?;
     let path = evaluator.path_description();
     let names: Vec<String> = metrics.iter().map(|m| m.text.clone()).collect();
     let definition = definition(args);

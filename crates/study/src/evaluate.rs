@@ -11,6 +11,7 @@
 //!   models, with the sinusoids in the state: one matrix exponential per case), EXPR compiled to
 //!   a tape over [q, q', t, parameters] and reduced over the output points with t ≥ settle.
 
+use crate::error::SetupError;
 use sulky_expr::{NoUnits, Tape, TapeWorkspace};
 use sulky_mech::{Equations, bytes_text};
 use sulky_modal::c64;
@@ -168,11 +169,9 @@ impl Evaluator {
         metrics: &[Metric],
         settings: Settings,
         settle: f64,
-    ) -> Result<Evaluator, String> {
+    ) -> Result<Evaluator, SetupError> {
         if metrics.is_empty() {
-            return Err(
-                "give at least one metric, such as 'amplitude(theta)' or 'peak(abs(theta))'".into(),
-            );
+            return Err(SetupError::NoMetric);
         }
         let n = eqs.coordinates.len();
         let coordinates = eqs.coordinates.clone();
@@ -183,13 +182,13 @@ impl Evaluator {
                 parameters
                     .iter()
                     .position(|(p, _)| p == s)
-                    .ok_or_else(|| format!("`{s}` is not a parameter of the model"))
+                    .ok_or_else(|| SetupError::UnknownParameter(s.clone()))
             })
             .collect::<Result<Vec<_>, _>>()?;
         // The parameters that follow from the swept ones, recomputed every case.
         let definitions = ParameterDefinitions::of(model);
         if definitions.names().len() != parameters.len() {
-            return Err("the model's parameters differ from those of its equations".into());
+            return Err(SetupError::ParametersDiffer);
         }
         let derived = definitions.dependents(&swept, &eqs.pinned);
         // The tapes' inputs: [q, q', t, parameters, q''] (the accelerations last, filled only
@@ -215,16 +214,18 @@ impl Evaluator {
                 match part {
                     Part::Peak(text) | Part::Rms(text) | Part::WeightedRms(text, _) => {
                         any_time = true;
-                        let q = eqs
-                            .quantity(model, text)
-                            .map_err(|e| format!("metric '{}': {e}", m.text))?;
+                        let about = |reason: String| SetupError::Metric {
+                            metric: m.text.clone(),
+                            reason,
+                        };
+                        let q = eqs.quantity(model, text).map_err(about)?;
                         reads_accelerations |= q.reads_accelerations;
                         let e = q.expr;
                         let tape = Tape::compile(&eqs.pool, &[e], &leaves).map_err(|e| {
-                            format!(
-                                "metric '{}': `{}` is not a coordinate, a rate (x'), an acceleration (x''), t or a parameter",
-                                m.text, e.name
-                            )
+                            about(format!(
+                                "`{}` is not a coordinate, a rate (x'), an acceleration (x''), t or a parameter",
+                                e.name
+                            ))
                         })?;
                         let kind = match part {
                             Part::Peak(_) => Reduce::Peak,
@@ -232,15 +233,13 @@ impl Evaluator {
                             Part::WeightedRms(_, w) => {
                                 weighted = true;
                                 let dt = settings.output_step.ok_or_else(|| {
-                                    format!(
-                                        "metric '{}': a weighted r.m.s. filters the signal sampled evenly: give `output_step` (at most 0.002 s)",
-                                        m.text
+                                    about(
+                                        "a weighted r.m.s. filters the signal sampled evenly: give `output_step` (at most 0.002 s)".into(),
                                     )
                                 })?;
                                 Reduce::WeightedRms(
-                                    crate::comfort::WeightingFilter::new(*w, dt).map_err(|e| {
-                                        format!("metric '{}': `output_step` {dt}: {e}", m.text)
-                                    })?,
+                                    crate::comfort::WeightingFilter::new(*w, dt)
+                                        .map_err(|e| about(format!("`output_step` {dt}: {e}")))?,
                                 )
                             }
                             _ => Reduce::Peak,
@@ -262,12 +261,12 @@ impl Evaluator {
                             .iter()
                             .position(|x| x == name)
                             .filter(|_| order <= 2)
-                            .ok_or_else(|| {
-                                format!(
-                                    "metric '{}': amplitude needs a coordinate (or its rate x', acceleration x''), one of {}",
-                                    m.text,
+                            .ok_or_else(|| SetupError::Metric {
+                                metric: m.text.clone(),
+                                reason: format!(
+                                    "amplitude needs a coordinate (or its rate x', acceleration x''), one of {}",
                                     coordinates.join(", ")
-                                )
+                                ),
                             })?;
                         amp = Some(i);
                         amplitude_order.push(order as u8);
@@ -278,7 +277,7 @@ impl Evaluator {
                 amplitude_of.push(amp);
             }
         }
-        let mech = Mechanical::new(eqs).map_err(|e| e.to_string())?;
+        let mech = Mechanical::new(eqs)?;
         // The frequency response and the exact discretisation are dense in the coordinates
         // (and each worker thread has its own copy): refused before any of it is allocated
         // when it would not fit. Simulations by a sparse method (newmark, dopri5, rodas4)
@@ -290,23 +289,23 @@ impl Evaluator {
             sulky_ode::Method::Auto | sulky_ode::Method::Exact
         );
         if too_big && amplitude_of.iter().any(Option::is_some) {
-            return Err(format!(
+            return Err(SetupError::TooLarge(format!(
                 "amplitude(...) solves (K − ω²M + iωC)·X = F densely, and for {n} coordinates that needs about {} per worker, above the {} budget; sweep a time-domain metric with a sparse method instead (peak or rms with `method` newmark and a step `dt`)",
                 bytes_text(dense),
                 bytes_text(sulky_ode::MEMORY_BUDGET)
-            ));
+            )));
         }
         if too_big && any_time && exact && mech.is_linear() {
-            return Err(format!(
+            return Err(SetupError::TooLarge(format!(
                 "the exact discretisation of {n} coordinates is dense and needs about {} per worker, above the {} budget; give a sparse method: `method` newmark with a step `dt` (or dopri5)",
                 bytes_text(dense),
                 bytes_text(sulky_ode::MEMORY_BUDGET)
-            ));
+            )));
         }
         let frequency_parameters = mech.frequency_parameters();
         let frequencies_fixed = !names.iter().any(|n| frequency_parameters.contains(n));
         if amplitude_of.iter().any(Option::is_some) && !mech.is_linear() {
-            return Err("amplitude(...) is a frequency-response metric for linear models; this model is nonlinear: use peak(abs(x)) over a window after `settle` instead".into());
+            return Err(SetupError::Unsupported("amplitude(...) is a frequency-response metric for linear models; this model is nonlinear: use peak(abs(x)) over a window after `settle` instead".into()));
         }
         // Amplitude-only sweeps of linear models go through the batched family when the
         // forcing splits exactly into sinusoids of fixed frequencies.

@@ -58,6 +58,7 @@
 pub mod active;
 pub mod comfort;
 mod conic;
+mod error;
 pub mod evaluate;
 pub mod grid;
 pub mod metric;
@@ -69,6 +70,7 @@ pub mod table;
 
 pub use active::{Active, ActiveError, Force, Limit, Objective, Parametrisation, Problem};
 pub use conic::SolverReport;
+pub use error::SetupError;
 pub use evaluate::{Evaluator, Path, Values};
 pub use grid::{Grid, MAX_CASES, Shard};
 pub use metric::{Metric, Part};

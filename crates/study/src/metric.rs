@@ -3,6 +3,7 @@
 //! `max_re_eigenvalue` and `min_damping_ratio`, and any expression combining them with the
 //! parameters, such as `peak(abs(theta))*R`.
 
+use crate::error::SetupError;
 use sulky_expr::{Ast, parse};
 
 /// One reduction inside a metric.
@@ -49,8 +50,11 @@ pub fn placeholder(k: usize) -> String {
 
 impl Metric {
     /// Reads a metric.
-    pub fn parse(text: &str) -> Result<Metric, String> {
-        let bad = |m: String| format!("metric '{text}': {m}");
+    pub fn parse(text: &str) -> Result<Metric, SetupError> {
+        let bad = |reason: String| SetupError::Metric {
+            metric: text.to_string(),
+            reason,
+        };
         let mut outer = String::new();
         let mut parts = Vec::new();
         let bytes = text.as_bytes();
@@ -216,7 +220,10 @@ mod tests {
             ("rms(x +)", "`x +`"),
         ] {
             let e = Metric::parse(t).unwrap_err();
-            assert!(e.contains(needle), "{t}: {e}");
+            assert!(
+                matches!(&e, SetupError::Metric { metric, reason } if metric == t && reason.contains(needle)),
+                "{t}: {e:?}"
+            );
         }
     }
 }

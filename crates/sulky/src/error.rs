@@ -49,9 +49,13 @@ pub enum Error {
     /// A bound of an optimisation that cannot be read or evaluated.
     #[error("the bound {0}")]
     Bound(#[from] sulky_study::BoundError),
-    /// A metric that cannot be read or evaluated on this model.
+    /// The sweep could not run (its worker threads could not start).
     #[error("{0}")]
-    Metric(String),
+    Sweep(String),
+    /// A sweep or optimisation that cannot be set up on this model: a metric it cannot
+    /// evaluate, a name that is not a parameter, a dense path above the memory budget.
+    #[error("{0}")]
+    Setup(#[from] sulky_study::SetupError),
     /// The optimisation found no point where its objective can be evaluated, or its settings
     /// are out of range.
     #[error("{0}")]

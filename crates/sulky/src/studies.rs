@@ -71,7 +71,7 @@ impl Sweep {
 
 fn metrics(texts: &[&str]) -> Result<Vec<Metric>> {
     let parsed = texts.iter().map(|m| Metric::parse(m));
-    parsed.collect::<Result<_, _>>().map_err(Error::Metric)
+    Ok(parsed.collect::<Result<_, _>>()?)
 }
 
 pub(crate) fn sweep(
@@ -102,11 +102,10 @@ pub(crate) fn sweep(
         &metrics,
         options.simulate,
         options.settle,
-    )
-    .map_err(Error::Metric)?;
+    )?;
     let path = evaluator.path_description();
     let results = sulky_study::run(&grid, Shard::ALL, &evaluator, options.jobs, &|_| {})
-        .map_err(Error::Metric)?;
+        .map_err(Error::Sweep)?;
     let width = results.width;
     let mut failures = results.errors.iter().peekable();
     let values = (0..results.len())
@@ -157,8 +156,7 @@ pub(crate) fn minimize(
         &[metric],
         options.simulate,
         options.settle,
-    )
-    .map_err(Error::Metric)?;
+    )?;
     let make = || {
         let mut e = evaluator.clone();
         move |v: &[f64]| e.evaluate(v).map(|m| m[0])

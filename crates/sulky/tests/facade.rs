@@ -340,7 +340,10 @@ fn errors_name_the_fault_and_keep_their_cause() {
     let e = model
         .sweep(&["k=[1, 2]"], &["amplitude(y)"], &SweepOptions::default())
         .unwrap_err();
-    assert!(matches!(e, Error::Metric(_)), "{e:?}");
+    assert!(
+        matches!(&e, Error::Setup(sulky::study::SetupError::Metric { metric, .. }) if metric == "amplitude(y)"),
+        "{e:?}"
+    );
     let e = model.clone().with_initial(&[("y", 0.0, 0.0)]).unwrap_err();
     assert!(e.to_string().contains("`y` is not a coordinate"), "{e}");
 }

@@ -3,7 +3,7 @@
 
 use sulky_mech::Equations;
 use sulky_ode::{Method, Settings};
-use sulky_study::{Evaluator, Metric, Path};
+use sulky_study::{Evaluator, Metric, Path, SetupError};
 
 fn model(path: &str) -> sulky_model::Model {
     let file = format!("{}/../../models/{path}", env!("CARGO_MANIFEST_DIR"));
@@ -101,7 +101,10 @@ fn metrics_combine_with_parameters_and_report_errors() {
         0.0,
     )
     .unwrap_err();
-    assert!(e.contains("nonlinear"), "{e}");
+    assert!(
+        matches!(&e, SetupError::Unsupported(m) if m.contains("nonlinear")),
+        "{e:?}"
+    );
     let sdof = model("examples/sdof.yaml");
     let mut eqs = sulky_mech::derive(&sdof).unwrap();
     let e = Evaluator::new(
@@ -113,7 +116,11 @@ fn metrics_combine_with_parameters_and_report_errors() {
         0.0,
     )
     .unwrap_err();
-    assert!(e.contains("`q`"), "{e}");
+    assert!(
+        matches!(&e, SetupError::Metric { metric, reason } if metric == "peak(abs(q))" && reason.contains("`q`")),
+        "{e:?}"
+    );
+    assert!(e.to_string().starts_with("metric 'peak(abs(q))': "), "{e}");
 }
 
 #[test]
