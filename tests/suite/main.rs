@@ -8,4 +8,5 @@ mod eom_snapshots;
 mod fuzz;
 mod hardening;
 mod optimize;
+mod signal;
 mod sweep;

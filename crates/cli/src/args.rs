@@ -46,6 +46,9 @@ pub enum Command {
     Equilibrium(EquilibriumArgs),
     /// Frequency response / transmissibility from an input to a coordinate, as CSV.
     Frf(FrfArgs),
+    /// Analyse an accelerometer recording: sampling, spectrum, fitted stride line, the
+    /// displacement it drives, and the model's `inputs:` line for it.
+    Signal(SignalArgs),
     /// Print the JSON Schema (draft-07) of the model format.
     Schema(SchemaArgs),
     /// Use the expression engine by hand: evaluate, differentiate, simplify.
@@ -436,6 +439,67 @@ pub struct FrfArgs {
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// CSV (text) or JSON output.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Arguments of `sulky signal`.
+#[derive(Debug, Args)]
+pub struct SignalArgs {
+    /// The recording: CSV with a header row, or an `.xlsx` workbook.
+    pub recording: PathBuf,
+    /// The workbook's sheet (default: the first).
+    #[arg(long, value_name = "NAME")]
+    pub sheet: Option<String>,
+    /// The time column, in seconds: a header name or a 0-based position (default: the column
+    /// named `t`, `time` or `time_s`, else the first).
+    #[arg(long, value_name = "COL")]
+    pub time: Option<String>,
+    /// A column to analyse, by name or 0-based position (repeatable; default: every other
+    /// column).
+    #[arg(long = "column", value_name = "COL")]
+    pub columns: Vec<String>,
+    /// The columns' unit: `g` (9.80665 m/s²), `m/s^2`, `ft/s^2`, or a factor to m/s².
+    #[arg(long, value_name = "UNIT", default_value = "m/s^2")]
+    pub scale: String,
+    /// Where to look for the fundamental, in Hz: --band 1..10 (a trotting horse's gait band).
+    #[arg(long, value_name = "LOW..HIGH")]
+    pub band: Option<String>,
+    /// Harmonics fitted with the fundamental (at 2f, 3f, …).
+    #[arg(long, value_name = "N", default_value_t = 2)]
+    pub harmonics: usize,
+    /// The spectrum's window: `hann` or `rectangular`.
+    #[arg(long, value_name = "WINDOW", default_value = "hann")]
+    pub window: String,
+    /// Zero-pad the spectrum to N samples.
+    #[arg(long, value_name = "N")]
+    pub pad: Option<usize>,
+    /// Welch-average the spectrum over segments of N samples (50 % overlap).
+    #[arg(long, value_name = "N")]
+    pub welch: Option<usize>,
+    /// Write the one-sided amplitude spectra (freq_hz, one amplitude column per column) to
+    /// this CSV.
+    #[arg(long, value_name = "FILE")]
+    pub spectrum: Option<PathBuf>,
+    /// The spectrogram (STFT magnitude, Hann window) of the first column: a PNG heat map, or
+    /// CSV (time_s, freq_hz, amplitude) when FILE ends in `.csv`.
+    #[arg(long, value_name = "FILE")]
+    pub spectrogram: Option<PathBuf>,
+    /// Draw the columns and their fitted lines against time (the first 5 s) into this PNG.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Integrate the column (one column) to velocity and displacement in the frequency domain,
+    /// in the --band, or from half the fundamental up: t, a, v, x in SI, to this CSV.
+    #[arg(long, value_name = "FILE")]
+    pub integrate: Option<PathBuf>,
+    /// Print the model's `inputs:` line for the displacement that the column's fitted
+    /// fundamental drives, named NAME (one column).
+    #[arg(long, value_name = "NAME")]
+    pub input: Option<String>,
+    /// The unit of that line's amplitude: `m` or `ft`.
+    #[arg(long, value_name = "UNIT", default_value = "m", requires = "input")]
+    pub unit: String,
+    /// A text report, or JSON with fixed keys (docs/signal.md).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
 }

@@ -85,6 +85,7 @@ mod modes_cmd;
 mod optimize_cmd;
 mod output;
 mod run_cmd;
+mod signal_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
 
@@ -113,6 +114,7 @@ pub fn main() -> ExitCode {
         Command::Modes(a) => modes_cmd::modes(&a),
         Command::Equilibrium(a) => equilibrium_cmd::equilibrium(&a),
         Command::Frf(a) => frf_cmd::frf(&a),
+        Command::Signal(a) => signal_cmd::signal(&a),
         Command::Schema(_) => {
             out!("{}", sulky_model::schema::schema_text());
             Ok(())

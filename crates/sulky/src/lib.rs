@@ -66,6 +66,7 @@
 //! | [`ode`] | sulky-ode | time integration |
 //! | [`modal`] | sulky-modal | modes, stability, diagnosis, frequency response |
 //! | [`study`] | sulky-study | sweeps and optimisation |
+//! | [`signal`] | sulky-signal | accelerometer recordings: spectra, sine fits, integration |
 //!
 //! The command line is the `sulky` binary.
 
@@ -103,6 +104,7 @@ pub use sulky_mech as mech;
 pub use sulky_modal as modal;
 pub use sulky_model as model;
 pub use sulky_ode as ode;
+pub use sulky_signal as signal;
 pub use sulky_study as study;
 pub use sulky_system as system;
 pub use sulky_units as units;

@@ -27,7 +27,7 @@
 
 use sulky_system::LinearRhs;
 
-/// The most states the fixed-size form ([`Fixed`]) takes.
+/// The most states Dormand–Prince's fixed-size form of a linear right-hand side takes.
 pub const MAX_FIXED: usize = 16;
 
 /// A [`LinearRhs`] of at most N states over arrays of length N (see the module documentation).

@@ -244,7 +244,7 @@ impl Mechanical {
     /// from their own equations, which have no inertia term and so fix them: C_bb q_b' =
     /// −r_b(t, q, q' with the rest as given), by Newton's method with the tangent C (one step
     /// for a linear model). The Newmark family's values between and at its steps only
-    /// approximate this constraint; [`crate::simulate`] applies it at every output time.
+    /// approximate this constraint; `sulky_ode::simulate` applies it at every output time.
     pub fn settle_massless_rates(&mut self, t: f64, y: &mut [f64]) -> Result<(), EvalError> {
         let b = std::mem::take(&mut self.damped_massless);
         let result = self.settle_rates_of(&b, t, y);
