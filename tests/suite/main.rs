@@ -7,6 +7,7 @@ mod common;
 mod eom_snapshots;
 mod fuzz;
 mod hardening;
+mod hardening_files;
 mod optimize;
 mod signal;
 mod sweep;

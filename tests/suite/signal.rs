@@ -287,3 +287,105 @@ fn bad_settings_and_bad_files_are_named() {
     let o = sulky(&["signal", &r, "--spectrum", &r]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+/// SplitMix64, to pick mutations reproducibly.
+struct Mutations(u64);
+
+impl Mutations {
+    fn below(&mut self, n: usize) -> usize {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) % n as u64) as usize
+    }
+}
+
+#[test]
+fn mutated_recordings_are_read_or_refused_and_never_give_a_silent_nan() {
+    // Cells and rows of the recording damaged at random (characters inserted, rows emptied,
+    // cut, swapped or replaced by hostile ones, the header renamed), then read and analysed in
+    // process with assorted settings: each is an error or a report whose numbers are finite.
+    use sulky::signal::{Options, ReadOptions, Scale, Window, analyse, read_csv_str};
+    let text = std::fs::read_to_string(repo("data/recordings/left-arm.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().take(300).collect();
+    let hostile = [
+        "1e309,1,2,3",
+        "nan,1,2,3",
+        "-0,0,0,0",
+        ",,,",
+        "inf,1,1,1",
+        "0.0,1e-320,1,1",
+        "2.0,1e300,1,1",
+    ];
+    let headers = ["time,x,y,z", "t,t,t,t", "time,x,x,z", " , , , ", "time"];
+    let mut rng = Mutations(2026);
+    let (mut read, mut analysed) = (0, 0);
+    for case in 0..400 {
+        let mut lines: Vec<String> = rows.iter().map(|r| r.to_string()).collect();
+        for _ in 0..1 + rng.below(5) {
+            let k = 1 + rng.below(lines.len() - 1);
+            match rng.below(7) {
+                0 => {
+                    let l = &mut lines[k];
+                    let at = rng.below(l.len() + 1);
+                    let c = [',', '.', '-', 'e', '+', ' ', '"', 'x', '0', ';'][rng.below(10)];
+                    l.insert(at, c);
+                }
+                1 => lines[k].clear(),
+                2 => lines.insert(k, hostile[rng.below(hostile.len())].to_string()),
+                3 => {
+                    let cut = rng.below(lines[k].len() + 1);
+                    lines[k].truncate(cut);
+                }
+                4 => {
+                    let other = 1 + rng.below(lines.len() - 1);
+                    lines.swap(k, other);
+                }
+                5 => lines.truncate(1 + rng.below(lines.len())),
+                _ => lines[0] = headers[rng.below(headers.len())].to_string(),
+            }
+            if lines.len() < 2 {
+                break;
+            }
+        }
+        let text = lines.join("\n");
+        let Ok(recording) = read_csv_str(&text, "mutated.csv", &ReadOptions::default()) else {
+            continue;
+        };
+        read += 1;
+        let options = Options {
+            scale: Scale::G,
+            band_hz: [None, Some((1.0, 10.0))][rng.below(2)],
+            harmonics: rng.below(9),
+            window: [Window::Hann, Window::Rectangular][rng.below(2)],
+            ..Options::default()
+        };
+        let Ok(report) = analyse(&recording, &options) else {
+            continue;
+        };
+        analysed += 1;
+        for c in &report.columns {
+            let f = &c.fundamental;
+            assert!(
+                [
+                    f.freq_hz,
+                    f.amplitude,
+                    f.amplitude_si,
+                    f.phase_rad,
+                    c.offset,
+                    c.rms
+                ]
+                .iter()
+                .all(|v| v.is_finite())
+                    && c.displacement_amplitude_m.is_finite(),
+                "case {case}: {c:?}\n{text}"
+            );
+        }
+    }
+    // Most mutations break the file; enough survive to exercise the analysis.
+    assert!(
+        read > 20 && analysed > 20,
+        "{read} read, {analysed} analysed"
+    );
+}

@@ -1,0 +1,467 @@
+//! Hostile files and processes, through the binary: shards that are corrupt or foreign,
+//! interrupted sweeps, sweeps in which every case fails, full disks, inputs that are not
+//! regular files, outputs that are inputs. Every output is written whole or not at all; the
+//! exit codes are the contract of docs/cli.md.
+
+use std::path::Path;
+
+use crate::common;
+use crate::hardening::{SPRING_AND_DAMPER, SUBNORMAL_MASS, file, sulky_within};
+use common::{scratch, stderr, sulky};
+
+/// Two shards of a 1000-case sweep of the thesis disk, with their manifests, in `dir`.
+fn two_shards(dir: &Path) -> [String; 2] {
+    let model = format!(
+        "{}/models/thesis/disk-newton.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::array::from_fn(|i| {
+        let out = dir.join(format!("part{i}.csv")).display().to_string();
+        let o = sulky(&[
+            "sweep",
+            &model,
+            "--vary",
+            "k=linspace(10, 2000, 40)",
+            "--vary",
+            "c=linspace(0, 2*sqrt(k*m), 25)",
+            "--metric",
+            "amplitude(theta)",
+            "--shard",
+            &format!("{i}/2"),
+            "-o",
+            &out,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        out
+    })
+}
+
+#[test]
+fn merge_checks_every_row_and_names_the_shard_line() {
+    let dir = scratch("merge-corrupt");
+    let [p0, p1] = two_shards(&dir);
+    let out = dir.join("merged.csv").display().to_string();
+    let good = std::fs::read_to_string(&p1).unwrap();
+    let lines: Vec<&str> = good.lines().collect();
+    let last = lines.len();
+    // Each corruption of part1.csv, the line it is on, and what the error says.
+    let swap_k = {
+        let f: Vec<&str> = lines[7].split(',').collect();
+        format!("{},{},{}", f[0], "11", f[2..].join(","))
+    };
+    let cases: Vec<(String, usize, &str)> = vec![
+        (
+            format!("{}\n18,20", lines[..last - 1].join("\n")),
+            last,
+            "fields where the header has",
+        ),
+        (format!("{}\n{}", lines.join("\n"), ""), last, "cut short"),
+        (
+            good.replacen(lines[3], &format!("{},1", lines[3]), 1),
+            4,
+            "fields",
+        ),
+        (
+            good.replacen(lines[3], lines[3].rsplit_once(',').unwrap().0, 1),
+            4,
+            "fields",
+        ),
+        (
+            good.replacen(lines[5], &lines[5].replace(",0.", ",garbage0."), 1),
+            6,
+            "not a number",
+        ),
+        (
+            good.replacen(
+                lines[5],
+                &format!("{},NaN,", lines[5].rsplitn(3, ',').nth(2).unwrap()),
+                1,
+            ),
+            6,
+            "NaN",
+        ),
+        (
+            good.replacen(lines[7], &swap_k, 1),
+            8,
+            "where the sweep gives",
+        ),
+        (good.replacen(lines[9], lines[2], 1), 10, "appears twice"),
+    ];
+    for (text, line, why) in cases {
+        let text = if why == "cut short" {
+            good.trim_end_matches('\n').to_string()
+        } else {
+            format!("{}\n", text.trim_end_matches('\n'))
+        };
+        std::fs::write(&p1, &text).unwrap();
+        let o = sulky(&["merge", "-o", &out, &p0, &p1]);
+        assert_eq!(o.status.code(), Some(1), "{why}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(err.contains(&format!("part1.csv:{line}:")), "{why}: {err}");
+        assert!(err.contains(why), "{why}: {err}");
+        assert!(!Path::new(&out).exists(), "{why}: nothing is written");
+    }
+    std::fs::write(&p1, &good).unwrap();
+    assert!(sulky(&["merge", "-o", &out, &p0, &p1]).status.success());
+
+    // A manifest that lies about the size of the sweep is caught by recomputing it, quickly
+    // and without allocating for the cases it claims.
+    let manifest = format!("{p1}.manifest.json");
+    let honest = std::fs::read_to_string(&manifest).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&honest).unwrap();
+    m["cases_total"] = serde_json::json!(100_000_000_000u64);
+    std::fs::write(&manifest, m.to_string()).unwrap();
+    let o = sulky_within(256 * 1024, &["merge", "-o", &out, &p0, &p1]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("its definition gives 1000"),
+        "{}",
+        stderr(&o)
+    );
+    // An edited model text or definition does not match its fingerprint.
+    for (key, value) in [
+        ("model_text", serde_json::json!("sulky: 1\n")),
+        ("definition", serde_json::json!({"vary": ["k=[1]"]})),
+    ] {
+        let mut m: serde_json::Value = serde_json::from_str(&honest).unwrap();
+        m[key] = value;
+        std::fs::write(&manifest, m.to_string()).unwrap();
+        let o = sulky(&["merge", "-o", &out, &p0, &p1]);
+        assert_eq!(o.status.code(), Some(1), "{key}: {}", stderr(&o));
+        assert!(stderr(&o).contains("is corrupt"), "{key}: {}", stderr(&o));
+    }
+    std::fs::write(&manifest, &honest).unwrap();
+    // The output may not be one of the inputs.
+    let o = sulky(&["merge", "-o", &p0, &p0, &p1]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(&p0).unwrap().lines().count(),
+        501,
+        "the shard is intact"
+    );
+}
+
+/// A sweep slow enough (about 4 s) to be interrupted after its first checkpoint.
+fn slow_sweep(out: &str, extra: &[&str]) -> std::process::Command {
+    let model = format!(
+        "{}/models/thesis/disk-newton.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_sulky"));
+    c.args([
+        "sweep",
+        &model,
+        "--vary",
+        "k=linspace(10, 2000, 40000)",
+        "--metric",
+        "peak(abs(theta))",
+        "--t-end",
+        "2",
+        "--method",
+        "dopri5",
+        "--jobs",
+        "1",
+        "-o",
+        out,
+    ])
+    .args(extra)
+    .stdout(std::process::Stdio::null())
+    .stderr(std::process::Stdio::piped());
+    c
+}
+
+/// Whether this process ignores SIGINT, as a background job of a non-interactive shell does:
+/// its children inherit that, so an interrupt cannot reach them.
+fn sigint_ignored() -> bool {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let mask = status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigIgn:"))
+        .and_then(|m| u64::from_str_radix(m.trim(), 16).ok());
+    mask.is_some_and(|m| m & (1 << (2 - 1)) != 0)
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_to_the_same_bytes() {
+    let dir = scratch("resume");
+    let reference = dir.join("reference.csv").display().to_string();
+    assert!(slow_sweep(&reference, &[]).status().unwrap().success());
+    for signal in ["-KILL", "-INT"] {
+        if signal == "-INT" && sigint_ignored() {
+            eprintln!(
+                "note: SIGINT is ignored in this process (a background job), so the sweep cannot be interrupted with it; -KILL was tested"
+            );
+            continue;
+        }
+        let out = dir.join(format!("out{signal}.csv")).display().to_string();
+        let checkpoint = format!("{out}.partial.json");
+        let mut child = slow_sweep(&out, &[]).spawn().unwrap();
+        let started = std::time::Instant::now();
+        // Interrupted once a checkpoint with rows in it exists.
+        loop {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            let rows = std::fs::read_to_string(&checkpoint)
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .and_then(|c| c["rows"].as_u64())
+                .unwrap_or(0);
+            if rows > 0 {
+                break;
+            }
+            assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
+        }
+        let pid = child.id().to_string();
+        assert!(
+            std::process::Command::new("kill")
+                .args([signal, &pid])
+                .status()
+                .unwrap()
+                .success()
+        );
+        let _ = child.wait();
+        assert!(
+            !Path::new(&out).exists(),
+            "{signal}: no file under the final name"
+        );
+        assert!(Path::new(&format!("{out}.partial")).exists());
+        let o = slow_sweep(&out, &["--resume"]).output().unwrap();
+        assert!(o.status.success(), "{signal}: {}", stderr(&o));
+        assert!(stderr(&o).contains("resuming after"), "{}", stderr(&o));
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            std::fs::read(&reference).unwrap(),
+            "{signal}: the resumed file is the uninterrupted one"
+        );
+        assert!(!Path::new(&checkpoint).exists() && !Path::new(&format!("{out}.partial")).exists());
+    }
+}
+
+#[test]
+fn a_sweep_in_which_every_case_fails_exits_4() {
+    let dir = scratch("all-failed");
+    let path = file(&dir, "c.yaml", SUBNORMAL_MASS);
+    let o = sulky(&[
+        "sweep",
+        &path,
+        "--vary",
+        "m=[1e-320, 2e-320]",
+        "--metric",
+        "peak(abs(q))",
+        "--t-end",
+        "0.1",
+    ]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("every one of the 2 cases failed"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// Runs the binary with files limited to `kib` KiB (a write past it fails with EFBIG, as on a
+/// full disk; SIGXFSZ ignored so the error reaches the program).
+fn sulky_with_small_disk(kib: u64, args: &[&str]) -> std::process::Output {
+    let mut line = format!("trap '' XFSZ; ulimit -f {}; exec \"$0\"", kib * 2);
+    for k in 1..=args.len() {
+        line.push_str(&format!(" \"${{{k}}}\""));
+    }
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg(line)
+        .arg(env!("CARGO_BIN_EXE_sulky"))
+        .args(args)
+        .output()
+        .expect("sh runs")
+}
+
+/// The names in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_full_disk_keeps_the_previous_output_and_leaves_no_partial_file() {
+    let dir = scratch("full-disk");
+    let sdof = format!("{}/models/examples/sdof.yaml", env!("CARGO_MANIFEST_DIR"));
+    let disk = format!(
+        "{}/models/thesis/disk-newton.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let path = |name: &str| dir.join(name).display().to_string();
+    let (csv, png, report) = (path("out.csv"), path("bode.png"), path("report"));
+    // Good outputs first.
+    let small: Vec<Vec<&str>> = vec![
+        vec!["simulate", &sdof, "--t-end", "0.1", "-o", &csv],
+        vec![
+            "frf", &disk, "--input", "x1", "--output", "theta", "--points", "20", "--plot", &png,
+        ],
+        vec!["run", &sdof, "--t-end", "0.1", "-o", &report],
+    ];
+    for args in &small {
+        let o = sulky(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    }
+    let before: Vec<Vec<u8>> = [&csv, &png]
+        .iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .collect();
+    let report_before = std::fs::read(dir.join("report/report.md")).unwrap();
+    let entries = listing(&dir);
+    // The same outputs, larger than the "disk" allows (64 KiB; 8 KiB for the 29 KB plot).
+    let large: Vec<(u64, Vec<&str>)> = vec![
+        (
+            64,
+            vec![
+                "simulate",
+                &sdof,
+                "--t-end",
+                "100",
+                "--output-step",
+                "1e-3",
+                "-o",
+                &csv,
+            ],
+        ),
+        (
+            8,
+            vec![
+                "frf", &disk, "--input", "x1", "--output", "theta", "--points", "20", "--plot",
+                &png,
+            ],
+        ),
+        (
+            64,
+            vec![
+                "run",
+                &sdof,
+                "--t-end",
+                "100",
+                "--output-step",
+                "1e-3",
+                "-o",
+                &report,
+            ],
+        ),
+    ];
+    for (kib, args) in &large {
+        let o = sulky_with_small_disk(*kib, args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("cannot write"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    let after: Vec<Vec<u8>> = [&csv, &png]
+        .iter()
+        .map(|p| std::fs::read(p).unwrap())
+        .collect();
+    assert!(before == after, "the previous files are intact");
+    assert_eq!(
+        std::fs::read(dir.join("report/report.md")).unwrap(),
+        report_before
+    );
+    assert_eq!(listing(&dir), entries, "no temporary file is left");
+}
+
+#[test]
+fn inputs_are_regular_files_within_the_size_limit() {
+    let dir = scratch("inputs");
+    for (path, code) in [("/dev/zero", 3), ("/dev/urandom", 3), ("/tmp", 3)] {
+        let started = std::time::Instant::now();
+        let o = sulky(&["check", path]);
+        assert_eq!(o.status.code(), Some(code), "{path}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("not a regular file"),
+            "{path}: {}",
+            stderr(&o)
+        );
+        assert!(
+            started.elapsed().as_secs() < 30,
+            "{path} is refused, not read"
+        );
+        let o = sulky(&["simulate", path, "--t-end", "1"]);
+        assert_eq!(o.status.code(), Some(1), "{path}: {}", stderr(&o));
+    }
+    // 65 MiB (sparse, so quick to make): refused by its size; read with --max-input.
+    let big = dir.join("big.yaml");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(65 << 20)
+        .unwrap();
+    let big = big.display().to_string();
+    let o = sulky(&["check", &big]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(
+        stderr(&o).contains("above the limit of 64 MiB") && stderr(&o).contains("--max-input"),
+        "{}",
+        stderr(&o)
+    );
+    let o = sulky(&["check", &big, "--max-input", "128"]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(!stderr(&o).contains("above the limit"), "{}", stderr(&o));
+    let o = sulky(&["check", &big, "--max-input", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn run_replaces_its_report_folder_as_a_whole() {
+    let dir = scratch("report-folder");
+    let out = dir.join("report");
+    let two = format!(
+        "{}/models/examples/quarter-car.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let one = format!("{}/models/examples/sdof.yaml", env!("CARGO_MANIFEST_DIR"));
+    let o = sulky(&["run", &two, "--t-end", "0.5", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("zs.png").exists());
+    let o = sulky(&["run", &one, "--t-end", "0.5", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        listing(&out),
+        ["report.md", "trajectory.csv", "x.png"],
+        "no plot of the other run stays"
+    );
+    // A folder holding anything else is refused, untouched.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = sulky(&["run", &two, "--t-end", "0.5", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("notes.txt"), "{}", stderr(&o));
+    assert_eq!(
+        listing(&out),
+        ["notes.txt", "report.md", "trajectory.csv", "x.png"]
+    );
+    assert_eq!(listing(&dir), ["report"], "no temporary folder is left");
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused_before_any_work() {
+    let dir = scratch("overwrite");
+    let model = file(&dir, "m.yaml", SPRING_AND_DAMPER);
+    let text = std::fs::read(&model).unwrap();
+    for args in [
+        vec!["simulate", &model, "--t-end", "1", "-o", &model],
+        vec!["modes", &model, "-o", &model],
+        vec![
+            "sweep", &model, "--vary", "k=[1]", "--metric", "peak(q)", "--t-end", "1", "-o", &model,
+        ],
+        vec![
+            "frf", &model, "--input", "u", "--output", "q", "--plot", &model,
+        ],
+    ] {
+        let o = sulky(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("is one of the inputs"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    assert_eq!(std::fs::read(&model).unwrap(), text);
+}
