@@ -229,6 +229,9 @@ fn bad_settings_and_bad_files_are_named() {
         ),
         (vec!["--column", "w"], 1, "`w`"),
         (vec!["--format", "latex"], 2, "not LaTeX"),
+        (vec!["--harmonics", "9"], 2, "--harmonics 9: at most 8"),
+        (vec!["--scale=-2"], 2, "--scale -2"),
+        (vec!["--pad", "2"], 2, "--pad takes at least 4"),
     ] {
         let mut all = vec!["signal", r.as_str()];
         all.extend(&args);

@@ -11,8 +11,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use sulky_signal::{
-    ColumnRef, FOOT, Integration, Options, ReadOptions, Recording, Report, Scale, SignalError,
-    Window, analyse, integrate, resample, sampling, spectrogram,
+    ColumnRef, FOOT, Integration, MAX_HARMONICS, Options, ReadOptions, Recording, Report, Scale,
+    SignalError, Window, analyse, integrate, resample, sampling, spectrogram,
 };
 
 use crate::Failure;
@@ -94,7 +94,7 @@ pub(crate) fn signal(args: &SignalArgs) -> Result<(), Failure> {
                 message: format!("error: {e}"),
             }
         }
-        SignalError::Settings(_) | SignalError::Unit(_) => usage(e),
+        SignalError::Settings(_) | SignalError::Unit(_) | SignalError::Factor(_) => usage(e),
         e => Failure::error(format!("error: {e}")),
     })?;
     match args.format {
@@ -138,6 +138,12 @@ fn options(args: &SignalArgs) -> Result<Options, Failure> {
         .parse()
         .map_err(|e| usage(format!("--window {}: {e}", args.window)))?;
     let band_hz = args.band.as_deref().map(band).transpose()?;
+    if args.harmonics > MAX_HARMONICS {
+        return Err(usage(format!(
+            "--harmonics {}: at most {MAX_HARMONICS}",
+            args.harmonics
+        )));
+    }
     for (flag, n) in [("--pad", args.pad), ("--welch", args.welch)] {
         if n.is_some_and(|n| n < 4) {
             return Err(usage(format!("{flag} takes at least 4 samples")));
@@ -152,16 +158,10 @@ fn options(args: &SignalArgs) -> Result<Options, Failure> {
         welch_segment: args.welch,
         ..Options::default()
     };
-    options.validate().map_err(|e| usage(flag_words(&e)))?;
+    // Every range was checked above with its flag; what the library checks besides (a scale
+    // factor that is not positive) is said in its words.
+    options.validate().map_err(usage)?;
     Ok(options)
-}
-
-/// The library's words for a setting, as the flags spell them.
-fn flag_words(e: &SignalError) -> String {
-    let text = e.to_string();
-    text.replace("invalid settings: the band", "--band")
-        .replace("invalid settings: ", "")
-        .replace(" harmonics: at most", " --harmonics: at most")
 }
 
 /// `LOW..HIGH` in Hz.

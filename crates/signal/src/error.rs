@@ -225,6 +225,11 @@ pub enum SignalError {
         "unknown unit `{0}`\n  = help: use g, m/s^2, ft/s^2, or a number (the factor that turns the recorded values into m/s²)"
     )]
     Unit(String),
+    /// A scale factor that is not a positive finite number.
+    #[error(
+        "the scale factor {0} is not positive and finite\n  = help: a factor turns the recorded values into m/s² (9.80665 for values in g)"
+    )]
+    Factor(f64),
     /// Settings out of range.
     #[error("invalid settings: {0}")]
     Settings(String),

@@ -92,7 +92,7 @@ impl Options {
         }
         let k = self.scale.factor();
         if !(k > 0.0 && k.is_finite()) {
-            return Err(SignalError::Unit(k.to_string()));
+            return Err(SignalError::Factor(k));
         }
         Ok(())
     }

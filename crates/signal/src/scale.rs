@@ -65,7 +65,8 @@ impl FromStr for Scale {
         }
         match t.parse::<f64>() {
             Ok(k) if k.is_finite() && k > 0.0 => Ok(Scale::Factor(k)),
-            _ => Err(SignalError::Unit(t.to_string())),
+            Ok(k) => Err(SignalError::Factor(k)),
+            Err(_) => Err(SignalError::Unit(t.to_string())),
         }
     }
 }
@@ -94,12 +95,15 @@ mod tests {
 
     #[test]
     fn a_bad_unit_says_what_is_accepted() {
-        for bad in ["furlong", "-2", "0", "nan"] {
-            let e = bad.parse::<Scale>().unwrap_err().to_string();
-            assert!(
-                e.contains(&format!("`{bad}`")) && e.contains("g, m/s^2, ft/s^2"),
-                "{e}"
-            );
+        let e = "furlong".parse::<Scale>().unwrap_err().to_string();
+        assert!(
+            e.contains("`furlong`") && e.contains("g, m/s^2, ft/s^2"),
+            "{e}"
+        );
+        for bad in ["-2", "0", "nan", "inf"] {
+            let e = bad.parse::<Scale>().unwrap_err();
+            assert!(matches!(e, SignalError::Factor(_)), "{bad}: {e:?}");
+            assert!(e.to_string().contains("not positive and finite"), "{e}");
         }
     }
 }
