@@ -250,10 +250,9 @@ fn degenerate_models_never_panic_in_any_command() {
     }
 }
 
-/// Runs the binary with its address space limited to `kib` KiB, so that a model's n×n
-/// matrices cannot be allocated next to the rest.
-pub(crate) fn sulky_within(kib: u64, args: &[&str]) -> std::process::Output {
-    let mut line = format!("ulimit -v {kib}; exec \"$0\"");
+/// Runs the binary with `args` from a shell that first runs `prelude` (limits, traps).
+pub(crate) fn sulky_after(prelude: &str, args: &[&str]) -> std::process::Output {
+    let mut line = format!("{prelude}; exec \"$0\"");
     for k in 1..=args.len() {
         line.push_str(&format!(" \"${{{k}}}\""));
     }
@@ -264,6 +263,12 @@ pub(crate) fn sulky_within(kib: u64, args: &[&str]) -> std::process::Output {
         .args(args)
         .output()
         .expect("sh runs")
+}
+
+/// Runs the binary with its address space limited to `kib` KiB, so that a model's n×n
+/// matrices cannot be allocated next to the rest.
+pub(crate) fn sulky_within(kib: u64, args: &[&str]) -> std::process::Output {
+    sulky_after(&format!("ulimit -v {kib}"), args)
 }
 
 /// Every method on the chain of `count` masses within `kib` KiB of address space, or refused

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::common;
-use crate::hardening::{SPRING_AND_DAMPER, SUBNORMAL_MASS, file, sulky_within};
+use crate::hardening::{SPRING_AND_DAMPER, SUBNORMAL_MASS, file, sulky_after, sulky_within};
 use common::{scratch, stderr, sulky};
 
 /// Two shards of a 1000-case sweep of the thesis disk, with their manifests, in `dir`.
@@ -261,17 +261,7 @@ fn a_sweep_in_which_every_case_fails_exits_4() {
 /// Runs the binary with files limited to `kib` KiB (a write past it fails with EFBIG, as on a
 /// full disk; SIGXFSZ ignored so the error reaches the program).
 fn sulky_with_small_disk(kib: u64, args: &[&str]) -> std::process::Output {
-    let mut line = format!("trap '' XFSZ; ulimit -f {}; exec \"$0\"", kib * 2);
-    for k in 1..=args.len() {
-        line.push_str(&format!(" \"${{{k}}}\""));
-    }
-    std::process::Command::new("sh")
-        .arg("-c")
-        .arg(line)
-        .arg(env!("CARGO_BIN_EXE_sulky"))
-        .args(args)
-        .output()
-        .expect("sh runs")
+    sulky_after(&format!("trap '' XFSZ; ulimit -f {}", kib * 2), args)
 }
 
 /// The names in `dir`, sorted.
