@@ -13,7 +13,8 @@
 //! ```
 //!
 //! A failure names the target, the seed and iteration, and writes the offending input to
-//! `target/fuzz-failures/`, from where it becomes a regression test.
+//! `target/fuzz-failures/`, from where it becomes a regression test. The random valid models
+//! are in `fuzz_models.rs`, on the harness defined here.
 
 use crate::common;
 
@@ -24,14 +25,14 @@ use std::time::{Duration, Instant};
 use common::scratch;
 
 /// SplitMix64: small, fast and good enough to pick mutations.
-struct Rng(u64);
+pub(crate) struct Rng(u64);
 
 impl Rng {
-    fn new(target: u64) -> Self {
+    pub(crate) fn new(target: u64) -> Self {
         Rng(seed().wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ target.wrapping_mul(0xD1B5_4A32_D192_ED03))
     }
 
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -40,33 +41,33 @@ impl Rng {
     }
 
     /// Uniform in 0..n (n > 0).
-    fn below(&mut self, n: usize) -> usize {
+    pub(crate) fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
     }
 
-    fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
+    pub(crate) fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
         &xs[self.below(xs.len())]
     }
 
-    fn chance(&mut self, p: f64) -> bool {
+    pub(crate) fn chance(&mut self, p: f64) -> bool {
         (self.next() >> 11) as f64 / (1u64 << 53) as f64 > 1.0 - p
     }
 
     /// 10^u with u uniform in [lo, hi].
-    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
         let u = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
         10f64.powf(lo + (hi - lo) * u)
     }
 }
 
-fn seed() -> u64 {
+pub(crate) fn seed() -> u64 {
     std::env::var("SULKY_FUZZ_SEED")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(1)
 }
 
-fn budget() -> Duration {
+pub(crate) fn budget() -> Duration {
     let seconds = std::env::var("SULKY_FUZZ_SECONDS")
         .ok()
         .and_then(|s| s.parse::<f64>().ok())
@@ -75,7 +76,7 @@ fn budget() -> Duration {
 }
 
 /// Keeps the input that broke a target, and fails with where to find it.
-fn failed(target: &str, iteration: u64, input: &str, why: &str) -> ! {
+pub(crate) fn failed(target: &str, iteration: u64, input: &str, why: &str) -> ! {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
     let _ = std::fs::create_dir_all(&dir);
     let path = dir.join(format!("{target}-seed{}-{iteration}.txt", seed()));
@@ -88,7 +89,7 @@ fn failed(target: &str, iteration: u64, input: &str, why: &str) -> ! {
 }
 
 /// How one target's campaign went, printed with `--nocapture`.
-fn report(target: &str, runs: u64, accepted: u64, started: Instant) {
+pub(crate) fn report(target: &str, runs: u64, accepted: u64, started: Instant) {
     println!(
         "fuzz {target}: {runs} inputs ({accepted} accepted) in {:.1} s, seed {}, no failure",
         started.elapsed().as_secs_f64(),
@@ -98,7 +99,7 @@ fn report(target: &str, runs: u64, accepted: u64, started: Instant) {
 
 /// The binary with `args`, stdout and stderr to files (a full pipe must not look like a
 /// hang), killed after `limit`; None when it had to be killed.
-fn sulky_limited(args: &[String], dir: &Path, limit: Duration) -> Option<Output> {
+pub(crate) fn sulky_limited(args: &[String], dir: &Path, limit: Duration) -> Option<Output> {
     let (out, err) = (dir.join("stdout"), dir.join("stderr"));
     let mut child = Command::new(env!("CARGO_BIN_EXE_sulky"))
         .args(args)
@@ -128,7 +129,7 @@ fn sulky_limited(args: &[String], dir: &Path, limit: Duration) -> Option<Output>
 }
 
 /// The contract, or why it was broken.
-fn contract(o: Option<&Output>, limit: Duration) -> Result<i32, String> {
+pub(crate) fn contract(o: Option<&Output>, limit: Duration) -> Result<i32, String> {
     let Some(o) = o else {
         return Err(format!("still running after {} s", limit.as_secs()));
     };
@@ -140,9 +141,9 @@ fn contract(o: Option<&Output>, limit: Duration) -> Result<i32, String> {
     }
 }
 
-const PROCESS_LIMIT: Duration = Duration::from_secs(60);
+pub(crate) const PROCESS_LIMIT: Duration = Duration::from_secs(60);
 
-fn command_line(args: &[String]) -> String {
+pub(crate) fn command_line(args: &[String]) -> String {
     args.iter()
         .map(|a| format!("'{a}'"))
         .collect::<Vec<_>>()
@@ -154,7 +155,7 @@ fn command_line(args: &[String]) -> String {
 // ---------------------------------------------------------------------------------------
 
 /// Every model shipped in models/, as (path, text).
-fn shipped_models() -> Vec<(PathBuf, String)> {
+pub(crate) fn shipped_models() -> Vec<(PathBuf, String)> {
     let mut out = Vec::new();
     let mut dirs = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("models")];
     while let Some(dir) = dirs.pop() {
@@ -273,7 +274,7 @@ const TOKENS: &[&str] = &[
 ];
 
 /// One to four random mutations of `text`: bytes, tokens, lines, a splice from `other`.
-fn mutate(rng: &mut Rng, text: &str, other: &str) -> String {
+pub(crate) fn mutate(rng: &mut Rng, text: &str, other: &str) -> String {
     let mut bytes = text.as_bytes().to_vec();
     for _ in 0..1 + rng.below(4) {
         let n = bytes.len().max(1);
@@ -357,7 +358,7 @@ fn mutate(rng: &mut Rng, text: &str, other: &str) -> String {
 }
 
 /// Loads `text` in this process; a panic or a diagnostic outside the file is a failure.
-fn load_cleanly(text: &str) -> Result<bool, String> {
+pub(crate) fn load_cleanly(text: &str) -> Result<bool, String> {
     let outcome =
         std::panic::catch_unwind(|| match sulky::model::load_str(text, "fuzz.yaml", &[]) {
             Ok(_) => Ok(true),
@@ -443,165 +444,6 @@ fn mutated_models_hold_the_contract_in_every_command() {
         runs += 1;
     }
     report("mutated models through the binary", runs, accepted, started);
-}
-
-// ---------------------------------------------------------------------------------------
-// Random valid models
-// ---------------------------------------------------------------------------------------
-
-/// A random valid model: point masses and inertias on springs and dampers to each other, to
-/// the ground and to a moving base, sometimes a family chained by `for`, sometimes a force;
-/// values spread over many decades (and now and then zero or subnormal, which `check` must
-/// judge). Returns the text, a coordinate and the input that drives it.
-fn random_model(rng: &mut Rng) -> (String, String, String) {
-    let n = 1 + rng.below(4);
-    let rotational = rng.chance(0.3);
-    let (unit, mass_kind, mass_unit, k_unit, c_unit) = if rotational {
-        ("rad", "inertia", "kg*m^2", "N*m/rad", "N*m*s/rad")
-    } else {
-        ("m", "mass", "kg", "N/m", "N*s/m")
-    };
-    let mut params = String::new();
-    let mut coords = String::new();
-    let mut comps = String::new();
-    let value = |rng: &mut Rng, lo: f64, hi: f64| -> String {
-        match rng.below(40) {
-            0 => "0".into(),
-            1 => "1e-310".into(),
-            _ => format!("{:e}", rng.log_uniform(lo, hi)),
-        }
-    };
-    let names: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-    for (i, q) in names.iter().enumerate() {
-        let x0 = if rng.chance(0.5) {
-            rng.log_uniform(-4.0, 0.0)
-        } else {
-            0.0
-        };
-        coords += &format!("  {q}: {{unit: {unit}, initial: {x0:e}}}\n");
-        if !rng.chance(0.1) {
-            // Positive (zero is a load error), now and then tiny or subnormal.
-            let m = match rng.below(40) {
-                0 => "1e-300".to_string(),
-                1 => "5e-324".to_string(),
-                _ => format!("{:e}", rng.log_uniform(-3.0, 3.0)),
-            };
-            params += &format!("  m{i}: {m} [{mass_unit}]\n");
-            comps += &format!("  - {{type: {mass_kind}, coordinate: {q}, value: m{i}}}\n");
-        }
-        let other = if i > 0 && rng.chance(0.6) {
-            names[rng.below(i)].clone()
-        } else if rng.chance(0.5) {
-            "u".to_string()
-        } else {
-            "0".to_string()
-        };
-        params += &format!("  k{i}: {} [{k_unit}]\n", value(rng, -2.0, 9.0));
-        comps += &format!("  - {{type: spring, between: [{q}, {other}], stiffness: k{i}}}\n");
-        if rng.chance(0.6) {
-            params += &format!("  c{i}: {} [{c_unit}]\n", value(rng, -3.0, 4.0));
-            comps += &format!("  - {{type: damper, between: [{q}, {other}], coefficient: c{i}}}\n");
-        }
-    }
-    if !rotational && rng.chance(0.3) {
-        let count = 2 + rng.below(5);
-        params += &format!(
-            "  N: {count}\n  kz: {} [N/m]\n  mz: {:e} [kg]\n",
-            value(rng, 0.0, 6.0),
-            rng.log_uniform(-2.0, 2.0)
-        );
-        coords += "  z: {count: N, unit: m}\n";
-        comps += "  - {type: mass, for: i in 1..N, coordinate: \"z[i]\", value: mz}\n";
-        comps += "  - {type: spring, for: i in 1..N-1, between: [\"z[i]\", \"z[i+1]\"], stiffness: kz}\n";
-        comps += "  - {type: spring, between: [\"z[1]\", q1], stiffness: kz}\n";
-    }
-    if !rotational && rng.chance(0.3) {
-        params += &format!("  F0: {} [N]\n", value(rng, -1.0, 3.0));
-        comps += &format!(
-            "  - {{type: force, at: {}, value: F0*sin(w*t)}}\n",
-            rng.pick(&names)
-        );
-    }
-    let text = format!(
-        "sulky: 1\nname: random\nparameters:\n  A: {:e} [{unit}]\n  w: {:e} [rad/s]\n{params}coordinates:\n{coords}inputs:\n  u: A*sin(w*t)\ncomponents:\n{comps}",
-        rng.log_uniform(-4.0, -1.0),
-        rng.log_uniform(-1.0, 3.0),
-    );
-    (text, rng.pick(&names).clone(), "u".into())
-}
-
-#[test]
-fn random_valid_models_go_through_the_whole_pipeline() {
-    let dir = scratch("fuzz-valid");
-    let mut rng = Rng::new(3);
-    let started = Instant::now();
-    let (mut runs, mut accepted) = (0u64, 0u64);
-    while started.elapsed() < budget() {
-        let (text, output, input) = random_model(&mut rng);
-        if load_cleanly(&text) != Ok(true) {
-            failed("valid", runs, &text, "a generated model did not load");
-        }
-        std::fs::write(dir.join("m.yaml"), &text).unwrap();
-        let method = rng
-            .pick(&["auto", "exact", "dopri5", "rodas4", "newmark", "hht"])
-            .to_string();
-        let commands: [Vec<String>; 5] = [
-            vec!["check".into(), "m.yaml".into()],
-            vec![
-                "eom".into(),
-                "m.yaml".into(),
-                "--format".into(),
-                "json".into(),
-            ],
-            vec!["modes".into(), "m.yaml".into()],
-            [
-                "simulate",
-                "m.yaml",
-                "--t-end",
-                "0.02",
-                "--dt",
-                "1e-3",
-                "--max-steps",
-                "20000",
-                "--method",
-                &method,
-                "-o",
-                "out.csv",
-            ]
-            .map(String::from)
-            .to_vec(),
-            [
-                "frf", "m.yaml", "--input", &input, "--output", &output, "--points", "20",
-            ]
-            .map(String::from)
-            .to_vec(),
-        ];
-        let mut check_code = 0;
-        for args in &commands {
-            let o = sulky_limited(args, &dir, PROCESS_LIMIT);
-            match contract(o.as_ref(), PROCESS_LIMIT) {
-                Ok(code) if args[0] == "check" => {
-                    check_code = code;
-                    if code == 0 {
-                        accepted += 1;
-                    }
-                }
-                Ok(_) => {}
-                Err(why) => failed(
-                    "valid",
-                    runs,
-                    &text,
-                    &format!("{}: {why}", command_line(args)),
-                ),
-            }
-            if check_code != 0 {
-                // A model `check` rejects (no dynamics, say) stops there, as a user's would.
-                break;
-            }
-        }
-        runs += 1;
-    }
-    report("random valid models", runs, accepted, started);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -3,9 +3,11 @@
 
 mod cli;
 mod cli_modal;
+mod cli_outputs;
 mod common;
 mod eom_snapshots;
 mod fuzz;
+mod fuzz_models;
 mod hardening;
 mod hardening_files;
 mod optimize;

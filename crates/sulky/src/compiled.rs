@@ -277,6 +277,7 @@ impl Model {
             let mech = Mechanical::new(&mut st.equations).map_err(Error::Compile)?;
             st.compiled = Some(mech);
         }
+        // Invariant: the branch above filled `compiled` when it was empty.
         let mech = st.compiled.as_mut().expect("compiled above");
         let sim = sulky_ode::simulate(mech, options, &mut |_| {})?;
         Ok(Simulation::of(sim))
