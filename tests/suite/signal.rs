@@ -392,3 +392,86 @@ fn mutated_recordings_are_read_or_refused_and_never_give_a_silent_nan() {
         "{read} read, {analysed} analysed"
     );
 }
+
+/// The largest |theta| of `sulky simulate` output (theta is the first column after t) between
+/// `from` and `to` seconds.
+fn peak_theta(out: &str, from: f64, to: f64) -> f64 {
+    out.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let mut cells = l.split(',').map(|c| c.parse::<f64>().ok());
+            Some((cells.next()??, cells.next()??))
+        })
+        .filter(|&(t, _)| (from..=to).contains(&t))
+        .fold(0.0f64, |m, (_, theta)| m.max(theta.abs()))
+}
+
+#[test]
+fn the_recording_itself_drives_the_disk_model_as_a_tabulated_input() {
+    // The model reads the arm's acceleration (z in g) and integrates it twice between 1.5 and
+    // 20 Hz; the same model driven by the fitted line must swing alike. Not equally: the
+    // recording also holds the 0.9 g harmonic (3 % of the stroke) and noise, and the undamped
+    // disk keeps every free oscillation they and the record's first samples start.
+    let recorded = repo("models/examples/smart-sulky-recorded.yaml");
+    let recorded = recorded.to_str().unwrap();
+    let run = |model: &str| {
+        let o = sulky(&[
+            "simulate",
+            model,
+            "--method",
+            "dopri5",
+            "--rtol",
+            "1e-8",
+            "--output-step",
+            "0.01",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+    };
+    let from_table = run(recorded);
+    let text = std::fs::read_to_string(recorded).unwrap();
+    let line = "x1: -0.409 [ft]*sin(23.725 [rad/s]*t + 0.7002)";
+    let fitted = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("  x1: {table:") {
+                format!("  {line}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let fitted = model_file("signal-fitted", "fitted.yaml", &fitted);
+    let from_line = run(&fitted);
+    let (a, b) = (
+        peak_theta(&from_table, 1.0, 9.0),
+        peak_theta(&from_line, 1.0, 9.0),
+    );
+    assert!(
+        close(a, b, 0.05),
+        "peak theta {a} from the table, {b} from the fitted line"
+    );
+
+    // The table ends at the recording's last sample: a longer run is refused before it starts.
+    let o = sulky(&["simulate", recorded, "--t-end", "70"]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the table of input `x1` has values only from 0 to 59.98"),
+        "{}",
+        stderr(&o)
+    );
+    // A sweep of its peak response reads the same table.
+    let o = sulky(&[
+        "sweep",
+        recorded,
+        "--vary",
+        "k=[45,55]",
+        "--metric",
+        "peak(abs(theta))",
+        "--t-end",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), 3, "{}", stdout(&o));
+}

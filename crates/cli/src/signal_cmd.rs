@@ -209,6 +209,7 @@ fn read(args: &SignalArgs) -> Result<Recording, Failure> {
         time: args.time.as_deref().map(column),
         columns: args.columns.iter().map(|c| column(c)).collect(),
         sheet: args.sheet.clone(),
+        min_samples: None,
     };
     sulky_signal::read(path, &read).map_err(|e| Failure::error(format!("error: {e}")))
 }

@@ -209,6 +209,16 @@ impl Pool {
                     .collect();
                 self.chain(f, &args, &da)
             }
+            // d u⁽ᵏ⁾(a) = u⁽ᵏ⁺¹⁾(a) a'.
+            View::Table(id, order, a) => {
+                let da = self.derive(a, wrt, memo, budget);
+                if self.is_num(da, 0.0) {
+                    self.num(0.0)
+                } else {
+                    let next = self.table(id, order.saturating_add(1), a);
+                    self.mul([next, da])
+                }
+            }
         };
         memo.insert(e, d);
         d
@@ -311,6 +321,7 @@ enum View {
     Mul(SmallVec<[Expr; 8]>),
     Pow(Expr, Expr),
     Call(Func, SmallVec<[Expr; 8]>),
+    Table(crate::pool::TableId, u8, Expr),
 }
 
 impl View {
@@ -324,6 +335,7 @@ impl View {
             Node::Mul(c) => View::Mul(SmallVec::from_slice(c)),
             Node::Pow(a, b) => View::Pow(*a, *b),
             Node::Call(f, c) => View::Call(*f, SmallVec::from_slice(c)),
+            Node::Table(id, order, a) => View::Table(*id, *order, *a),
         }
     }
 }

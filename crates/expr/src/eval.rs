@@ -275,6 +275,13 @@ impl Pool {
                 }
                 f.apply(a, b)
             }
+            Node::Table(id, order, a) => {
+                let (x, table) = (v(a), self.table_data(*id));
+                if !table.covers(x) {
+                    return Err(fail(crate::table::outside(table, x)));
+                }
+                table.eval(x, *order)
+            }
         };
         if out.is_finite() {
             Ok(out)

@@ -68,13 +68,15 @@ pub mod poly;
 pub mod pool;
 pub mod print;
 pub mod sinusoid;
+pub mod table;
 pub mod tape;
 
 pub use eval::EvalError;
 pub use expand::EXPAND_BUDGET;
 pub use lower::Scope;
 pub use poly::{Linear, NotPolynomial, Quadratic};
-pub use pool::{Expr, Leaf, Name, Node, Pool};
+pub use pool::{Expr, Leaf, Name, Node, Pool, TableId};
 pub use print::{shortest, write_shortest};
 pub use sinusoid::{Sinusoid, Sinusoidal};
+pub use table::{Interpolation, Table, TableError};
 pub use tape::{BatchWorkspace, MissingInput, Tape, TapeError, TapeWorkspace};

@@ -2,7 +2,7 @@
 //!
 //! The order is structural (it does not depend on the order nodes were created in), so the
 //! same expression prints the same way whatever happened before: numbers, then `pi`, symbols
-//! by name and derivative order, `t`, powers, products, sums, and function calls. Equal
+//! by name and derivative order, `t`, powers, products, sums, function calls and tables. Equal
 //! handles are equal expressions, so the recursion stops at the first shared child.
 
 use std::cmp::Ordering;
@@ -19,6 +19,7 @@ fn rank(node: &Node) -> u8 {
         Node::Mul(_) => 5,
         Node::Add(_) => 6,
         Node::Call(..) => 7,
+        Node::Table(..) => 8,
     }
 }
 
@@ -39,6 +40,12 @@ pub fn compare(pool: &Pool, a: Expr, b: Expr) -> Ordering {
         (Node::Add(x), Node::Add(y)) | (Node::Mul(x), Node::Mul(y)) => lexicographic(pool, x, y),
         (Node::Call(fx, x), Node::Call(fy, y)) => {
             fx.cmp(fy).then_with(|| lexicographic(pool, x, y))
+        }
+        (Node::Table(ix, ox, x), Node::Table(iy, oy, y)) => {
+            natural(pool.table_data(*ix).label(), pool.table_data(*iy).label())
+                .then(ix.cmp(iy))
+                .then(ox.cmp(oy))
+                .then_with(|| compare(pool, *x, *y))
         }
         _ => Ordering::Equal,
     })

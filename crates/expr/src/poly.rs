@@ -73,6 +73,13 @@ impl Pool {
                         return Err(node);
                     }
                 }
+                Node::Table(_, _, x) => {
+                    if d(x) == 0 {
+                        0
+                    } else {
+                        return Err(node);
+                    }
+                }
             };
             memo.insert(node, deg);
         }

@@ -30,6 +30,7 @@
 )]
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use smallvec::SmallVec;
 
@@ -37,6 +38,7 @@ use crate::hash::{FastMap, FastSet};
 
 use crate::func::Func;
 use crate::order::{compare, compare_terms};
+use crate::table::Table;
 
 mod groups;
 use groups::Groups;
@@ -93,7 +95,14 @@ pub enum Node {
     Pow(Expr, Expr),
     /// A built-in function of its arguments. `sqrt(x)` is stored as `x^(1/2)`.
     Call(Func, Box<[Expr]>),
+    /// The `order`-th derivative of a tabulated function ([`Pool::add_table`]) at the
+    /// argument: `Table(u, 1, t)` is u'(t).
+    Table(TableId, u8, Expr),
 }
+
+/// A handle to a [`Table`] of a [`Pool`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TableId(pub(crate) u32);
 
 /// A node with operands, named without building it: [`Pool::intern_operands`] looks one up
 /// from a borrowed slice, so a node that exists already costs no allocation.
@@ -157,6 +166,8 @@ pub struct Pool {
     index: hashbrown::HashTable<Expr>,
     names: Vec<String>,
     name_index: FastMap<String, Name>,
+    /// The tabulated functions, by [`TableId`].
+    tables: Vec<Arc<Table>>,
     /// The table [`Pool::diff`] memoises in, kept so each call need not allocate one.
     pub(crate) diff_memo: FastMap<Expr, Expr>,
     /// Operands the sum and product constructors have flattened so far (each is hashed,
@@ -210,6 +221,46 @@ impl Pool {
     /// The text of an interned name.
     pub fn name_str(&self, name: Name) -> &str {
         &self.names[name.0 as usize]
+    }
+
+    /// Stores a tabulated function; [`Pool::table`] builds its nodes.
+    pub fn add_table(&mut self, table: Arc<Table>) -> TableId {
+        // The same table loaded twice (two models compared in one pool) is one table.
+        if let Some(i) = self
+            .tables
+            .iter()
+            .position(|t| Arc::ptr_eq(t, &table) || **t == *table)
+        {
+            return TableId(i as u32);
+        }
+        self.tables.push(table);
+        TableId(self.tables.len() as u32 - 1)
+    }
+
+    /// The tabulated function behind a handle.
+    pub fn table_data(&self, id: TableId) -> &Arc<Table> {
+        &self.tables[id.0 as usize]
+    }
+
+    /// Every tabulated function, by [`TableId`] order.
+    pub fn tables(&self) -> &[Arc<Table>] {
+        &self.tables
+    }
+
+    /// The `order`-th derivative of the table `id` at `arg`: zero above the interpolation's
+    /// degree, folded when `arg` is a number inside the table's range.
+    pub fn table(&mut self, id: TableId, order: u8, arg: Expr) -> Expr {
+        let data = &self.tables[id.0 as usize];
+        if order > data.interpolation().degree() {
+            return self.num(0.0);
+        }
+        if let Some(x) = self.as_num(arg) {
+            let v = data.eval(x, order);
+            if v.is_finite() {
+                return self.num(v);
+            }
+        }
+        self.intern(Node::Table(id, order, arg))
     }
 
     fn intern(&mut self, node: Node) -> Expr {
@@ -666,6 +717,7 @@ impl Pool {
             Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => vec![],
             Node::Add(c) | Node::Mul(c) | Node::Call(_, c) => c.to_vec(),
             Node::Pow(a, b) => vec![*a, *b],
+            Node::Table(_, _, a) => vec![*a],
         }
     }
 
@@ -694,6 +746,7 @@ impl Pool {
                     pair = [*a, *b];
                     &pair
                 }
+                Node::Table(_, _, a) => std::slice::from_ref(a),
             };
             for &c in children.iter().rev() {
                 if !seen.contains(&c) {
@@ -748,6 +801,7 @@ impl Pool {
                 let args: Vec<Expr> = c.iter().map(map).collect();
                 self.call(f, &args)
             }
+            Node::Table(id, order, a) => self.table(id, order, map(&a)),
         }
     }
 }

@@ -134,6 +134,9 @@ impl Pool {
                 Node::Mul(c) => sum(c).saturating_add(2 * c.len()),
                 Node::Pow(b, x) => len[b].saturating_add(len[x]).saturating_add(5),
                 Node::Call(f, c) => sum(c).saturating_add(f.name().len() + 2 * c.len() + 2),
+                Node::Table(id, order, a) => {
+                    len[a].saturating_add(self.table_data(*id).label().len() + *order as usize + 2)
+                }
             };
             len.insert(node, n);
         }
@@ -216,6 +219,12 @@ impl Pool {
                     }
                     self.text(a, 0, out);
                 }
+                out.push(')');
+            }
+            Node::Table(id, order, a) => {
+                out.push_str(&leaf_name(self.table_data(*id).label(), *order));
+                out.push('(');
+                self.text(*a, 0, out);
                 out.push(')');
             }
         }
@@ -481,6 +490,16 @@ impl Pool {
                     }
                     self.latex(a, 0, out);
                 }
+                out.push_str("\\right)");
+            }
+            Node::Table(id, order, a) => {
+                let label = self.table_data(*id).label().replace('_', "\\_");
+                let _ = write!(
+                    out,
+                    "\\operatorname{{{label}}}{}\\left(",
+                    "'".repeat(*order as usize)
+                );
+                self.latex(*a, 0, out);
                 out.push_str("\\right)");
             }
         }

@@ -33,6 +33,8 @@ use crate::hash::FastMap;
 use crate::eval::{leaf_name, power, power_domain_error};
 use crate::func::Func;
 use crate::pool::{Expr, Leaf, Node, Pool};
+use crate::table::Table;
+use std::sync::Arc;
 
 mod batch;
 mod compile;
@@ -57,6 +59,9 @@ enum Op {
     /// one's. The next instruction is always `F1(Func::Cos, a)` of the same operand, so an
     /// evaluator that does not fuse the two may treat this one as `F1(Func::Sin, a)`.
     SinCos(u32),
+    /// The derivative of the given order of the tape's table (by [`TableId`](crate::TableId)
+    /// number) at the operand.
+    Table(u32, u8, u32),
 }
 
 /// A tape needs a value for a leaf that is not among its inputs.
@@ -89,6 +94,8 @@ pub struct Tape {
     fixed: usize,
     /// The node each instruction computes, for [`Tape::eval_checked`].
     sources: Vec<Expr>,
+    /// The tabulated functions of the pool it was compiled from, by [`TableId`](crate::TableId).
+    tables: Vec<Arc<Table>>,
     outputs: Vec<u32>,
     /// The length of a workspace's registers: the registers in use, padded to a power of two
     /// (see `run`).
@@ -220,7 +227,7 @@ impl Tape {
         self.check_workspace(ws);
         ws.registers[..self.inputs].copy_from_slice(inputs);
         let base = self.inputs + self.constants.len();
-        run(&self.ops, &mut ws.registers, base);
+        run(&self.tables, &self.ops, &mut ws.registers, base);
         ws.fixed = Fixed::Ready;
         gather(&self.outputs, &ws.registers, out);
     }
@@ -240,7 +247,12 @@ impl Tape {
         self.check_workspace(ws);
         ws.registers[self.varying..self.inputs].copy_from_slice(fixed);
         let base = self.inputs + self.constants.len();
-        run(&self.ops[..self.fixed], &mut ws.registers, base);
+        run(
+            &self.tables,
+            &self.ops[..self.fixed],
+            &mut ws.registers,
+            base,
+        );
         ws.fixed = Fixed::Ready;
     }
 
@@ -262,7 +274,12 @@ impl Tape {
         }
         copy_small(&mut ws.registers[..self.varying], varying);
         let base = self.inputs + self.constants.len() + self.fixed;
-        run(&self.ops[self.fixed..], &mut ws.registers, base);
+        run(
+            &self.tables,
+            &self.ops[self.fixed..],
+            &mut ws.registers,
+            base,
+        );
         gather(&self.outputs, &ws.registers, out);
     }
 
@@ -276,7 +293,12 @@ impl Tape {
             "Tape::set_fixed must be called before Tape::eval_varying"
         );
         let base = self.inputs + self.constants.len();
-        run(&self.ops[..self.fixed], &mut ws.registers, base);
+        run(
+            &self.tables,
+            &self.ops[..self.fixed],
+            &mut ws.registers,
+            base,
+        );
         ws.fixed = Fixed::Ready;
     }
 
@@ -296,7 +318,7 @@ impl Tape {
         r[..self.inputs].copy_from_slice(inputs);
         let base = self.inputs + self.constants.len();
         for (i, op) in self.ops.iter().enumerate() {
-            let v = apply(op, r);
+            let v = apply(op, &self.tables, r);
             if !v.is_finite() {
                 let (a, b) = operands(op);
                 let va = r[a as usize];
@@ -304,7 +326,7 @@ impl Tape {
                 if va.is_finite() && vb.is_finite() {
                     return Err(TapeError {
                         node: self.sources[i],
-                        message: explain(op, va, vb, v),
+                        message: explain(op, &self.tables, va, vb, v),
                     });
                 }
             }
@@ -322,7 +344,7 @@ impl Tape {
 /// less one is in bounds by construction: neither needs a bounds check (an operand index is
 /// always below the register count, so the mask leaves it unchanged).
 #[inline(always)]
-fn run(ops: &[Op], registers: &mut [f64], first: usize) {
+fn run(tables: &[Arc<Table>], ops: &[Op], registers: &mut [f64], first: usize) {
     let r = Cell::from_mut(registers).as_slice_of_cells();
     let results = &r[first..first + ops.len()];
     debug_assert!(r.len().is_power_of_two());
@@ -355,6 +377,7 @@ fn run(ops: &[Op], registers: &mut [f64], first: usize) {
                 }
                 s
             }
+            Op::Table(id, order, a) => table(tables, id, order, g(a)),
         };
         result.set(v);
     }
@@ -392,7 +415,7 @@ fn copy_small(dst: &mut [f64], src: &[f64]) {
 /// One instruction's value, each on its own (for [`Tape::eval_checked`]: a `SinCos` gives the
 /// sine, and the cosine that follows it is computed by itself).
 #[inline(always)]
-fn apply(op: &Op, r: &[f64]) -> f64 {
+fn apply(op: &Op, tables: &[Arc<Table>], r: &[f64]) -> f64 {
     let g = |i: u32| r[i as usize];
     match *op {
         Op::Add(a, b) => g(a) + g(b),
@@ -411,7 +434,14 @@ fn apply(op: &Op, r: &[f64]) -> f64 {
         Op::F1(f, a) => f.apply(g(a), 0.0),
         Op::F2(f, a, b) => f.apply(g(a), g(b)),
         Op::SinCos(a) => g(a).sin(),
+        Op::Table(id, order, a) => table(tables, id, order, g(a)),
     }
+}
+
+/// A table's derivative at `x`, out of line: the instruction is rare, the loop is hot.
+#[inline(never)]
+fn table(tables: &[Arc<Table>], id: u32, order: u8, x: f64) -> f64 {
+    tables[id as usize].eval(x, order)
 }
 
 fn operands(op: &Op) -> (u32, Option<u32>) {
@@ -428,12 +458,16 @@ fn operands(op: &Op) -> (u32, Option<u32>) {
         | Op::Sqrt(a)
         | Op::Powi(a, _)
         | Op::F1(_, a)
-        | Op::SinCos(a) => (a, None),
+        | Op::SinCos(a)
+        | Op::Table(_, _, a) => (a, None),
     }
 }
 
-fn explain(op: &Op, a: f64, b: f64, v: f64) -> String {
+fn explain(op: &Op, tables: &[Arc<Table>], a: f64, b: f64, v: f64) -> String {
     match *op {
+        Op::Table(id, ..) if !tables[id as usize].covers(a) => {
+            crate::table::outside(&tables[id as usize], a)
+        }
         Op::Div(..) if b == 0.0 => "division by zero".to_string(),
         Op::Recip(_) if a == 0.0 => "division by zero".to_string(),
         Op::Sqrt(_) => format!("sqrt of a negative value (sqrt({a}))"),

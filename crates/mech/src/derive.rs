@@ -40,6 +40,18 @@ impl<'m> Lowering<'m> {
         }
     }
 
+    /// An input's definition: its expression, or its table at `t`.
+    pub fn input(&mut self, input: &sulky_model::Input) -> Expr {
+        match &input.definition {
+            sulky_model::InputDefinition::Expression(e) => self.expr(e),
+            sulky_model::InputDefinition::Table(t) => {
+                let id = self.pool.add_table(t.table.clone());
+                let time = self.pool.time();
+                self.pool.table(id, 0, time)
+            }
+        }
+    }
+
     /// The expression in canonical form; problems are collected and a 0 stands in.
     pub fn expr(&mut self, e: &Expression) -> Expr {
         let model = self.model;
@@ -102,7 +114,7 @@ pub fn derive(model: &Model) -> Result<Equations, Diagnostics> {
         .map(|terms| low.pool.add(terms.clone()));
         (residuals, Formulation::Lagrange, Some([t, v, d]))
     };
-    let input_definitions: Vec<Expr> = model.inputs.iter().map(|i| low.expr(&i.expr)).collect();
+    let input_definitions: Vec<Expr> = model.inputs.iter().map(|i| low.input(i)).collect();
     if !low.problems.is_empty() {
         return Err(Diagnostics(low.problems));
     }

@@ -105,7 +105,7 @@ pub fn unused_inputs(model: &Model, eq: &crate::Equations) -> Vec<Diagnostic> {
                     "input `{}` is defined but no equation of motion contains it, so it drives nothing",
                     input.name
                 ),
-                input.expr.file_span(),
+                input.file_span(),
             )
             .with_label("defined here")
             .with_help(format!(

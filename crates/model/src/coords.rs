@@ -3,7 +3,7 @@
 use sulky_units::Dim;
 
 use crate::ctx::{Ctx, Fields, at_path, join};
-use crate::model::{Coordinate, Input, UnitSystem};
+use crate::model::{Coordinate, Input, InputDefinition, UnitSystem};
 use crate::names::{Allowed, Sym, Symbols};
 
 /// The most members a family may have.
@@ -83,7 +83,7 @@ pub(crate) fn coordinates(
 }
 
 /// The SI factor and dimension of `unit:` (metres when absent).
-fn unit(cx: &mut Ctx, node: Option<&crate::raw::Yaml>, path: &str) -> (f64, Dim) {
+pub(crate) fn unit(cx: &mut Ctx, node: Option<&crate::raw::Yaml>, path: &str) -> (f64, Dim) {
     if cx.units == UnitSystem::None {
         return (1.0, Dim::DIMENSIONLESS);
     }
@@ -195,7 +195,8 @@ pub(crate) fn start_value(
     }
 }
 
-/// Reads every input: an expression of `t` and parameters, with its dimension.
+/// Reads every input: an expression of `t` and parameters, or a table
+/// ([`crate::tables`]), with its dimension.
 pub(crate) fn inputs(
     cx: &mut Ctx,
     fields: &Fields,
@@ -209,6 +210,17 @@ pub(crate) fn inputs(
             continue;
         }
         let path = format!("inputs.{name}");
+        if matches!(value.kind, crate::raw::Kind::Map(_)) {
+            if let Some((table, dim)) = crate::tables::tabulated(cx, value, name, &path) {
+                syms.dims.insert(name.clone(), dim);
+                out.push(Input {
+                    name: name.clone(),
+                    definition: InputDefinition::Table(table),
+                    dim,
+                });
+            }
+            continue;
+        }
         let Some(expr) = cx.expr(value, &path) else {
             continue;
         };
@@ -222,7 +234,7 @@ pub(crate) fn inputs(
         syms.trace_units(name, &expr.ast);
         out.push(Input {
             name: name.clone(),
-            expr,
+            definition: InputDefinition::Expression(expr),
             dim,
         });
     }

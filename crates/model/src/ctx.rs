@@ -18,6 +18,9 @@ pub(crate) struct Ctx<'a> {
     /// equations, inputs, initial values and rates, loop bounds, settings), including those
     /// evaluated away at load: what makes a parameter used.
     pub read: std::collections::HashSet<String>,
+    /// The folder that tables' paths are relative to (the model file's); `None` for the
+    /// working directory.
+    pub base: Option<std::path::PathBuf>,
 }
 
 /// The entries of a YAML map that passed the shape checks: known keys, no duplicates.

@@ -66,6 +66,7 @@ mod params;
 mod raw;
 pub mod schema;
 pub mod simulate;
+mod tables;
 mod validate;
 
 pub use dependents::ParameterDefinitions;
@@ -74,6 +75,6 @@ pub use load::{
     read_text,
 };
 pub use model::{
-    Component, ComponentKind, Coordinate, Equation, Expression, Input, Lagrangian, Matrices, Model,
-    Parameter, Simulate, Source, UnitSystem,
+    Component, ComponentKind, Coordinate, Equation, Expression, Input, InputDefinition, Lagrangian,
+    Matrices, Model, Parameter, Simulate, Source, TabulatedInput, UnitSystem,
 };

@@ -117,10 +117,54 @@ pub struct Coordinate {
 pub struct Input {
     /// Its name.
     pub name: String,
-    /// Its expression in `t` and parameters.
-    pub expr: Expression,
+    /// How it is given: a formula or a table.
+    pub definition: InputDefinition,
     /// Its dimension.
     pub dim: Dim,
+}
+
+impl Input {
+    /// Its expression in `t` and parameters, unless it is tabulated.
+    pub fn expression(&self) -> Option<&Expression> {
+        match &self.definition {
+            InputDefinition::Expression(e) => Some(e),
+            InputDefinition::Table(_) => None,
+        }
+    }
+
+    /// Where it is defined in the file.
+    pub fn file_span(&self) -> Span {
+        match &self.definition {
+            InputDefinition::Expression(e) => e.file_span(),
+            InputDefinition::Table(t) => t.span,
+        }
+    }
+}
+
+/// How an input is given.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InputDefinition {
+    /// An expression in `t` and parameters.
+    Expression(Expression),
+    /// Samples read from a file, interpolated.
+    Table(TabulatedInput),
+}
+
+/// An input read from a recording (`inputs: {x1: {table: arm.csv, column: x, unit: ft}}`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TabulatedInput {
+    /// The interpolant in SI, of time in seconds.
+    pub table: std::sync::Arc<sulky_expr::Table>,
+    /// The file as written in the model.
+    pub file: String,
+    /// The column's header.
+    pub column: String,
+    /// The unit the column was read in (`m` for an integrated acceleration).
+    pub unit: String,
+    /// Whether the column was an acceleration integrated twice into a displacement.
+    pub integrated: bool,
+    /// Where the input's map is in the file.
+    pub span: Span,
 }
 
 /// One component (`components:`), after `for` loops are expanded.

@@ -23,7 +23,7 @@ fn describe(key: &str) -> &'static str {
         }
         "parameters" => "Named constants: name -> expression. Any order; cycles are errors.",
         "coordinates" => "Generalised coordinates, in this order everywhere.",
-        "inputs" => "Prescribed functions of t: name -> expression.",
+        "inputs" => "Prescribed functions of t: name -> expression, or a table read from a file.",
         "components" => "Masses, inertias, springs, dampers, wheels, forces and gravity.",
         "lagrangian" => {
             "Energies and generalised forces given directly (added to the components')."
@@ -78,6 +78,41 @@ fn expression_map(description: &str) -> Value {
     json!({"type": "object", "description": description, "additionalProperties": expression()})
 }
 
+/// `inputs: {x1: {table: FILE, column: COL, unit: U}}` (crate::tables).
+fn table_input() -> Value {
+    object(
+        &crate::tables::TABLE_KEYS,
+        &["table", "column"],
+        |k| match k {
+            "table" => {
+                json!({"type": "string", "description": "A CSV file or a workbook (.xlsx, .ods), relative to the model file's folder."})
+            }
+            "time" => {
+                json!({"type": ["string", "integer"], "description": "The time column (seconds): its name or 0-based position (default `t`, `time` or `time_s`, else the first)."})
+            }
+            "column" => {
+                json!({"type": ["string", "integer"], "description": "The data column: its name or 0-based position."})
+            }
+            "sheet" => {
+                json!({"type": "string", "description": "A workbook's sheet (default the first)."})
+            }
+            "unit" => {
+                json!({"type": "string", "description": "The column holds the input itself, in this unit (m, ft, N)."})
+            }
+            "scale" => {
+                json!({"type": ["string", "number"], "description": "The column is an acceleration in g, m/s^2, ft/s^2 or a factor to m/s^2, integrated twice into a displacement."})
+            }
+            "band" => {
+                json!({"type": "string", "description": "LOW..HIGH in Hz: the band an acceleration is integrated in.", "pattern": "^\\s*[0-9.eE+-]+\\s*\\.\\.\\s*[0-9.eE+-]+\\s*$"})
+            }
+            "interpolate" => {
+                json!({"enum": ["cubic", "linear"], "description": "Between the samples: cubic (not-a-knot spline, C2; default) or linear."})
+            }
+            _ => expression(),
+        },
+    )
+}
+
 fn matrix() -> Value {
     json!({"type": "array", "items": {"type": "array", "items": expression()}})
 }
@@ -128,7 +163,11 @@ pub fn schema() -> Value {
         "name" | "description" => json!({"type": "string"}),
         "units" => json!({"enum": ["si", "none"]}),
         "parameters" => expression_map(describe(k)),
-        "inputs" => expression_map(describe(k)),
+        "inputs" => json!({
+            "type": "object",
+            "description": describe(k),
+            "additionalProperties": {"oneOf": [expression(), table_input()]},
+        }),
         "coordinates" => json!({"type": "object", "additionalProperties": coordinate}),
         "components" => {
             json!({"type": "array", "items": {"oneOf": TYPES.iter().map(|t| component(t)).collect::<Vec<_>>()}})

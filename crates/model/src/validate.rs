@@ -37,6 +37,7 @@ pub(crate) fn validate(
         diags: Vec::new(),
         units: UnitSystem::Si,
         read: Default::default(),
+        base: crate::tables::base_folder(&source.path),
     };
     let model = build(&mut cx, source, root, overrides);
     (model, cx.diags)

@@ -81,6 +81,9 @@ pub struct ReadOptions {
     pub columns: Vec<ColumnRef>,
     /// The sheet of a workbook; `None` for the first. Ignored for CSV.
     pub sheet: Option<String>,
+    /// The fewest samples accepted; `None` for [`MIN_SAMPLES`], what a spectrum needs (a
+    /// model's tabulated input needs fewer).
+    pub min_samples: Option<usize>,
 }
 
 /// One recorded quantity.
@@ -190,7 +193,7 @@ impl Recording {
                 text: time_s[i].to_string(),
             });
         }
-        let warnings = check_times(&path, time_name, &time_s, 2)?;
+        let warnings = check_times(&path, time_name, &time_s, 2, MIN_SAMPLES)?;
         Ok(Recording {
             source: path,
             time_name: time_name.to_string(),
@@ -327,6 +330,7 @@ pub(crate) struct Table {
     data: Vec<usize>,
     t: Vec<f64>,
     values: Vec<Vec<f64>>,
+    min_samples: usize,
 }
 
 impl Table {
@@ -347,6 +351,7 @@ impl Table {
             data,
             t: Vec::new(),
             values: vec![Vec::new(); n],
+            min_samples: options.min_samples.unwrap_or(MIN_SAMPLES),
         })
     }
 
@@ -454,7 +459,7 @@ impl Table {
     pub(crate) fn finish(self) -> Result<Recording, SignalError> {
         let first_row = self.header_row + 1;
         let time_name = self.header[self.time].clone();
-        let warnings = check_times(&self.path, &time_name, &self.t, first_row)?;
+        let warnings = check_times(&self.path, &time_name, &self.t, first_row, self.min_samples)?;
         let channels = self
             .data
             .iter()
@@ -569,12 +574,13 @@ fn check_times(
     column: &str,
     t: &[f64],
     first_row: usize,
+    min_samples: usize,
 ) -> Result<Vec<Warning>, SignalError> {
-    if t.len() < MIN_SAMPLES {
+    if t.len() < min_samples {
         return Err(SignalError::TooFewSamples {
             path: path.to_string(),
             found: t.len(),
-            needed: MIN_SAMPLES,
+            needed: min_samples,
         });
     }
     for i in 1..t.len() {

@@ -462,3 +462,77 @@ fn a_parameter_set_by_name_stays_set_in_sweeps_and_simulations() {
         assert!((p - q).abs() <= 1e-12 * 0.01, "{p} vs {q}");
     }
 }
+
+/// The oscillator's base motion u = 0.002 sin(3t) m read from a table sampled every `h` s (the
+/// times jittered by up to a fifth of a step, as a logger's are), written as CSV in `dir`, in
+/// millimetres.
+fn tabulated_oscillator(dir: &std::path::Path, h: f64, t_last: f64) -> Model {
+    use std::fmt::Write as _;
+    let n = (t_last / h).round() as usize;
+    let mut csv = String::from("time_s,u_mm\n");
+    for i in 0..=n {
+        let jitter = if i == 0 || i == n {
+            0.0
+        } else {
+            0.2 * h * (1.7 * i as f64).sin()
+        };
+        let t = i as f64 * h + jitter;
+        let _ = writeln!(csv, "{t:?},{:?}", 2.0 * (3.0 * t).sin());
+    }
+    let path = dir.join(format!("u-{n}.csv"));
+    std::fs::write(&path, csv).unwrap();
+    let text = OSCILLATOR.replace(
+        "u: 0.002 [m] * sin(3 [rad/s] * t)",
+        &format!("u: {{table: '{}', column: u_mm, unit: mm}}", path.display()),
+    );
+    Model::from_yaml_str(&text).unwrap()
+}
+
+#[test]
+fn a_tabulated_input_gives_the_analytic_response_at_the_splines_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = SimulateOptions {
+        t_end: 8.0,
+        method: sulky::Method::Dopri5,
+        rtol: Some(1e-12),
+        atol: Some(1e-14),
+        output_step: Some(0.01),
+        ..Default::default()
+    };
+    let exact = oscillator().simulate(&options).unwrap();
+    let reference = exact.column("x").unwrap();
+    let deviation = |h: f64| {
+        let sim = tabulated_oscillator(dir.path(), h, 8.0)
+            .simulate(&options)
+            .unwrap();
+        assert_eq!(sim.time(), exact.time());
+        sim.column("x")
+            .unwrap()
+            .iter()
+            .zip(reference)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    // The forcing reads u and u' (the damper): the spline's u' errs by O(h³), its u by O(h⁴);
+    // the response follows the larger.
+    let (coarse, fine) = (deviation(0.04), deviation(0.02));
+    let order = (coarse / fine).log2();
+    assert!(
+        coarse < 1e-3 * 0.002 && (2.7..4.5).contains(&order),
+        "deviation {coarse:e} at h = 0.04 s, {fine:e} at 0.02 s: order {order}"
+    );
+
+    // Past the table's end the solve stops before it starts, naming the input.
+    let late = SimulateOptions {
+        t_end: 9.0,
+        ..options
+    };
+    let err = tabulated_oscillator(dir.path(), 0.04, 8.0)
+        .simulate(&late)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("the table of input `u` has values only from 0 to 8 s"),
+        "{err}"
+    );
+}

@@ -74,4 +74,4 @@ pub use mechanical::{Lti, Mechanical};
 /// The most memory one computation's matrices may take (1 GiB): a form whose matrices would
 /// need more is refused before it allocates, with the figure.
 pub use sulky_mech::MEMORY_BUDGET;
-pub use system::{JacobianWork, SecondOrder, System};
+pub use system::{JacobianWork, SecondOrder, System, TimeSpan};

@@ -40,7 +40,7 @@ use crate::factor::Factor;
 use crate::linalg::{Dense, Rect};
 use crate::linear_rhs::LinearRhs;
 use crate::sparse::Sparse;
-use crate::system::{JacobianWork, SecondOrder, System};
+use crate::system::{JacobianWork, SecondOrder, System, TimeSpan};
 
 mod reduction;
 
@@ -130,6 +130,8 @@ pub struct Mechanical {
     column: Vec<f64>,
     kc: Rect,
     initial: Vec<f64>,
+    /// Where the tabulated inputs have values ([`System::time_span`]).
+    time_span: Option<TimeSpan>,
 }
 
 impl Mechanical {
@@ -339,6 +341,7 @@ impl Mechanical {
             column: vec![0.0; n],
             kc: Rect::default(),
             initial,
+            time_span: tabulated_span(eqs),
         };
         me.prepare()?;
         Ok(me)
@@ -1130,7 +1133,38 @@ impl Mechanical {
     }
 }
 
+/// The times at which every tabulated input of `eqs` has a value, and which inputs limit them.
+fn tabulated_span(eqs: &Equations) -> Option<TimeSpan> {
+    let mut span: Option<TimeSpan> = None;
+    for (name, &definition) in eqs.inputs.iter().zip(&eqs.input_definitions) {
+        for e in eqs.pool.topological(&[definition]) {
+            let sulky_expr::Node::Table(id, ..) = eqs.pool.node(e) else {
+                continue;
+            };
+            let (start, end) = eqs.pool.table_data(*id).range();
+            let by = format!("the table of input `{name}`");
+            span = Some(match span {
+                None => TimeSpan { start, end, by },
+                Some(s) => TimeSpan {
+                    start: s.start.max(start),
+                    end: s.end.min(end),
+                    by: if s.by == by {
+                        by
+                    } else {
+                        format!("{} and {by}", s.by)
+                    },
+                },
+            });
+        }
+    }
+    span
+}
+
 impl System for Mechanical {
+    fn time_span(&self) -> Option<TimeSpan> {
+        self.time_span.clone()
+    }
+
     fn dim(&self) -> usize {
         match &self.mode {
             Mode::Reduced(red) => red.lti.a.n(),

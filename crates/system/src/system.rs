@@ -112,6 +112,32 @@ pub trait System {
     fn second_order(&mut self) -> Option<&mut dyn SecondOrder> {
         None
     }
+
+    /// The times the system is defined at, when they are limited (a tabulated input has
+    /// values only between its first and last sample); `None`, the default, for all times.
+    fn time_span(&self) -> Option<TimeSpan> {
+        None
+    }
+}
+
+/// The times a [`System`] is defined at, and what limits them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeSpan {
+    /// The first time, s.
+    pub start: f64,
+    /// The last time, s.
+    pub end: f64,
+    /// What limits them, in the model's words (`the table of input `x1``).
+    pub by: String,
+}
+
+impl TimeSpan {
+    /// Whether [t0, t_end] lies inside, up to the rounding margin of a table (10⁻⁹ of the
+    /// span's length, [`sulky_expr::Table::covers`]).
+    pub fn covers(&self, t0: f64, t_end: f64) -> bool {
+        let margin = 1e-9 * (self.end - self.start);
+        t0 >= self.start - margin && t_end <= self.end + margin
+    }
 }
 
 /// Scratch space for finite-difference Jacobians.

@@ -92,6 +92,10 @@ impl Tape {
                 // The cos that follows is computed by its own instruction: a lane-wise loop of
                 // one function vectorises better than the fused pair.
                 Op::SinCos(a) => unary(dst, reg(a), f64::sin),
+                Op::Table(id, order, a) => {
+                    let table = &self.tables[id as usize];
+                    unary(dst, reg(a), |x| table.eval(x, order));
+                }
             }
         }
         for (o, &reg) in out.chunks_exact_mut(lanes).zip(&self.outputs) {

@@ -77,6 +77,7 @@ fn map_operands(op: Op, map: impl Fn(u32) -> u32) -> Op {
         Op::F1(f, a) => Op::F1(f, map(a)),
         Op::F2(f, a, b) => Op::F2(f, map(a), map(b)),
         Op::SinCos(a) => Op::SinCos(map(a)),
+        Op::Table(id, order, a) => Op::Table(id, order, map(a)),
     }
 }
 
@@ -168,6 +169,11 @@ impl Compiler<'_> {
                     }
                     None => self.push(Op::F1(f, a), e),
                 }
+            }
+            Node::Table(id, order, a) => {
+                let (id, order, a) = (*id, *order, *a);
+                let a = self.emit(a)?;
+                self.push(Op::Table(id.0, order, a), e)
             }
         };
         self.memo.insert(Key::Node(e), r);
@@ -391,6 +397,7 @@ impl Compiler<'_> {
             padded,
             constants: self.constants,
             sources: layout.iter().map(|&(i, _)| self.ops[i].1).collect(),
+            tables: self.pool.tables().to_vec(),
             ops,
             fixed: fixed_count,
             outputs: outputs.into_iter().map(map).collect(),

@@ -220,14 +220,17 @@ impl InputRates {
             time_varying: &varies,
         };
         let mut pool = Pool::new();
+        let expr = input
+            .expression()
+            .expect("the golden models' inputs are formulas");
         let u = pool
-            .lower(&input.expr.ast, &scope)
+            .lower(&expr.ast, &scope)
             .unwrap_or_else(|d| panic!("input `{}`: {d:?}", input.name));
         let u1 = pool.dt(u, &varies);
         let u2 = pool.dt(u1, &varies);
         InputRates {
             name: input.name.clone(),
-            ast: input.expr.ast.clone(),
+            ast: expr.ast.clone(),
             pool,
             rates: [u1, u2],
         }

@@ -133,7 +133,7 @@ lagrangian:
     }
     all.extend(l.forces.iter().map(|(_, e)| e));
     all.extend(m.parameters.iter().map(|p| &p.expr));
-    all.extend(m.inputs.iter().map(|i| &i.expr));
+    all.extend(m.inputs.iter().filter_map(|i| i.expression()));
     assert!(all.len() > 20);
     for e in all {
         assert_eq!(

@@ -8,3 +8,4 @@ mod formulations;
 mod models_dir;
 mod robustness;
 mod schema;
+mod tables;

@@ -22,6 +22,20 @@ pub enum SolveError {
         /// no help).
         stiff_method: bool,
     },
+    /// The requested times reach beyond where the system is defined (past the end of a
+    /// tabulated input).
+    #[error(
+        "the solve runs from t = {t0} to {t_end} s, but {by} has values only from {start} to {end} s: end it by {end} s, or give a longer table",
+        by = span.by, start = span.start, end = span.end
+    )]
+    OutsideTimeSpan {
+        /// The start time asked for.
+        t0: f64,
+        /// The end time asked for.
+        t_end: f64,
+        /// Where the system is defined.
+        span: sulky_system::TimeSpan,
+    },
     /// The state stopped being finite.
     #[error("{component} became {value} at t = {t} (step {h:e}): the solution diverged{hint}")]
     NonFinite {

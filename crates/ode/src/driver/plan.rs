@@ -509,4 +509,8 @@ impl System for FullState<'_> {
     fn second_order(&mut self) -> Option<&mut dyn sulky_system::SecondOrder> {
         Some(self.0)
     }
+
+    fn time_span(&self) -> Option<sulky_system::TimeSpan> {
+        self.0.time_span()
+    }
 }

@@ -181,6 +181,15 @@ fn solve_into(
     sol: &mut Solution,
 ) -> Result<(), SolveError> {
     check_options(options, sys.dim(), y0)?;
+    if let Some(span) = sys.time_span()
+        && !span.covers(options.t0, options.t_end)
+    {
+        return Err(SolveError::OutsideTimeSpan {
+            t0: options.t0,
+            t_end: options.t_end,
+            span,
+        });
+    }
     let n = sys.dim();
     method.start(sys, y0, options)?;
     // The first row is the state the method starts from: y0 made consistent where the
