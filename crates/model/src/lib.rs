@@ -68,7 +68,7 @@ pub mod schema;
 pub mod simulate;
 mod validate;
 
-pub use dependents::ParameterDefinitions;
+pub use dependents::{DefinitionError, ParameterDefinitions, ParameterError};
 pub use load::{
     LIMIT_HELP, LoadError, MAX_MODEL_BYTES, ReadError, load_file, load_file_limited, load_str,
     read_text,

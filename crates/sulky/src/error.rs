@@ -17,7 +17,7 @@ pub enum Error {
     /// A parameter that does not exist, or a value it cannot take (or that a parameter defined
     /// from it cannot be computed with).
     #[error("{0}")]
-    Parameter(String),
+    Parameter(#[from] sulky_model::ParameterError),
     /// The request would take more memory than the budget (the figure and the alternative).
     #[error("{0}")]
     TooLarge(String),

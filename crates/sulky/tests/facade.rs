@@ -280,6 +280,26 @@ fn an_analysis_session_derives_once() {
 }
 
 #[test]
+fn a_parameter_error_keeps_the_typed_cause() {
+    use sulky::model::{DefinitionError, ParameterError};
+    let e = oscillator().with_parameter("kk", 1.0).unwrap_err();
+    let cause = e.source().and_then(|s| s.downcast_ref::<ParameterError>());
+    assert!(
+        matches!(cause, Some(ParameterError::Unknown { name, .. }) if name == "kk"),
+        "{e:?}"
+    );
+    let e = oscillator().with_parameter("k", -50.0).unwrap_err();
+    let cause = e.source().and_then(|s| s.downcast_ref::<ParameterError>());
+    assert!(
+        matches!(
+            cause,
+            Some(ParameterError::Definition(DefinitionError::Unevaluable { parameter, .. })) if parameter == "c"
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
 fn errors_name_the_fault_and_keep_their_cause() {
     fn is_error<E: std::error::Error + Send + Sync + 'static>(_: &E) {}
     let model = oscillator();

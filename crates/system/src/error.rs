@@ -19,7 +19,7 @@ pub enum CompileError {
     /// A parameter change that cannot be made: an unknown name, a value that is not finite, or
     /// a derived parameter that cannot be computed from it. Nothing was changed.
     #[error("{0}")]
-    Parameter(String),
+    Parameter(#[from] sulky_model::ParameterError),
     /// The model cannot be put in a form that can be evaluated at these parameter values: an
     /// entry of M, C or K that is not finite, a singular block of massless coordinates, a
     /// massless coordinate that the first-order form cannot treat. The message says which
