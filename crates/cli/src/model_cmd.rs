@@ -151,8 +151,9 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                 let a = eq.assemble();
                 let numeric = eq
                     .numeric(&a)
-                    .or_else(|_| eq.linearise(&[]).map(|l| l.matrices));
-                if let Ok(n) = numeric {
+                    .ok()
+                    .or_else(|| eq.linearise(&[]).ok().map(|l| l.matrices));
+                if let Some(n) = numeric {
                     structure = n.structure_warnings(&eq.coordinates);
                     let found = sulky_mech::structure_diagnostics(model, &n);
                     ok &= !found
@@ -404,7 +405,7 @@ pub(crate) fn eom_text(
     model: &Model,
     eq: &mut Equations,
     a: &Assembled,
-    n: &Result<NumericMatrices, String>,
+    n: &Result<NumericMatrices, sulky_mech::NumericError>,
 ) -> String {
     let mut out = format!(
         "{}: {} coordinates ({}){}; {}\n\nEquations of motion:\n",

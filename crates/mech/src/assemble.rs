@@ -13,6 +13,41 @@ use sulky_expr::{Expr, Leaf};
 
 use crate::equations::Equations;
 
+/// An expression of the equations that has no finite value at the point asked (a division by
+/// zero, a function outside its domain, a state or input where only parameters may appear).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("`{expression}`: {source}")]
+pub struct EvaluationError {
+    /// The expression (or the part of it) that failed, as text.
+    pub expression: String,
+    /// The evaluator's reason, with the values.
+    #[source]
+    pub source: sulky_expr::EvalError,
+}
+
+/// Why the numeric M, C, K of [`Equations::numeric`] cannot be had.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NumericError {
+    /// The residuals are not linear in the coordinates and their rates (linearise instead).
+    #[error("the equations are not linear in the coordinates")]
+    NotLinear,
+    /// An entry that is not a constant of the parameters, or has no finite value.
+    #[error("{0}")]
+    Entry(#[from] EvaluationError),
+}
+
+/// An input that does not enter a linear model linearly with constant coefficients
+/// ([`Equations::input_matrices`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("input `{input}` does not enter linearly with constant coefficients: {source}")]
+pub struct InputError {
+    /// The input.
+    pub input: String,
+    /// The coefficient that is not a constant of the parameters.
+    #[source]
+    pub source: EvaluationError,
+}
+
 /// A square matrix of expressions, stored by rows of (column, entry) with nonzero entries only.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SymbolicMatrix {
@@ -229,11 +264,11 @@ impl Equations {
 
     /// The numeric M, C, K of a linear model, or the first entry that is not a constant of the
     /// parameters (it depends on the state, an input or time) with its text.
-    pub fn numeric(&self, a: &Assembled) -> Result<NumericMatrices, String> {
+    pub fn numeric(&self, a: &Assembled) -> Result<NumericMatrices, NumericError> {
         if !a.linear {
-            return Err("the equations are not linear in the coordinates".to_string());
+            return Err(NumericError::NotLinear);
         }
-        let eval = |m: &SymbolicMatrix| -> Result<NumericMatrix, String> {
+        let eval = |m: &SymbolicMatrix| -> Result<NumericMatrix, EvaluationError> {
             let rows = m
                 .rows
                 .iter()
@@ -246,7 +281,7 @@ impl Equations {
                             out.push((j, v));
                         }
                     }
-                    Ok::<_, String>(out)
+                    Ok::<_, EvaluationError>(out)
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             Ok(NumericMatrix { n: m.n, rows })
@@ -261,7 +296,7 @@ impl Equations {
     /// How the inputs enter a linear model: for each input and each order (u, u', u''), the
     /// column ∂F/∂u⁽ᵏ⁾ as numbers (F being the forcing). An input that enters nonlinearly, or
     /// with a coefficient that is not a constant of the parameters, is an error naming it.
-    pub fn input_matrices(&mut self, a: &Assembled) -> Result<Vec<InputColumns>, String> {
+    pub fn input_matrices(&mut self, a: &Assembled) -> Result<Vec<InputColumns>, InputError> {
         let mut out = Vec::new();
         for name in self.inputs.clone() {
             let mut columns: [Vec<f64>; 3] = Default::default();
@@ -269,10 +304,9 @@ impl Equations {
                 let leaf = self.pool.sym_leaf(&name, order as u8);
                 for &f in &a.forcing {
                     let d = self.pool.gradient(f, &[leaf])[0];
-                    let v = self.constant(d).map_err(|e| {
-                        format!(
-                            "input `{name}` does not enter linearly with constant coefficients: {e}"
-                        )
+                    let v = self.constant(d).map_err(|source| InputError {
+                        input: name.clone(),
+                        source,
                     })?;
                     column.push(v);
                 }
@@ -288,7 +322,7 @@ impl Equations {
     /// The forcing of a linear model with every input and t at zero: the constant loads, such
     /// as gravity, as numbers (one per coordinate). An entry that depends on the coordinates is
     /// an error naming it.
-    pub fn constant_load(&self, a: &Assembled) -> Result<Vec<f64>, String> {
+    pub fn constant_load(&self, a: &Assembled) -> Result<Vec<f64>, EvaluationError> {
         let inputs: std::collections::HashSet<&str> =
             self.inputs.iter().map(String::as_str).collect();
         let lookup = |leaf: Leaf| match leaf {
@@ -309,7 +343,10 @@ impl Equations {
             .map(|&f| {
                 self.pool
                     .eval(f, &lookup)
-                    .map_err(|err| format!("`{}`: {err}", self.pool.to_text(f)))
+                    .map_err(|source| EvaluationError {
+                        expression: self.pool.to_text(f),
+                        source,
+                    })
             })
             .collect()
     }
@@ -326,14 +363,17 @@ impl Equations {
     }
 
     /// The value of an expression of parameters only.
-    pub fn constant(&self, e: Expr) -> Result<f64, String> {
+    pub fn constant(&self, e: Expr) -> Result<f64, EvaluationError> {
         let lookup = |leaf: Leaf| match leaf {
             Leaf::Sym(n, 0) => self.parameter(self.pool.name_str(n)),
             _ => None,
         };
         self.pool
             .eval(e, &lookup)
-            .map_err(|err| format!("`{}`: {err}", self.pool.to_text(e)))
+            .map_err(|source| EvaluationError {
+                expression: self.pool.to_text(e),
+                source,
+            })
     }
 }
 

@@ -11,6 +11,7 @@
 
 use sulky_model::Model;
 
+use crate::assemble::EvaluationError;
 use crate::component::{self, Energies};
 use crate::derive::{Lowering, coordinate_index, euler_lagrange_terms};
 use crate::equations::{Equations, Formulation};
@@ -35,6 +36,34 @@ impl ComponentMatrices {
     }
 }
 
+/// Why the components' shares cannot be had.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ComponentsError {
+    /// A name in the operating point that is not a coordinate (nor a coordinate's rate).
+    #[error("`{name}` is not a coordinate; the coordinates are {}", .coordinates.join(", "))]
+    UnknownCoordinate {
+        /// The name given.
+        name: String,
+        /// The model's coordinates.
+        coordinates: Vec<String>,
+    },
+    /// The components' expressions cannot be lowered (the first problem).
+    #[error("the model cannot be lowered: {reason}")]
+    Lowering {
+        /// The first problem found.
+        reason: String,
+    },
+    /// A derivative of one component's residual has no finite value at the point.
+    #[error("component `{component}`: {source}")]
+    Component {
+        /// The component (`lagrangian` for the `lagrangian:` section).
+        component: String,
+        /// The derivative that failed.
+        #[source]
+        source: EvaluationError,
+    },
+}
+
 /// Each component's share of M, C and K (and the `lagrangian:` section's, as one more entry),
 /// linearised about the model's initial state with the coordinates and rates in `at` moved and
 /// at the `accelerations` there (those of [`Equations::linearise`]'s result, so that the shares
@@ -45,21 +74,16 @@ pub fn component_matrices(
     model: &Model,
     at: &[(String, f64)],
     accelerations: Option<&[f64]>,
-) -> Result<Vec<ComponentMatrices>, String> {
+) -> Result<Vec<ComponentMatrices>, ComponentsError> {
     for (name, _) in at {
         if model
             .coordinate_index(name.strip_suffix('\'').unwrap_or(name))
             .is_none()
         {
-            return Err(format!(
-                "`{name}` is not a coordinate; the coordinates are {}",
-                model
-                    .coordinates
-                    .iter()
-                    .map(|c| c.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
+            return Err(ComponentsError::UnknownCoordinate {
+                name: name.clone(),
+                coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
+            });
         }
     }
     if !model.equations.is_empty() || model.matrices.is_some() {
@@ -92,8 +116,9 @@ pub fn component_matrices(
         ));
     }
     if !low.problems.is_empty() {
-        let first = &low.problems[0];
-        return Err(format!("the model cannot be lowered: {}", first.message));
+        return Err(ComponentsError::Lowering {
+            reason: low.problems[0].message.clone(),
+        });
     }
     // A shell of the equations, only to evaluate derivatives with the model's parameters.
     let mut eq = Equations {
@@ -130,7 +155,10 @@ pub fn component_matrices(
         .map(|(name, kind, path, pieces)| {
             let entries = eq
                 .jacobian_entries(&pieces, &values, &index)
-                .map_err(|e| format!("component `{name}`: {e}"))?;
+                .map_err(|source| ComponentsError::Component {
+                    component: name.clone(),
+                    source,
+                })?;
             Ok(ComponentMatrices {
                 name,
                 kind,

@@ -16,7 +16,7 @@ use std::collections::HashMap;
 use sulky_expr::{Expr, Leaf};
 
 use crate::equations::Equations;
-use crate::linearise::{ACCELERATION_LIMIT, Linearised};
+use crate::linearise::{ACCELERATION_LIMIT, LineariseError, Linearised};
 
 /// A static equilibrium.
 #[derive(Clone, Debug, PartialEq)]
@@ -263,7 +263,7 @@ impl Equations {
 
     /// Linearises about `point` (see [`Equations::linearise`] for a given one); the result says
     /// how the point was chosen.
-    pub fn linearise_at(&mut self, point: &OperatingPoint) -> Result<Linearised, String> {
+    pub fn linearise_at(&mut self, point: &OperatingPoint) -> Result<Linearised, LineariseError> {
         let at_rest = |e: Equilibrium| -> Vec<(String, f64)> {
             let rates: Vec<(String, f64)> = e
                 .positions
@@ -275,7 +275,7 @@ impl Equations {
         let (at, chosen) = match point {
             OperatingPoint::Given(at) => (at.clone(), Chosen::Given),
             OperatingPoint::Equilibrium(start) => {
-                let e = self.equilibrium(start).map_err(|e| e.to_string())?;
+                let e = self.equilibrium(start)?;
                 (at_rest(e), Chosen::Equilibrium)
             }
             OperatingPoint::Default if self.coordinates.len() > DEFAULT_SEARCH_LIMIT => (
@@ -306,7 +306,7 @@ impl Equations {
         for &(_, e) in residuals {
             let v = self
                 .at_point(e, &values)
-                .map_err(|why| self.evaluation(q, why))?;
+                .map_err(|why| self.evaluation(q, why.to_string()))?;
             if !v.is_finite() {
                 let why = format!("it is {} there", sulky_expr::shortest(v));
                 return Err(self.evaluation(q, why));
@@ -328,7 +328,7 @@ impl Equations {
         let values: HashMap<Leaf, f64> = leaves.iter().copied().zip(q.iter().copied()).collect();
         let [_, _, k] = self
             .jacobian_entries(residuals, &values, index)
-            .map_err(|why| self.evaluation(q, why))?;
+            .map_err(|why| self.evaluation(q, why.to_string()))?;
         let mut dense = vec![vec![0.0; n]; n];
         for (i, j, v) in k {
             dense[i][j] += v;

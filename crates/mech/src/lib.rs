@@ -28,18 +28,18 @@ mod stamp;
 mod structure;
 
 pub use assemble::{
-    Assembled, Dynamics, InputColumns, MASS_RTOL, NumericMatrices, NumericMatrix, SymbolicMatrix,
-    negligible_mass,
+    Assembled, Dynamics, EvaluationError, InputColumns, InputError, MASS_RTOL, NumericError,
+    NumericMatrices, NumericMatrix, SymbolicMatrix, negligible_mass,
 };
 pub use budget::{MEMORY_BUDGET, bytes_text};
 pub use compare::{CompareError, Comparison, Difference, Measure, Variable, compare};
-pub use contributions::{ComponentMatrices, component_matrices};
+pub use contributions::{ComponentMatrices, ComponentsError, component_matrices};
 pub use derive::{derivations_on_this_thread, derive};
 pub use equations::{Equations, Formulation};
 pub use equilibrium::{
     Chosen, DEFAULT_SEARCH_LIMIT, Equilibrium, EquilibriumError, OperatingPoint,
 };
-pub use linearise::Linearised;
-pub use quantities::Quantity;
+pub use linearise::{LineariseError, Linearised};
+pub use quantities::{Quantity, QuantityError};
 pub use stamp::{NotStampable, stamp};
 pub use structure::{structure_diagnostics, unused_inputs};

@@ -15,8 +15,41 @@ use std::collections::HashMap;
 
 use sulky_expr::{Expr, Leaf};
 
-use crate::assemble::{InputColumns, NumericMatrices, NumericMatrix};
+use crate::assemble::{EvaluationError, InputColumns, NumericMatrices, NumericMatrix};
 use crate::equations::Equations;
+use crate::equilibrium::EquilibriumError;
+
+/// Why a model cannot be linearised about a point.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LineariseError {
+    /// A name in the operating point that is neither a coordinate nor a coordinate's rate.
+    #[error(
+        "`{name}` is not a coordinate or a coordinate's rate; the coordinates are {} (a rate is written `{}'`)",
+        .coordinates.join(", "),
+        .coordinates.first().map_or("x", String::as_str)
+    )]
+    UnknownCoordinate {
+        /// The name given.
+        name: String,
+        /// The model's coordinates.
+        coordinates: Vec<String>,
+    },
+    /// A residual or one of its derivatives has no finite value at the point.
+    #[error("{0}")]
+    Evaluation(#[from] EvaluationError),
+    /// The derivative of a residual with respect to an input has no finite value at the point.
+    #[error("input `{input}`: {source}")]
+    Input {
+        /// The input.
+        input: String,
+        /// The derivative that failed.
+        #[source]
+        source: EvaluationError,
+    },
+    /// The operating point asked for is the static equilibrium, and there is none.
+    #[error("{0}")]
+    Equilibrium(#[from] EquilibriumError),
+}
 
 /// Matrix entries as (row, column, value).
 pub(crate) type Triplets = Vec<(usize, usize, f64)>;
@@ -50,15 +83,14 @@ pub const ACCELERATION_LIMIT: usize = 2000;
 impl Equations {
     /// Linearises about the initial state, with the coordinates named in `at` moved to the
     /// values given (`--at theta=0.1`). Unknown names are an error naming the coordinates.
-    pub fn linearise(&mut self, at: &[(String, f64)]) -> Result<Linearised, String> {
+    pub fn linearise(&mut self, at: &[(String, f64)]) -> Result<Linearised, LineariseError> {
         for (name, _) in at {
             let coordinate = name.strip_suffix('\'').unwrap_or(name);
             if !self.coordinates.iter().any(|c| c == coordinate) {
-                return Err(format!(
-                    "`{name}` is not a coordinate or a coordinate's rate; the coordinates are {} (a rate is written `{}'`)",
-                    self.coordinates.join(", "),
-                    self.coordinates.first().map_or("x", String::as_str)
-                ));
+                return Err(LineariseError::UnknownCoordinate {
+                    name: name.clone(),
+                    coordinates: self.coordinates.clone(),
+                });
             }
         }
         let n = self.coordinates.len();
@@ -104,7 +136,7 @@ impl Equations {
         &mut self,
         residuals: &[(usize, Expr)],
         values: &HashMap<Leaf, f64>,
-    ) -> Result<Vec<InputColumns>, String> {
+    ) -> Result<Vec<InputColumns>, LineariseError> {
         let n = self.coordinates.len();
         let mut out = Vec::new();
         for name in self.inputs.clone() {
@@ -116,9 +148,12 @@ impl Equations {
                         continue;
                     }
                     let d = self.pool.diff(r, leaf);
-                    column[i] -= self
-                        .at_point(d, values)
-                        .map_err(|e| format!("input `{name}`: {e}"))?;
+                    column[i] -=
+                        self.at_point(d, values)
+                            .map_err(|source| LineariseError::Input {
+                                input: name.clone(),
+                                source,
+                            })?;
                 }
             }
             out.push(InputColumns {
@@ -138,7 +173,7 @@ impl Equations {
         residuals: &[(usize, Expr)],
         values: &mut HashMap<Leaf, f64>,
         index: &HashMap<Leaf, (usize, usize)>,
-    ) -> Result<Option<Vec<f64>>, String> {
+    ) -> Result<Option<Vec<f64>>, EvaluationError> {
         let n = self.coordinates.len();
         if n > ACCELERATION_LIMIT {
             return Ok(None);
@@ -232,7 +267,7 @@ impl Equations {
         pieces: &[(usize, Expr)],
         values: &HashMap<Leaf, f64>,
         index: &HashMap<Leaf, (usize, usize)>,
-    ) -> Result<[Triplets; 3], String> {
+    ) -> Result<[Triplets; 3], EvaluationError> {
         let mut out: [Triplets; 3] = Default::default();
         for &(i, r) in pieces {
             // Only the coordinates the piece contains: a spring in a long chain touches two.
@@ -259,7 +294,11 @@ impl Equations {
 
     /// The value of `e` with parameters, the given leaves, and everything else (inputs, t, q'')
     /// at zero.
-    pub(crate) fn at_point(&self, e: Expr, values: &HashMap<Leaf, f64>) -> Result<f64, String> {
+    pub(crate) fn at_point(
+        &self,
+        e: Expr,
+        values: &HashMap<Leaf, f64>,
+    ) -> Result<f64, EvaluationError> {
         let lookup = |leaf: Leaf| {
             if let Some(&v) = values.get(&leaf) {
                 return Some(v);
@@ -271,7 +310,10 @@ impl Equations {
         };
         self.pool
             .eval(e, &lookup)
-            .map_err(|err| format!("`{}`: {err}", self.pool.to_text(err.node)))
+            .map_err(|source| EvaluationError {
+                expression: self.pool.to_text(source.node),
+                source,
+            })
     }
 }
 
@@ -335,7 +377,89 @@ mod tests {
         assert!(
             eq.linearise(&[("phi".to_string(), 1.0)])
                 .unwrap_err()
+                .to_string()
                 .contains("not a coordinate")
+        );
+    }
+
+    #[test]
+    fn linearisation_errors_name_the_point_the_expression_and_the_input() {
+        use super::LineariseError;
+        let src = "sulky: 1\nunits: none\nparameters: {m: 2, k: 3}\ncoordinates: {x: {initial: 0}}\ninputs: {u: sin(t)}\nlagrangian:\n  kinetic: 1/2*m*x'^2\n  potential: 1/2*k*x^2 - x*sqrt(u - 1)\n";
+        let model = sulky_model::load_str(src, "p.yaml", &[]).unwrap();
+        let mut eq = crate::derive(&model).unwrap();
+        let e = eq.linearise(&[("y'".to_string(), 1.0)]).unwrap_err();
+        assert!(
+            matches!(&e, LineariseError::UnknownCoordinate { name, coordinates } if name == "y'" && coordinates == &["x"]),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "`y'` is not a coordinate or a coordinate's rate; the coordinates are x (a rate is written `x'`)"
+        );
+        // sqrt(u − 1) at u = 0 has no value: the static residual fails, naming the expression.
+        let e = eq.linearise(&[]).unwrap_err();
+        assert!(
+            matches!(&e, LineariseError::Evaluation(inner) if inner.expression.contains("sqrt")),
+            "{e:?}"
+        );
+        assert!(e.to_string().starts_with("`sqrt("), "{e}");
+        let e = eq
+            .linearise_at(&crate::OperatingPoint::Equilibrium(Vec::new()))
+            .unwrap_err();
+        assert!(matches!(e, LineariseError::Equilibrium(_)), "{e:?}");
+    }
+
+    #[test]
+    fn component_shares_name_the_unknown_coordinate() {
+        use crate::ComponentsError;
+        let src = "sulky: 1\nunits: none\nparameters: {m: 2, k: 3}\ncoordinates: {x: {initial: 0}, y: {initial: 0}}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: mass, name: other, coordinate: y, value: m}\n  - {type: spring, name: link, between: [x, y], stiffness: k}\n";
+        let model = sulky_model::load_str(src, "p.yaml", &[]).unwrap();
+        let e = crate::component_matrices(&model, &[("z'".to_string(), 1.0)], None).unwrap_err();
+        assert!(
+            matches!(&e, ComponentsError::UnknownCoordinate { name, coordinates } if name == "z'" && coordinates == &["x", "y"]),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "`z'` is not a coordinate; the coordinates are x, y"
+        );
+    }
+
+    #[test]
+    fn numeric_matrices_and_input_columns_name_what_is_not_constant() {
+        use crate::{InputError, NumericError};
+        // Nonlinear: no numeric M, C, K.
+        let pendulum = "sulky: 1\nunits: none\nparameters: {m: 2, l: 0.5, g: 9.81}\ncoordinates: {theta: {initial: 0}}\nlagrangian:\n  kinetic: 1/2*m*l^2*theta'^2\n  potential: -m*g*l*cos(theta)\n";
+        let model = sulky_model::load_str(pendulum, "p.yaml", &[]).unwrap();
+        let mut eq = crate::derive(&model).unwrap();
+        let a = eq.assemble();
+        let e = eq.numeric(&a).unwrap_err();
+        assert!(matches!(e, NumericError::NotLinear));
+        assert_eq!(
+            e.to_string(),
+            "the equations are not linear in the coordinates"
+        );
+        // A stiffness that divides by zero, and an input whose coefficient depends on time.
+        let src = "sulky: 1\nunits: none\nparameters: {m: 1, k: 0}\ncoordinates: {x: {initial: 0}}\ninputs: {u: sin(t)}\nequations:\n  x: m*x'' + 1/k*x = t*u\n";
+        let model = sulky_model::load_str(src, "p.yaml", &[]).unwrap();
+        let mut eq = crate::derive(&model).unwrap();
+        let a = eq.assemble();
+        let e = eq.numeric(&a).unwrap_err();
+        assert!(
+            matches!(&e, NumericError::Entry(inner) if inner.expression.contains('k')),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("`: "), "{e}");
+        let e = eq.input_matrices(&a).unwrap_err();
+        assert!(
+            matches!(&e, InputError { input, .. } if input == "u"),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with("input `u` does not enter linearly with constant coefficients: `"),
+            "{e}"
         );
     }
 }

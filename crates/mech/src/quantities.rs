@@ -13,8 +13,111 @@ use sulky_expr::{Expr, Leaf, NoUnits, Scope};
 use sulky_model::{ComponentKind, Model};
 use sulky_units::Dim;
 
+use crate::assemble::EvaluationError;
 use crate::derive::Lowering;
 use crate::equations::Equations;
+
+/// A quantity that cannot be read, or its linearisation evaluated. Each message names the
+/// quantity as written (or the component) and what to write instead.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum QuantityError {
+    /// The text is not an expression (the parser's or the lowering's reason).
+    #[error("`{text}`: {reason}")]
+    Syntax {
+        /// The quantity as written.
+        text: String,
+        /// Why it cannot be read.
+        reason: String,
+    },
+    /// A name that is none of the things a quantity may read.
+    #[error(
+        "`{text}`: `{name}{}` is not a coordinate, a rate (x'), an acceleration (x''), t, a parameter, force(NAME), energy(NAME), kinetic or potential",
+        "'".repeat(usize::from(*.order))
+    )]
+    UnknownName {
+        /// The quantity as written.
+        text: String,
+        /// The unknown name.
+        name: String,
+        /// Its derivative order (1 for `y'`).
+        order: u8,
+    },
+    /// `force(` or `energy(` without its `)`.
+    #[error("`{text}`: the `(` after `{call}` is never closed")]
+    Unclosed {
+        /// The quantity as written.
+        text: String,
+        /// `force` or `energy`.
+        call: String,
+    },
+    /// `kinetic` or `potential` in a model written as equations (which has no energies).
+    #[error(
+        "`{text}`: `{total}` is the total {total} energy, and this model's equations are written by hand (no energies); use energy(NAME) of a component, or write the energy as an expression"
+    )]
+    NoEnergies {
+        /// The quantity as written.
+        text: String,
+        /// `kinetic` or `potential`.
+        total: String,
+    },
+    /// `force(NAME)` or `energy(NAME)` in a model that has no components.
+    #[error(
+        "{call}({component}): the model has no components (its equations are written directly)"
+    )]
+    NoComponents {
+        /// `force` or `energy`.
+        call: String,
+        /// The name given.
+        component: String,
+    },
+    /// `force(NAME)` or `energy(NAME)` of a component the model does not have.
+    #[error(
+        "{call}({component}): there is no component `{component}`; the components are {}",
+        .components.join(", ")
+    )]
+    UnknownComponent {
+        /// `force` or `energy`.
+        call: String,
+        /// The name given.
+        component: String,
+        /// The model's components.
+        components: Vec<String>,
+    },
+    /// `force(NAME)` of a component that carries no force of its own (a mass, a wheel).
+    #[error(
+        "force({component}): `{component}` is a {kind}; force(NAME) is the force in a spring, a damper or a force component (use energy({component}) for what it stores)"
+    )]
+    NoForce {
+        /// The component.
+        component: String,
+        /// Its kind as written in YAML (`mass`, `inertia`, ...).
+        kind: &'static str,
+    },
+    /// `energy(NAME)` of a component that stores none (a damper, a force).
+    #[error("energy({component}): a {kind} stores no energy; force({component}) is its force")]
+    NoEnergy {
+        /// The component.
+        component: String,
+        /// Its kind as written in YAML (`damper` or `force`).
+        kind: &'static str,
+    },
+    /// The component's expressions cannot be lowered (the first problem).
+    #[error("{call}({component}): {reason}")]
+    Component {
+        /// `force` or `energy`.
+        call: String,
+        /// The component.
+        component: String,
+        /// The first problem found.
+        reason: String,
+    },
+    /// Inputs defined from one another in a cycle, so that they cannot be replaced.
+    #[error("the inputs are defined from one another in a cycle")]
+    InputCycle,
+    /// A derivative of the quantity has no finite value at the point of a linearisation.
+    #[error("{0}")]
+    Evaluation(#[from] EvaluationError),
+}
 
 /// A quantity ready to evaluate.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,13 +134,17 @@ pub struct Quantity {
 
 impl Equations {
     /// Reads `text` (see the module); errors name the component or symbol and the fix.
-    pub fn quantity(&mut self, model: &Model, text: &str) -> Result<Quantity, String> {
+    pub fn quantity(&mut self, model: &Model, text: &str) -> Result<Quantity, QuantityError> {
         self.read_quantity(model, text, false)
     }
 
     /// [`Equations::quantity`] with the inputs kept as symbols (u, u', u''), for a response
     /// to an input.
-    pub fn quantity_with_inputs(&mut self, model: &Model, text: &str) -> Result<Quantity, String> {
+    pub fn quantity_with_inputs(
+        &mut self,
+        model: &Model,
+        text: &str,
+    ) -> Result<Quantity, QuantityError> {
         self.read_quantity(model, text, true)
     }
 
@@ -46,7 +153,7 @@ impl Equations {
         model: &Model,
         text: &str,
         keep_inputs: bool,
-    ) -> Result<Quantity, String> {
+    ) -> Result<Quantity, QuantityError> {
         let mut placeholders: Vec<(String, Expr, Option<Dim>)> = Vec::new();
         let rewritten = self.replace_calls(model, text, &mut placeholders)?;
         let coordinates = self.coordinates.clone();
@@ -60,12 +167,12 @@ impl Equations {
             index: &index,
             time_varying: &varying,
         };
-        let ast =
-            sulky_expr::parse(&rewritten).map_err(|d| format!("`{text}`: {}", d.0[0].message))?;
-        let lowered = self
-            .pool
-            .lower(&ast, &scope)
-            .map_err(|d| format!("`{text}`: {}", d.0[0].message))?;
+        let syntax = |d: sulky_expr::Diagnostics| QuantityError::Syntax {
+            text: text.to_string(),
+            reason: d.0[0].message.clone(),
+        };
+        let ast = sulky_expr::parse(&rewritten).map_err(syntax)?;
+        let lowered = self.pool.lower(&ast, &scope).map_err(syntax)?;
         let mut map: HashMap<Expr, Expr> = HashMap::new();
         for (name, e, _) in &placeholders {
             let symbol = self.pool.sym(name, 0);
@@ -90,10 +197,11 @@ impl Equations {
                     || (order == 0 && self.parameter(name).is_some())
                     || (keep_inputs && self.inputs.iter().any(|u| u == name));
                 if !known {
-                    return Err(format!(
-                        "`{text}`: `{name}{}` is not a coordinate, a rate (x'), an acceleration (x''), t, a parameter, force(NAME), energy(NAME), kinetic or potential",
-                        "'".repeat(order as usize)
-                    ));
+                    return Err(QuantityError::UnknownName {
+                        text: text.to_string(),
+                        name: name.to_string(),
+                        order,
+                    });
                 }
             }
         }
@@ -131,7 +239,7 @@ impl Equations {
         at: &[(String, f64, f64)],
         accelerations: Option<&[f64]>,
         input: &str,
-    ) -> Result<([Vec<f64>; 3], [f64; 3]), String> {
+    ) -> Result<([Vec<f64>; 3], [f64; 3]), QuantityError> {
         let n = self.coordinates.len();
         let point: Vec<(String, f64, f64)> = if at.is_empty() {
             self.operating_point(&[])
@@ -169,7 +277,7 @@ impl Equations {
         model: &Model,
         text: &str,
         out: &mut Vec<(String, Expr, Option<Dim>)>,
-    ) -> Result<String, String> {
+    ) -> Result<String, QuantityError> {
         let mut result = String::new();
         let mut rest = text;
         while !rest.is_empty() {
@@ -197,7 +305,10 @@ impl Equations {
                 {
                     let open = word_len + (after.len() - after.trim_start().len());
                     let close = rest[open..].find(')').map(|k| open + k).ok_or_else(|| {
-                        format!("`{text}`: the `(` after `{word}` is never closed")
+                        QuantityError::Unclosed {
+                            text: text.to_string(),
+                            call: word.to_string(),
+                        }
                     })?;
                     let name = rest[open + 1..close].trim();
                     let (e, dim) = self.component_quantity(model, word, name)?;
@@ -207,9 +318,10 @@ impl Equations {
                 }
                 "kinetic" | "potential" if !preceded_by_ident && !declared => {
                     let Some(energies) = self.energies else {
-                        return Err(format!(
-                            "`{text}`: `{word}` is the total {word} energy, and this model's equations are written by hand (no energies); use energy(NAME) of a component, or write the energy as an expression"
-                        ));
+                        return Err(QuantityError::NoEnergies {
+                            text: text.to_string(),
+                            total: word.to_string(),
+                        });
                     };
                     let e = if word == "kinetic" {
                         energies[0]
@@ -235,18 +347,20 @@ impl Equations {
         model: &Model,
         what: &str,
         name: &str,
-    ) -> Result<(Expr, Option<Dim>), String> {
+    ) -> Result<(Expr, Option<Dim>), QuantityError> {
         let Some(c) = model.components.iter().find(|c| c.name == name) else {
-            let names: Vec<&str> = model.components.iter().map(|c| c.name.as_str()).collect();
+            let names: Vec<String> = model.components.iter().map(|c| c.name.clone()).collect();
             return Err(if names.is_empty() {
-                format!(
-                    "{what}({name}): the model has no components (its equations are written directly)"
-                )
+                QuantityError::NoComponents {
+                    call: what.to_string(),
+                    component: name.to_string(),
+                }
             } else {
-                format!(
-                    "{what}({name}): there is no component `{name}`; the components are {}",
-                    names.join(", ")
-                )
+                QuantityError::UnknownComponent {
+                    call: what.to_string(),
+                    component: name.to_string(),
+                    components: names,
+                }
             });
         };
         let pool = std::mem::take(&mut self.pool);
@@ -309,14 +423,16 @@ impl Equations {
             (ComponentKind::Force { at, value }, "force") => {
                 Ok((low.expr(value), energy_per(dim_of(at))))
             }
-            (kind, "force") => Err(format!(
-                "force({name}): `{name}` is a {}; force(NAME) is the force in a spring, a damper or a force component (use energy({name}) for what it stores)",
-                crate::component::kind_name(kind)
-            )),
-            (ComponentKind::Damper { .. } | ComponentKind::Force { .. }, _) => Err(format!(
-                "energy({name}): a {} stores no energy; force({name}) is its force",
-                crate::component::kind_name(&c.kind)
-            )),
+            (kind, "force") => Err(QuantityError::NoForce {
+                component: name.to_string(),
+                kind: crate::component::kind_name(kind),
+            }),
+            (ComponentKind::Damper { .. } | ComponentKind::Force { .. }, _) => {
+                Err(QuantityError::NoEnergy {
+                    component: name.to_string(),
+                    kind: crate::component::kind_name(&c.kind),
+                })
+            }
             _ => {
                 let mut e = crate::component::Energies::new(model.coordinates.len());
                 crate::component::add_component(&mut low, &mut e, c);
@@ -326,15 +442,19 @@ impl Equations {
         };
         let problem = low.problems.first().map(|d| d.message.clone());
         self.pool = low.pool;
-        if let Some(p) = problem {
-            return Err(format!("{what}({name}): {p}"));
+        if let Some(reason) = problem {
+            return Err(QuantityError::Component {
+                call: what.to_string(),
+                component: name.to_string(),
+                reason,
+            });
         }
         result
     }
 
     /// `e` with every input u, u', u'' replaced by its definition and that definition's time
     /// derivatives (inputs defined from other inputs are followed).
-    fn without_inputs(&mut self, e: Expr) -> Result<Expr, String> {
+    fn without_inputs(&mut self, e: Expr) -> Result<Expr, QuantityError> {
         let mut e = e;
         for _ in 0..=self.inputs.len() {
             let leaves = self.pool.leaves(&[e]);
@@ -358,7 +478,7 @@ impl Equations {
             }
             e = self.pool.substitute(e, &map);
         }
-        Err("the inputs are defined from one another in a cycle".into())
+        Err(QuantityError::InputCycle)
     }
 }
 
@@ -418,16 +538,88 @@ mod tests {
     #[test]
     fn wrong_names_and_kinds_are_explained() {
         let (model, mut eq) = equations(QUARTER_CAR);
-        let err = eq.quantity(&model, "force(arm)").unwrap_err();
+        let err = eq.quantity(&model, "force(arm)").unwrap_err().to_string();
         assert!(
             err.contains("there is no component `arm`") && err.contains("suspension"),
             "{err}"
         );
-        let err = eq.quantity(&model, "force(body)").unwrap_err();
+        let err = eq.quantity(&model, "force(body)").unwrap_err().to_string();
         assert!(err.contains("`body` is a mass"), "{err}");
-        let err = eq.quantity(&model, "energy(shock)").unwrap_err();
+        let err = eq
+            .quantity(&model, "energy(shock)")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("stores no energy"), "{err}");
-        let err = eq.quantity(&model, "zq + 1").unwrap_err();
+        let err = eq.quantity(&model, "zq + 1").unwrap_err().to_string();
         assert!(err.contains("`zq` is not a coordinate"), "{err}");
+    }
+
+    #[test]
+    fn quantity_errors_carry_the_text_the_name_and_the_component() {
+        use crate::QuantityError;
+        let (model, mut eq) = equations(QUARTER_CAR);
+        let e = eq.quantity(&model, "force(arm)").unwrap_err();
+        assert!(
+            matches!(&e, QuantityError::UnknownComponent { call, component, components }
+                if call == "force" && component == "arm" && components.len() == 5),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "force(arm): there is no component `arm`; the components are body, wheel, suspension, shock, tyre"
+        );
+        let e = eq.quantity(&model, "force(body)").unwrap_err();
+        assert!(
+            matches!(&e, QuantityError::NoForce { component, kind: "mass" } if component == "body"),
+            "{e:?}"
+        );
+        let e = eq.quantity(&model, "energy(shock)").unwrap_err();
+        assert!(
+            matches!(&e, QuantityError::NoEnergy { kind: "damper", .. }),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "energy(shock): a damper stores no energy; force(shock) is its force"
+        );
+        let e = eq.quantity(&model, "2*zq + 1").unwrap_err();
+        assert!(
+            matches!(&e, QuantityError::UnknownName { name, order: 0, .. } if name == "zq"),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with("`2*zq + 1`: `zq` is not a coordinate"),
+            "{e}"
+        );
+        let e = eq.quantity(&model, "force(tyre").unwrap_err();
+        assert!(matches!(&e, QuantityError::Unclosed { call, .. } if call == "force"));
+        assert_eq!(
+            e.to_string(),
+            "`force(tyre`: the `(` after `force` is never closed"
+        );
+        let e = eq.quantity(&model, "zs +* 1").unwrap_err();
+        assert!(
+            matches!(&e, QuantityError::Syntax { text, .. } if text == "zs +* 1"),
+            "{e:?}"
+        );
+        let (model, mut eq) = equations(
+            "sulky: 1\nunits: none\nparameters: {m: 1}\ncoordinates: {x: {initial: 0}}\nequations:\n  x: m*x'' = -x\n",
+        );
+        let e = eq.quantity(&model, "kinetic").unwrap_err();
+        assert!(matches!(&e, QuantityError::NoEnergies { total, .. } if total == "kinetic"));
+        assert!(
+            e.to_string()
+                .starts_with("`kinetic`: `kinetic` is the total kinetic energy"),
+            "{e}"
+        );
+        let e = eq.quantity(&model, "energy(spring)").unwrap_err();
+        assert!(
+            matches!(&e, QuantityError::NoComponents { call, component } if call == "energy" && component == "spring")
+        );
+        assert_eq!(
+            e.to_string(),
+            "energy(spring): the model has no components (its equations are written directly)"
+        );
     }
 }

@@ -82,7 +82,7 @@ mod undamped;
 mod words;
 
 pub use blame::{Diagnosis, Severity, diagnose};
-pub use error::ModalError;
+pub use error::{InputsError, ModalError};
 pub use faer::c64;
 pub use frf::{Combination, FrequencyResponse, FrfSolver, Grid, frequency_response};
 pub use modes::{Analysis, Class, Eigenvalue, Method, Mode, Settings, Verdict, analyse};

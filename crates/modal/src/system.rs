@@ -8,7 +8,7 @@ use sulky_mech::{
 };
 use sulky_model::{Model, UnitSystem};
 
-use crate::error::ModalError;
+use crate::error::{InputsError, ModalError};
 
 /// Above this many coordinates, component shares are not computed (they serve the diagnosis
 /// of dense analyses only).
@@ -45,7 +45,7 @@ pub struct System {
     /// M, C, K (sparse rows).
     pub matrices: NumericMatrices,
     /// How each input enters (for frequency responses), or why the inputs cannot be used.
-    pub inputs: Result<Vec<InputColumns>, String>,
+    pub inputs: Result<Vec<InputColumns>, InputsError>,
     /// Each component's share of M, C, K (empty for `equations:` and `matrices:` models).
     pub components: Vec<ComponentMatrices>,
     /// The forcing with every input at zero (constant loads such as gravity; for a linearised
@@ -78,15 +78,17 @@ fn given_or_default(at: &[(String, f64)]) -> OperatingPoint {
 
 /// The first entry of M, C or K that cannot be evaluated (a division by zero), named by its
 /// row and column, with the fix.
-fn bad_entry(eq: &sulky_mech::Equations, a: &sulky_mech::Assembled) -> Option<String> {
+fn bad_entry(eq: &sulky_mech::Equations, a: &sulky_mech::Assembled) -> Option<ModalError> {
     for (label, m) in [("M", &a.m), ("C", &a.c), ("K", &a.k)] {
         for (i, row) in m.rows.iter().enumerate() {
             for &(j, e) in row {
-                if let Err(why) = eq.constant(e) {
-                    return Some(format!(
-                        "{label}[{}][{}] cannot be evaluated: {why}\n  = help: check the parameters in the equation of `{}` (a division by zero?)",
-                        eq.coordinates[i], eq.coordinates[j], eq.coordinates[i]
-                    ));
+                if let Err(source) = eq.constant(e) {
+                    return Some(ModalError::Entry {
+                        matrix: label,
+                        row: eq.coordinates[i].clone(),
+                        column: eq.coordinates[j].clone(),
+                        source,
+                    });
                 }
             }
         }
@@ -137,7 +139,7 @@ impl System {
             Err(_) => {
                 let lin = eq
                     .linearise_at(point)
-                    .map_err(|why| ModalError::Matrices(bad_entry(eq, assembled).unwrap_or(why)))?;
+                    .map_err(|why| bad_entry(eq, assembled).unwrap_or_else(|| why.into()))?;
                 let load = lin.static_residual.iter().map(|r| -r).collect();
                 linearised_inputs = Some(lin.inputs);
                 (
@@ -155,11 +157,8 @@ impl System {
         // A nonlinear model's inputs enter its linearisation through −∂r/∂u at the point.
         let inputs = match linearised_inputs {
             Some(columns) => Ok(columns),
-            None if assembled.linear => eq.input_matrices(assembled),
-            None => Err(
-                "the inputs do not enter with constant coefficients; a frequency response needs them to"
-                    .to_string(),
-            ),
+            None if assembled.linear => eq.input_matrices(assembled).map_err(InputsError::from),
+            None => Err(InputsError::NotConstant),
         };
         let components = if eq.coordinates.len() <= COMPONENT_LIMIT {
             // The components' shares at the point the whole model was linearised about.
@@ -174,7 +173,7 @@ impl System {
                 ),
                 _ => (Vec::new(), None),
             };
-            component_matrices(model, &at, accelerations).map_err(ModalError::Matrices)?
+            component_matrices(model, &at, accelerations)?
         } else {
             Vec::new()
         };

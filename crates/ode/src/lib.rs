@@ -74,10 +74,10 @@ pub use methods::{alpha, dopri5, exact, expm, generalized_alpha, hht, newmark, r
 pub use error::SolveError;
 
 pub use fixed_rhs::MAX_FIXED;
-pub use outputs::Outputs;
+pub use outputs::{OutputError, Outputs};
 pub use plan::{
     EXACT_AUTO_LIMIT, MAX_ROWS, Method, RTOL_MIN, Setting, Settings, SettingsError, Simulation,
-    Stopped, T_END_MAX, simulate, simulate_partial,
+    Stopped, T_END_MAX, UnknownMethod, simulate, simulate_partial,
 };
 pub use solve::{Options, Output, Solution, Stepper, solve, solve_partial};
 pub use stats::Stats;

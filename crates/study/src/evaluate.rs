@@ -218,7 +218,9 @@ impl Evaluator {
                             metric: m.text.clone(),
                             reason,
                         };
-                        let q = eqs.quantity(model, text).map_err(about)?;
+                        let q = eqs
+                            .quantity(model, text)
+                            .map_err(|e| about(e.to_string()))?;
                         reads_accelerations |= q.reads_accelerations;
                         let e = q.expr;
                         let tape = Tape::compile(&eqs.pool, &[e], &leaves).map_err(|e| {

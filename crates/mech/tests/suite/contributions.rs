@@ -71,6 +71,7 @@ fn a_spring_adds_k_on_the_diagonal_and_minus_k_beside_it() {
     assert!(
         component_matrices(&model, &[("z".into(), 1.0)], None)
             .unwrap_err()
+            .to_string()
             .contains("not a coordinate")
     );
 }

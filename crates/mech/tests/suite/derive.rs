@@ -241,7 +241,10 @@ fn linearisation_takes_rates_and_reports_the_point_it_used() {
     let (r, th, w, g) = (1.2f64, 0.3f64, -2.0f64, 9.81f64);
     assert!((a[0] - (r * w * w + g * th.cos())).abs() < 1e-12, "{a:?}");
     assert!((a[1] + g / r * th.sin()).abs() < 1e-12, "{a:?}");
-    let e = eq.linearise(&[("phi'".into(), 1.0)]).unwrap_err();
+    let e = eq
+        .linearise(&[("phi'".into(), 1.0)])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("`phi'`") && e.contains("rate"), "{e}");
     // At rest in the hanging position the point is an equilibrium: no accelerations.
     let rest = eq

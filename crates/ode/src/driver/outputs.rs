@@ -3,12 +3,66 @@
 //! the accelerations the equations give, t and the parameters.
 
 use sulky_expr::{Leaf, Tape, TapeWorkspace};
-use sulky_mech::Equations;
+use sulky_mech::{Equations, QuantityError};
 use sulky_model::Model;
 use sulky_units::Dim;
 
 use crate::plan::Simulation;
-use sulky_system::Mechanical;
+use sulky_system::{EvalError, Mechanical};
+
+/// An output column that cannot be read, compiled or evaluated along a trajectory.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OutputError {
+    /// The quantity cannot be read (an unknown name, component or syntax).
+    #[error("{0}")]
+    Quantity(#[from] QuantityError),
+    /// The quantity reads something that is not part of the state, t or the parameters.
+    #[error("`{name}` cannot be evaluated from the state")]
+    NotFromState {
+        /// What it reads.
+        name: String,
+    },
+    /// The accelerations, which the quantity reads, cannot be computed at a row.
+    #[error("the accelerations at t = {t}: {source}")]
+    Accelerations {
+        /// The row's time.
+        t: f64,
+        /// Why.
+        #[source]
+        source: EvalError,
+    },
+    /// The quantity is NaN or infinite at a row.
+    #[error(
+        "`{name}` is {} at t = {t}{}",
+        sulky_expr::shortest(*.value),
+        massless_note(.massless.as_deref())
+    )]
+    NotFinite {
+        /// The quantity as written.
+        name: String,
+        /// Its value.
+        value: f64,
+        /// The row's time.
+        t: f64,
+        /// When the value comes from the acceleration of a coordinate with no mass: the
+        /// model's massless coordinates.
+        massless: Option<Vec<String>>,
+    },
+}
+
+/// The explanation of a non-finite output read from the accelerations of massless coordinates.
+fn massless_note(massless: Option<&[String]>) -> String {
+    let Some(massless) = massless else {
+        return String::new();
+    };
+    let one = massless.len() == 1;
+    format!(
+        " (it reads the acceleration of a coordinate with no mass: {} {} none of {} own)",
+        massless.join(", "),
+        if one { "has" } else { "have" },
+        if one { "its" } else { "their" },
+    )
+}
 
 /// Compiled output quantities.
 #[derive(Clone, Debug)]
@@ -25,7 +79,11 @@ pub struct Outputs {
 impl Outputs {
     /// Reads and compiles `texts` (each a quantity: `zs''`, `force(arm-left)`, `kinetic`, or
     /// an expression of them).
-    pub fn new(eqs: &mut Equations, model: &Model, texts: &[String]) -> Result<Outputs, String> {
+    pub fn new(
+        eqs: &mut Equations,
+        model: &Model,
+        texts: &[String],
+    ) -> Result<Outputs, OutputError> {
         let n = eqs.coordinates.len();
         let mut exprs = Vec::with_capacity(texts.len());
         let mut dims = Vec::with_capacity(texts.len());
@@ -45,7 +103,7 @@ impl Outputs {
             leaves.push(eqs.pool.sym_leaf(p, 0));
         }
         let tape = Tape::compile(&eqs.pool, &exprs, &leaves)
-            .map_err(|e| format!("`{}` cannot be evaluated from the state", e.name))?;
+            .map_err(|e| OutputError::NotFromState { name: e.name })?;
         Ok(Outputs {
             names: texts.to_vec(),
             dims,
@@ -72,7 +130,7 @@ impl Outputs {
         &mut self,
         mech: &mut Mechanical,
         sim: &Simulation,
-    ) -> Result<Vec<Vec<f64>>, String> {
+    ) -> Result<Vec<Vec<f64>>, OutputError> {
         let n = self.n;
         let parameters: Vec<f64> = mech.parameters().iter().map(|&(_, v)| v).collect();
         let mut slots = vec![0.0; 3 * n + 1 + parameters.len()];
@@ -85,41 +143,65 @@ impl Outputs {
             slots[..2 * n].copy_from_slice(state);
             if self.reads_accelerations {
                 mech.accelerations_at(t, &state[..n], &state[n..], &mut acceleration)
-                    .map_err(|e| format!("the accelerations at t = {t}: {e}"))?;
+                    .map_err(|source| OutputError::Accelerations { t, source })?;
                 slots[2 * n..3 * n].copy_from_slice(&acceleration);
             }
             slots[3 * n] = t;
             self.tape.eval(&slots, &mut self.ws, &mut out);
             for (k, (column, &v)) in columns.iter_mut().zip(&out).enumerate() {
                 if !v.is_finite() {
-                    let why = if self.reads_accelerations && acceleration.iter().any(|a| a.is_nan())
-                    {
-                        format!(
-                            " (it reads the acceleration of a coordinate with no mass: {} {} none of {} own)",
-                            mech.massless().join(", "),
-                            if mech.massless().len() == 1 {
-                                "has"
-                            } else {
-                                "have"
-                            },
-                            if mech.massless().len() == 1 {
-                                "its"
-                            } else {
-                                "their"
-                            },
-                        )
-                    } else {
-                        String::new()
-                    };
-                    return Err(format!(
-                        "`{}` is {} at t = {t}{why}",
-                        self.names[k],
-                        sulky_expr::shortest(v)
-                    ));
+                    let massless = (self.reads_accelerations
+                        && acceleration.iter().any(|a| a.is_nan()))
+                    .then(|| mech.massless());
+                    return Err(OutputError::NotFinite {
+                        name: self.names[k].clone(),
+                        value: v,
+                        t,
+                        massless,
+                    });
                 }
                 column.push(v);
             }
         }
         Ok(columns)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn output_errors_name_the_quantity_and_the_time() {
+        let src = "sulky: 1\nunits: none\nparameters: {m: 1, k: 4}\ncoordinates: {x: {initial: 0.5}}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: spring, name: spring, between: [x, 0], stiffness: k}\n";
+        let model = sulky_model::load_str(src, "sdof.yaml", &[]).unwrap();
+        let mut eqs = sulky_mech::derive(&model).unwrap();
+        let e = Outputs::new(&mut eqs, &model, &["force(arm)".to_string()]).unwrap_err();
+        assert!(
+            matches!(&e, OutputError::Quantity(QuantityError::UnknownComponent { component, .. }) if component == "arm"),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with("force(arm): there is no component `arm`"),
+            "{e}"
+        );
+        // log(x) at x = 0.5 cos(2t) is NaN once x is negative.
+        let columns = ["log(x)".to_string()];
+        let mut outputs = Outputs::new(&mut eqs, &model, &columns).unwrap();
+        let mut mech = Mechanical::new(&mut eqs).unwrap();
+        let settings = crate::Settings {
+            t_end: 2.0,
+            output_step: Some(0.5),
+            ..Default::default()
+        };
+        let sim = crate::simulate(&mut mech, &settings, &mut |_| {}).unwrap();
+        let e = outputs.evaluate(&mut mech, &sim).unwrap_err();
+        assert!(
+            matches!(&e, OutputError::NotFinite { name, value, t, massless: None }
+                if name == "log(x)" && value.is_nan() && (*t - 1.0).abs() < 1e-12),
+            "{e:?}"
+        );
+        assert_eq!(e.to_string(), "`log(x)` is NaN at t = 1");
     }
 }

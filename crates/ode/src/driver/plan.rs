@@ -33,6 +33,17 @@ pub enum Method {
     Rodas4,
 }
 
+/// A method name that is none of [`Method::ALL`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown method `{name}`; the methods are {}",
+    Method::ALL.map(|(_, n)| n).join(", ")
+)]
+pub struct UnknownMethod {
+    /// The name given.
+    pub name: String,
+}
+
 impl Method {
     /// Every method with its name.
     pub const ALL: [(Method, &'static str); 10] = [
@@ -49,16 +60,13 @@ impl Method {
     ];
 
     /// The method called `name`.
-    pub fn from_name(name: &str) -> Result<Method, String> {
+    pub fn from_name(name: &str) -> Result<Method, UnknownMethod> {
         Method::ALL
             .iter()
             .find(|(_, n)| *n == name)
             .map(|&(m, _)| m)
-            .ok_or_else(|| {
-                format!(
-                    "unknown method `{name}`; the methods are {}",
-                    Method::ALL.map(|(_, n)| n).join(", ")
-                )
+            .ok_or_else(|| UnknownMethod {
+                name: name.to_string(),
             })
     }
 
@@ -508,5 +516,21 @@ impl System for FullState<'_> {
 
     fn second_order(&mut self) -> Option<&mut dyn sulky_system::SecondOrder> {
         Some(self.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unknown_method_is_named_with_the_methods() {
+        assert_eq!(Method::from_name("rodas4"), Ok(Method::Rodas4));
+        let e = Method::from_name("euler").unwrap_err();
+        assert!(matches!(&e, UnknownMethod { name } if name == "euler"));
+        assert_eq!(
+            e.to_string(),
+            "unknown method `euler`; the methods are auto, exact, dopri5, ode45, rk4, newmark, linear-acceleration, hht, generalized-alpha, rodas4"
+        );
     }
 }
