@@ -117,8 +117,9 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
                     "the last line is cut short (no end of line): the shard was not written to the end; run it again".into(),
                 ));
             };
-            let row = sulky_study::parse_row(body, &grid.names, &metrics).map_err(at)?;
-            sulky_study::check_row(&row, &grid).map_err(at)?;
+            let row = sulky_study::parse_row(body, &grid.names, &metrics)
+                .map_err(|e| at(e.to_string()))?;
+            sulky_study::check_row(&row, &grid).map_err(|e| at(e.to_string()))?;
             if !shard.contains(row.index) {
                 return Err(at(format!(
                     "case {} does not belong to shard {index} of {count}",

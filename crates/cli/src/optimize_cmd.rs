@@ -145,7 +145,9 @@ fn run_passive(
     };
     let o = optimize::minimize(&space, &search, &make).map_err(|e| {
         let help = match e {
-            optimize::OptimizeError::Settings(_) | optimize::OptimizeError::Bound(_) => "",
+            optimize::OptimizeError::Settings(_)
+            | optimize::OptimizeError::Bound(_)
+            | optimize::OptimizeError::Threads(_) => "",
             optimize::OptimizeError::Nowhere { .. } => {
                 "\n  = help: narrow the --vary intervals, or check the metric with `sulky sweep` at one point"
             }

@@ -360,8 +360,9 @@ impl Partial {
         }
         for (r, line) in lines.enumerate() {
             let at = |e: String| fail(format!("{}:{}: {e}", data.display(), r + 2));
-            let row = sulky_study::parse_row(line, &grid.names, metrics).map_err(at)?;
-            sulky_study::check_row(&row, grid).map_err(at)?;
+            let row = sulky_study::parse_row(line, &grid.names, metrics)
+                .map_err(|e| at(e.to_string()))?;
+            sulky_study::check_row(&row, grid).map_err(|e| at(e.to_string()))?;
             if row.index != results.index(r) {
                 return Err(at(format!(
                     "case {} where the shard's row {r} is case {}",

@@ -225,25 +225,89 @@ pub struct WeightingFilter {
     sections: Vec<Biquad>,
 }
 
+/// A time step or a signal that the weighting cannot take.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum WeightingError {
+    /// A time step that is zero, negative, NaN or infinite.
+    #[error(
+        "{weighting} comfort weighting: the time step dt = {dt} s must be a positive finite number"
+    )]
+    TimeStep {
+        /// The weighting.
+        weighting: Weighting,
+        /// The step given, s.
+        dt: f64,
+    },
+    /// A time step coarser than 1/[`MIN_SAMPLE_RATE_HZ`].
+    #[error(
+        "{weighting} comfort weighting: the time step dt = {dt} s ({:.4} Hz) is too coarse; the \
+         ISO 2631-1 weighting filter needs a sample rate of at least \
+         {min} Hz (dt ≤ {max_dt} s), five times its 100 Hz band limit, \
+         for the bilinear transform to stay within 6 % of the standard's gain up to 80 Hz; \
+         help: write the output at a step of {max_dt} s or finer",
+        1.0 / .dt,
+        min = MIN_SAMPLE_RATE_HZ,
+        max_dt = 1.0 / MIN_SAMPLE_RATE_HZ
+    )]
+    TooCoarse {
+        /// The weighting.
+        weighting: Weighting,
+        /// The step given, s.
+        dt: f64,
+    },
+    /// An empty signal.
+    #[error("{weighting} weighted r.m.s.: there are no samples")]
+    NoSamples {
+        /// The weighting.
+        weighting: Weighting,
+    },
+    /// A settling window as long as the signal.
+    #[error(
+        "{weighting} weighted r.m.s.: settle_samples = {settle_samples} leaves nothing to average in \
+         a signal of {samples} samples ({} s); help: settle for fewer samples or simulate longer",
+        *.samples as f64 * *.dt
+    )]
+    NothingToAverage {
+        /// The weighting.
+        weighting: Weighting,
+        /// The samples left out at the start.
+        settle_samples: usize,
+        /// The samples in the signal.
+        samples: usize,
+        /// The time step, s.
+        dt: f64,
+    },
+    /// A sample that is NaN or infinite.
+    #[error("{weighting} weighted r.m.s.: sample {index} (t = {t} s) is {value}")]
+    NotFinite {
+        /// The weighting.
+        weighting: Weighting,
+        /// The sample's index.
+        index: usize,
+        /// Its time, s.
+        t: f64,
+        /// Its value.
+        value: f64,
+    },
+    /// A mean square too large for f64.
+    #[error(
+        "{weighting} weighted r.m.s.: the mean square overflows (the samples are too large for f64)"
+    )]
+    Overflow {
+        /// The weighting.
+        weighting: Weighting,
+    },
+}
+
 impl WeightingFilter {
     /// The filter for time step `dt` (s); an error when `dt` is not a positive finite number
     /// or is coarser than 1/[`MIN_SAMPLE_RATE_HZ`] (2 ms).
-    pub fn new(w: Weighting, dt: f64) -> Result<Self, String> {
+    pub fn new(w: Weighting, dt: f64) -> Result<Self, WeightingError> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(format!(
-                "{w} comfort weighting: the time step dt = {dt} s must be a positive finite number"
-            ));
+            return Err(WeightingError::TimeStep { weighting: w, dt });
         }
-        let max_dt = 1.0 / MIN_SAMPLE_RATE_HZ;
-        if dt > max_dt {
-            return Err(format!(
-                "{w} comfort weighting: the time step dt = {dt} s ({:.4} Hz) is too coarse; the \
-                 ISO 2631-1 weighting filter needs a sample rate of at least \
-                 {MIN_SAMPLE_RATE_HZ} Hz (dt ≤ {max_dt} s), five times its 100 Hz band limit, \
-                 for the bilinear transform to stay within 6 % of the standard's gain up to 80 Hz; \
-                 help: write the output at a step of {max_dt} s or finer",
-                1.0 / dt
-            ));
+        if dt > 1.0 / MIN_SAMPLE_RATE_HZ {
+            return Err(WeightingError::TooCoarse { weighting: w, dt });
         }
         Ok(WeightingFilter {
             weighting: w,
@@ -288,26 +352,28 @@ pub fn weighted_rms(
     dt: f64,
     samples: &[f64],
     settle_samples: usize,
-) -> Result<f64, String> {
+) -> Result<f64, WeightingError> {
     let mut filter = WeightingFilter::new(w, dt)?;
     if samples.is_empty() {
-        return Err(format!("{w} weighted r.m.s.: there are no samples"));
+        return Err(WeightingError::NoSamples { weighting: w });
     }
     if settle_samples >= samples.len() {
-        return Err(format!(
-            "{w} weighted r.m.s.: settle_samples = {settle_samples} leaves nothing to average in \
-             a signal of {} samples ({} s); help: settle for fewer samples or simulate longer",
-            samples.len(),
-            samples.len() as f64 * dt
-        ));
+        return Err(WeightingError::NothingToAverage {
+            weighting: w,
+            settle_samples,
+            samples: samples.len(),
+            dt,
+        });
     }
     let mut sum = 0.0;
     for (k, &a) in samples.iter().enumerate() {
         if !a.is_finite() {
-            return Err(format!(
-                "{w} weighted r.m.s.: sample {k} (t = {} s) is {a}",
-                k as f64 * dt
-            ));
+            return Err(WeightingError::NotFinite {
+                weighting: w,
+                index: k,
+                t: k as f64 * dt,
+                value: a,
+            });
         }
         let y = filter.step(a);
         if k >= settle_samples {
@@ -316,9 +382,7 @@ pub fn weighted_rms(
     }
     let rms = (sum / (samples.len() - settle_samples) as f64).sqrt();
     if !rms.is_finite() {
-        return Err(format!(
-            "{w} weighted r.m.s.: the mean square overflows (the samples are too large for f64)"
-        ));
+        return Err(WeightingError::Overflow { weighting: w });
     }
     Ok(rms)
 }
@@ -563,13 +627,19 @@ mod tests {
     #[test]
     fn comfort_rejects_bad_time_steps() {
         for dt in [0.0, -1e-3, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            let e = WeightingFilter::new(Weighting::Wk, dt).unwrap_err();
+            let e = WeightingFilter::new(Weighting::Wk, dt)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("positive finite"), "{e}");
-            let e = weighted_rms(Weighting::Wd, dt, &[1.0, 2.0], 0).unwrap_err();
+            let e = weighted_rms(Weighting::Wd, dt, &[1.0, 2.0], 0)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("positive finite"), "{e}");
         }
         // 400 Hz is below the 500 Hz minimum; exactly 500 Hz (dt = 2 ms) is accepted.
-        let e = WeightingFilter::new(Weighting::Wd, 1.0 / 400.0).unwrap_err();
+        let e = WeightingFilter::new(Weighting::Wd, 1.0 / 400.0)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("at least 500 Hz") && e.contains("400.0000 Hz"),
             "{e}"
@@ -581,17 +651,23 @@ mod tests {
     #[test]
     fn comfort_rejects_bad_samples() {
         let (w, dt) = (Weighting::Wk, 1e-3);
-        let e = weighted_rms(w, dt, &[], 0).unwrap_err();
+        let e = weighted_rms(w, dt, &[], 0).unwrap_err().to_string();
         assert!(e.contains("no samples"), "{e}");
         for settle in [3, 4, usize::MAX] {
-            let e = weighted_rms(w, dt, &[1.0, 2.0, 3.0], settle).unwrap_err();
+            let e = weighted_rms(w, dt, &[1.0, 2.0, 3.0], settle)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("leaves nothing to average"), "{e}");
         }
         for bad in [f64::NAN, f64::INFINITY] {
-            let e = weighted_rms(w, dt, &[1.0, bad, 3.0], 0).unwrap_err();
+            let e = weighted_rms(w, dt, &[1.0, bad, 3.0], 0)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("sample 1"), "{e}");
         }
-        let e = weighted_rms(w, dt, &[1e300; 10], 0).unwrap_err();
+        let e = weighted_rms(w, dt, &[1e300; 10], 0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("overflows"), "{e}");
         // The last sample alone is averaged: a finite number.
         assert!(
@@ -599,5 +675,58 @@ mod tests {
                 .unwrap()
                 .is_finite()
         );
+    }
+
+    #[test]
+    fn weighting_errors_carry_the_step_and_the_sample() {
+        let e = WeightingFilter::new(Weighting::Wd, 0.004).unwrap_err();
+        assert!(
+            matches!(e, WeightingError::TooCoarse { weighting: Weighting::Wd, dt } if dt.to_bits() == 0.004f64.to_bits()),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "Wd comfort weighting: the time step dt = 0.004 s (250.0000 Hz) is too coarse; the ISO 2631-1 weighting filter needs a sample rate of at least 500 Hz (dt ≤ 0.002 s), five times its 100 Hz band limit, for the bilinear transform to stay within 6 % of the standard's gain up to 80 Hz; help: write the output at a step of 0.002 s or finer"
+        );
+        let e = WeightingFilter::new(Weighting::Wk, -1.0).unwrap_err();
+        assert!(matches!(
+            e,
+            WeightingError::TimeStep {
+                weighting: Weighting::Wk,
+                ..
+            }
+        ));
+        let e = weighted_rms(Weighting::Wk, 1e-3, &[1.0, f64::NAN], 0).unwrap_err();
+        assert!(
+            matches!(e, WeightingError::NotFinite { index: 1, t, value, .. } if t.to_bits() == 1e-3f64.to_bits() && value.is_nan()),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "Wk weighted r.m.s.: sample 1 (t = 0.001 s) is NaN"
+        );
+        let e = weighted_rms(Weighting::Wk, 1e-3, &[1.0, 2.0], 2).unwrap_err();
+        assert!(matches!(
+            e,
+            WeightingError::NothingToAverage {
+                settle_samples: 2,
+                samples: 2,
+                ..
+            }
+        ));
+        assert_eq!(
+            e.to_string(),
+            "Wk weighted r.m.s.: settle_samples = 2 leaves nothing to average in a signal of 2 samples (0.002 s); help: settle for fewer samples or simulate longer"
+        );
+        assert!(matches!(
+            weighted_rms(Weighting::Wk, 1e-3, &[], 0),
+            Err(WeightingError::NoSamples {
+                weighting: Weighting::Wk
+            })
+        ));
+        assert!(matches!(
+            weighted_rms(Weighting::Wk, 1e-3, &[1e300; 10], 0),
+            Err(WeightingError::Overflow { .. })
+        ));
     }
 }

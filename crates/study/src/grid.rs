@@ -211,6 +211,20 @@ impl Grid {
     }
 }
 
+/// A shard that cannot be read, or found in the environment of a job array.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    /// Not `i/n` with 0 ≤ i < n.
+    #[error("`{0}`: write i/n with 0 <= i < n, such as 3/16")]
+    Malformed(String),
+    /// Neither a Slurm array task nor a Kubernetes indexed Job.
+    #[error("neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set")]
+    NoTaskIndex,
+    /// A task index without the number of tasks.
+    #[error("the number of shards is not given and SLURM_ARRAY_TASK_COUNT is not set")]
+    NoTaskCount,
+}
+
 /// Which cases a shard runs: `i/n` runs every case k with k mod n = i.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
@@ -225,8 +239,8 @@ impl Shard {
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
     /// Reads `i/n` (0 ≤ i < n).
-    pub fn parse(text: &str) -> Result<Shard, String> {
-        let bad = || format!("`{text}`: write i/n with 0 <= i < n, such as 3/16");
+    pub fn parse(text: &str) -> Result<Shard, ShardError> {
+        let bad = || ShardError::Malformed(text.to_string());
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (index, count): (usize, usize) = (
             i.trim().parse().map_err(|_| bad())?,
@@ -244,15 +258,15 @@ impl Shard {
     pub fn from_environment(
         get: &dyn Fn(&str) -> Option<String>,
         count: Option<usize>,
-    ) -> Result<Shard, String> {
+    ) -> Result<Shard, ShardError> {
         let index = get("SLURM_ARRAY_TASK_ID")
             .or_else(|| get("JOB_COMPLETION_INDEX"))
-            .ok_or("neither SLURM_ARRAY_TASK_ID nor JOB_COMPLETION_INDEX is set")?;
+            .ok_or(ShardError::NoTaskIndex)?;
         let count = match count {
             Some(c) => c,
             None => get("SLURM_ARRAY_TASK_COUNT")
                 .and_then(|c| c.trim().parse().ok())
-                .ok_or("the number of shards is not given and SLURM_ARRAY_TASK_COUNT is not set")?,
+                .ok_or(ShardError::NoTaskCount)?,
         };
         Shard::parse(&format!("{}/{count}", index.trim()))
     }
@@ -342,12 +356,33 @@ mod tests {
             Shard::from_environment(&k8s, Some(4)).unwrap(),
             Shard { index: 1, count: 4 }
         );
-        let err = Shard::from_environment(&k8s, None).unwrap_err();
+        let err = Shard::from_environment(&k8s, None).unwrap_err().to_string();
         assert!(
             err.contains("SLURM_ARRAY_TASK_COUNT") && !err.contains("--"),
             "{err}"
         );
-        let err = Shard::parse("5/5").unwrap_err();
+        let err = Shard::parse("5/5").unwrap_err().to_string();
         assert_eq!(err, "`5/5`: write i/n with 0 <= i < n, such as 3/16");
+    }
+
+    #[test]
+    fn shard_errors_say_what_is_missing() {
+        let e = Shard::parse("3/x").unwrap_err();
+        assert!(matches!(&e, ShardError::Malformed(text) if text == "3/x"));
+        assert_eq!(
+            e.to_string(),
+            "`3/x`: write i/n with 0 <= i < n, such as 3/16"
+        );
+        let e = Shard::from_environment(&|_| None, Some(4)).unwrap_err();
+        assert!(matches!(e, ShardError::NoTaskIndex));
+        let slurm = |k: &str| (k == "SLURM_ARRAY_TASK_ID").then(|| "1".to_string());
+        let e = Shard::from_environment(&slurm, None).unwrap_err();
+        assert!(matches!(e, ShardError::NoTaskCount));
+        // An index past the count given is malformed like a written one.
+        let e = Shard::from_environment(&slurm, Some(1)).unwrap_err();
+        assert!(
+            matches!(&e, ShardError::Malformed(text) if text == "1/1"),
+            "{e:?}"
+        );
     }
 }

@@ -119,10 +119,10 @@ impl Bound {
             (&mut self.lower, "the lower bound"),
             (&mut self.upper, "the upper bound"),
         ] {
-            match crate::quantity::as_parameter(model, &name, ast, which).map_err(|message| {
+            match crate::quantity::as_parameter(model, &name, ast, which).map_err(|e| {
                 BoundError {
                     text: self.text.clone(),
-                    message,
+                    message: e.to_string(),
                 }
             })? {
                 crate::quantity::Reading::AsGiven => {}
@@ -285,21 +285,66 @@ impl Default for Settings {
     }
 }
 
+/// Search settings that cannot be used, or a search that has nothing to do or too much.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    /// A grid of one point per variable.
+    #[error("`grid` 1 is a single point: give at least 2 points per variable")]
+    SinglePointGrid,
+    /// No local search.
+    #[error("`starts` 0 runs no local search: give at least 1")]
+    NoStarts,
+    /// Fewer evaluations than a simplex needs.
+    #[error("`max_evaluations` must be at least 4")]
+    TooFewEvaluations {
+        /// The budget given.
+        max_evaluations: usize,
+    },
+    /// A tolerance at or outside 0 and 1.
+    #[error("the tolerances must lie between 0 and 1")]
+    Tolerances {
+        /// `x_tol` as given.
+        x_tol: f64,
+        /// `f_tol` as given.
+        f_tol: f64,
+    },
+    /// No variable to search.
+    #[error("nothing to vary: give a bound NAME=LOWER..UPPER")]
+    NothingToVary,
+    /// More grid points than [`MAX_GRID_POINTS`].
+    #[error(
+        "`grid` {grid} over {variables} variables is {points} points, more than {MAX_GRID_POINTS}: give a smaller `grid`"
+    )]
+    TooManyPoints {
+        /// Grid points per variable.
+        grid: usize,
+        /// The variables.
+        variables: usize,
+        /// grid^variables.
+        points: f64,
+    },
+}
+
 impl Settings {
-    /// Checks the settings (`flag` names what the user wrote).
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), SettingsError> {
         if self.grid == 1 {
-            return Err("`grid` 1 is a single point: give at least 2 points per variable".into());
+            return Err(SettingsError::SinglePointGrid);
         }
         if self.starts == 0 {
-            return Err("`starts` 0 runs no local search: give at least 1".into());
+            return Err(SettingsError::NoStarts);
         }
         if self.max_evaluations < 4 {
-            return Err("`max_evaluations` must be at least 4".into());
+            return Err(SettingsError::TooFewEvaluations {
+                max_evaluations: self.max_evaluations,
+            });
         }
         let inside = |v: f64| v > 0.0 && v < 1.0;
         if !inside(self.x_tol) || !inside(self.f_tol) {
-            return Err("the tolerances must lie between 0 and 1".into());
+            return Err(SettingsError::Tolerances {
+                x_tol: self.x_tol,
+                f_tol: self.f_tol,
+            });
         }
         Ok(())
     }
@@ -406,14 +451,17 @@ impl Optimum {
 }
 
 /// Why a search failed.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum OptimizeError {
     /// A bound is wrong.
     #[error(transparent)]
     Bound(#[from] BoundError),
     /// The settings are wrong.
     #[error("{0}")]
-    Settings(String),
+    Settings(#[from] SettingsError),
+    /// The worker threads could not start.
+    #[error("cannot start the threads: {0}")]
+    Threads(#[source] rayon::ThreadPoolBuildError),
     /// The objective failed everywhere on the grid.
     #[error(
         "the objective could not be evaluated at any of the {points} grid points; at the first ({at}): {message}"
@@ -482,20 +530,21 @@ pub fn minimize<F>(
 where
     F: FnMut(&[f64]) -> Result<f64, String>,
 {
-    settings.validate().map_err(OptimizeError::Settings)?;
+    settings.validate()?;
     space.check()?;
     let d = space.len();
     if d == 0 {
-        return Err(OptimizeError::Settings(
-            "nothing to vary: give a bound NAME=LOWER..UPPER".into(),
-        ));
+        return Err(SettingsError::NothingToVary.into());
     }
     let n = settings.grid_for(d);
     let points = (n as f64).powi(d as i32);
     if points > MAX_GRID_POINTS as f64 {
-        return Err(OptimizeError::Settings(format!(
-            "`grid` {n} over {d} variables is {points} points, more than {MAX_GRID_POINTS}: give a smaller `grid`"
-        )));
+        return Err(SettingsError::TooManyPoints {
+            grid: n,
+            variables: d,
+            points,
+        }
+        .into());
     }
     let points = points as usize;
     let fraction = |k: usize| -> Vec<f64> {
@@ -510,7 +559,7 @@ where
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(settings.jobs)
         .build()
-        .map_err(|e| OptimizeError::Settings(format!("cannot start the threads: {e}")))?;
+        .map_err(OptimizeError::Threads)?;
 
     // 1. The grid, in grid order.
     type GridPoint = (Vec<f64>, Result<f64, String>, usize);
@@ -872,5 +921,70 @@ mod tests {
         )
         .unwrap();
         assert_eq!(one, two);
+    }
+
+    #[test]
+    fn settings_errors_name_the_setting_and_its_value() {
+        let e = Settings {
+            max_evaluations: 3,
+            ..Settings::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            SettingsError::TooFewEvaluations { max_evaluations: 3 }
+        ));
+        assert_eq!(e.to_string(), "`max_evaluations` must be at least 4");
+        let e = Settings {
+            f_tol: 1.0,
+            ..Settings::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(
+            matches!(e, SettingsError::Tolerances { f_tol, .. } if f_tol.to_bits() == 1f64.to_bits())
+        );
+        assert!(matches!(
+            Settings {
+                grid: 1,
+                ..Settings::default()
+            }
+            .validate(),
+            Err(SettingsError::SinglePointGrid)
+        ));
+        let bounds = [
+            Bound::parse("x=0..1").unwrap(),
+            Bound::parse("y=0..1").unwrap(),
+        ];
+        let params = |n: &str| matches!(n, "x" | "y").then_some(0.0);
+        let s = space(&bounds, &params);
+        let make = || |v: &[f64]| Ok(v[0]);
+        let settings = Settings {
+            grid: 1001,
+            ..Settings::default()
+        };
+        let e = minimize(&s, &settings, &make).unwrap_err();
+        assert!(
+            matches!(
+                &e,
+                OptimizeError::Settings(SettingsError::TooManyPoints {
+                    grid: 1001,
+                    variables: 2,
+                    ..
+                })
+            ),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "`grid` 1001 over 2 variables is 1002001 points, more than 1000000: give a smaller `grid`"
+        );
+        let none = space(&[], &params);
+        let e = minimize(&none, &Settings::default(), &make).unwrap_err();
+        assert!(
+            matches!(e, OptimizeError::Settings(SettingsError::NothingToVary)),
+            "{e:?}"
+        );
     }
 }

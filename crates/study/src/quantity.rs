@@ -22,11 +22,71 @@ pub enum Reading {
     },
 }
 
+/// An argument for a parameter that cannot be read in the parameter's unit.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum UnitError {
+    /// A value of another dimension than the parameter's.
+    #[error("{0}")]
+    Dimension(Box<DimensionMismatch>),
+    /// A bare number that cannot be given the parameter's written unit.
+    #[error("{what}: the model's unit `{unit}` of `{name}` cannot be attached")]
+    Unattachable {
+        /// The argument.
+        what: String,
+        /// The parameter's written unit.
+        unit: String,
+        /// The parameter.
+        name: String,
+    },
+}
+
+/// An argument whose dimension is not its parameter's.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "{what} has {}, but {}\n  = help: give it in the parameter's unit, or as a plain number in the unit the model writes `{name}` in",
+    dimension_text(*.found),
+    expected_text(.name, .unit.as_deref(), *.dim)
+)]
+pub struct DimensionMismatch {
+    /// The argument (`the lower bound`).
+    pub what: String,
+    /// The parameter.
+    pub name: String,
+    /// The argument's dimension.
+    pub found: Dim,
+    /// The parameter's.
+    pub dim: Dim,
+    /// The unit the model writes the parameter in, when it writes one.
+    pub unit: Option<String>,
+}
+
+/// `dimensionless`, or `dimension L·M`.
+fn dimension_text(d: Dim) -> String {
+    if d.is_dimensionless() {
+        "dimensionless".to_string()
+    } else {
+        format!("dimension {d}")
+    }
+}
+
+/// What the parameter is: in its written unit, or of its dimension.
+fn expected_text(name: &str, unit: Option<&str>, dim: Dim) -> String {
+    match unit {
+        Some(unit) => format!("`{name}` is in [{unit}], {}", dimension_text(dim)),
+        None => format!("`{name}` has {}", dimension_text(dim)),
+    }
+}
+
 /// Reads `ast`, given for parameter `name` (`what` names the argument in errors,
 /// such as `the lower bound`), under the rule above;
 /// an error in words when its dimension is not the parameter's. The argument may use other
 /// parameters (or swept values of them), whose dimensions are their parameters'.
-pub fn as_parameter(model: &Model, name: &str, ast: &Ast, what: &str) -> Result<Reading, String> {
+pub fn as_parameter(
+    model: &Model,
+    name: &str,
+    ast: &Ast,
+    what: &str,
+) -> Result<Reading, UnitError> {
     let Some(p) = model.parameter(name) else {
         return Ok(Reading::AsGiven);
     };
@@ -42,25 +102,17 @@ pub fn as_parameter(model: &Model, name: &str, ast: &Ast, what: &str) -> Result<
         return Ok(Reading::AsGiven);
     }
     let written = p.written_unit();
-    let unit_text = |d: Dim| {
-        if d.is_dimensionless() {
-            "dimensionless".to_string()
-        } else {
-            format!("dimension {d}")
-        }
-    };
-    let expected = match &written {
-        Some((unit, _)) if !unit.is_empty() => {
-            format!("`{name}` is in [{unit}], {}", unit_text(p.dim))
-        }
-        _ => format!("`{name}` has {}", unit_text(p.dim)),
-    };
     let bare = found.is_dimensionless() && ast.identifiers().is_empty() && ast.units().is_empty();
     if !bare {
-        return Err(format!(
-            "{what} has {}, but {expected}\n  = help: give it in the parameter's unit, or as a plain number in the unit the model writes `{name}` in",
-            unit_text(found)
-        ));
+        return Err(UnitError::Dimension(Box::new(DimensionMismatch {
+            what: what.to_string(),
+            name: name.to_string(),
+            found,
+            dim: p.dim,
+            unit: written
+                .map(|(unit, _)| unit)
+                .filter(|unit| !unit.is_empty()),
+        })));
     }
     let value = match ast.eval(&|_| None, &sulky_expr::NoUnits) {
         Ok(v) => v,
@@ -70,8 +122,10 @@ pub fn as_parameter(model: &Model, name: &str, ast: &Ast, what: &str) -> Result<
     match written {
         Some((unit, _)) if !unit.is_empty() => {
             let with_unit = format!("{number} [{unit}]");
-            let parsed = sulky_expr::parse(&with_unit).map_err(|_| {
-                format!("{what}: the model's unit `{unit}` of `{name}` cannot be attached")
+            let parsed = sulky_expr::parse(&with_unit).map_err(|_| UnitError::Unattachable {
+                what: what.to_string(),
+                unit: unit.clone(),
+                name: name.to_string(),
             })?;
             Ok(Reading::InUnit {
                 ast: parsed,

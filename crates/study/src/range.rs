@@ -137,7 +137,7 @@ impl Range {
         let name = self.name.clone();
         let mut notes = Vec::new();
         let mut read = |ast: &mut Ast, what: &str| -> Result<(), RangeError> {
-            match quantity::as_parameter(model, &name, ast, what).map_err(err)? {
+            match quantity::as_parameter(model, &name, ast, what).map_err(|e| err(e.to_string()))? {
                 quantity::Reading::AsGiven => {}
                 quantity::Reading::InUnit {
                     ast: with_unit,
@@ -384,5 +384,29 @@ mod tests {
                 .to_string();
             assert!(e.contains(needle), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn an_argument_of_another_dimension_names_both() {
+        use crate::quantity::{UnitError, as_parameter};
+        let model = sulky_model::load_str(
+            "sulky: 1\nparameters:\n  m: 2 [kg]\n  k: 4200 [lbf/ft]\ncoordinates: {x: {unit: m, initial: 0}}\ncomponents:\n  - {type: mass, coordinate: x, value: m}\n  - {type: spring, between: [x, 0], stiffness: k}\n",
+            "sdof.yaml",
+            &[],
+        )
+        .unwrap();
+        let ast = sulky_expr::parse("3 [kg]").unwrap();
+        let e = as_parameter(&model, "k", &ast, "the lower bound").unwrap_err();
+        assert!(
+            matches!(&e, UnitError::Dimension(d)
+                if d.name == "k" && d.found == sulky_units::Dim::MASS && d.unit.as_deref() == Some("lbf/ft")),
+            "{e:?}"
+        );
+        let text = e.to_string();
+        assert!(
+            text.starts_with("the lower bound has dimension ")
+                && text.contains("but `k` is in [lbf/ft]"),
+            "{text}"
+        );
     }
 }

@@ -61,6 +61,89 @@ pub fn write_row(
     out.push('\n');
 }
 
+/// A line of a sweep's CSV that is not a row of that sweep: malformed, or not the case it
+/// claims to be.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RowError {
+    /// A `"` in the middle of a field that does not start with one.
+    #[error("a quote inside an unquoted field")]
+    StrayQuote,
+    /// Text between a field's closing quote and the next comma.
+    #[error("`{0}` after the closing quote of a field")]
+    AfterQuote(char),
+    /// A quoted field that runs to the end of the line.
+    #[error("a quoted field is not closed")]
+    Unclosed,
+    /// Not as many fields as the header.
+    #[error("{found} fields where the header has {expected}")]
+    FieldCount {
+        /// The line's fields.
+        found: usize,
+        /// The header's.
+        expected: usize,
+    },
+    /// The first field is not a case number.
+    #[error("the index is `{0}`, not a case number")]
+    Index(String),
+    /// A swept value or metric that is empty, not a number, or not finite.
+    #[error("{field} is {problem}")]
+    Number {
+        /// The field: `` `k` `` for a swept value, ``the metric `amplitude(x)` `` for a
+        /// metric.
+        field: String,
+        /// What is in it.
+        problem: NumberProblem,
+    },
+    /// A failed case with a metric value.
+    #[error("the case failed (`{reason}`) but the metric `{metric}` has a value ({value})")]
+    ValueOfFailedCase {
+        /// The failure as written.
+        reason: String,
+        /// The metric.
+        metric: String,
+        /// Its field's text.
+        value: String,
+    },
+    /// A case number past the sweep's cases.
+    #[error("case {index} is outside the sweep's {cases} cases")]
+    OutsideSweep {
+        /// The row's case.
+        index: usize,
+        /// How many cases the sweep has.
+        cases: usize,
+    },
+    /// A swept value that is not the one the sweep gives that case.
+    #[error(
+        "case {index} has `{name}` = {} where the sweep gives {}",
+        sulky_expr::shortest(*.found),
+        sulky_expr::shortest(*.expected)
+    )]
+    OtherValue {
+        /// The row's case.
+        index: usize,
+        /// The swept parameter.
+        name: String,
+        /// The row's value.
+        found: f64,
+        /// The sweep's.
+        expected: f64,
+    },
+}
+
+/// What is wrong with a field that should hold a finite number.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NumberProblem {
+    /// Nothing.
+    #[error("empty")]
+    Empty,
+    /// A number that is NaN or infinite.
+    #[error("{0}, not a finite number")]
+    NotFinite(f64),
+    /// Text that is not a number.
+    #[error("`{0}`, not a number")]
+    NotANumber(String),
+}
+
 /// One case read back from the CSV.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
@@ -73,7 +156,7 @@ pub struct Row {
 }
 
 /// Splits a CSV line into fields (a quoted field may hold commas and doubled quotes).
-fn fields(line: &str) -> Result<Vec<String>, String> {
+fn fields(line: &str) -> Result<Vec<String>, RowError> {
     let mut out = Vec::new();
     let mut field = String::new();
     let mut chars = line.chars().peekable();
@@ -95,44 +178,44 @@ fn fields(line: &str) -> Result<Vec<String>, String> {
                 out.push(std::mem::take(&mut field));
                 was_quoted = false;
             }
-            (false, '"') => return Err("a quote inside an unquoted field".into()),
-            (false, c) if was_quoted => {
-                return Err(format!("`{c}` after the closing quote of a field"));
-            }
+            (false, '"') => return Err(RowError::StrayQuote),
+            (false, c) if was_quoted => return Err(RowError::AfterQuote(c)),
             (false, c) => field.push(c),
         }
     }
     if quoted {
-        return Err("a quoted field is not closed".into());
+        return Err(RowError::Unclosed);
     }
     out.push(field);
     Ok(out)
 }
 
 /// A number as the sweep writes one: finite, in decimal or exponent form.
-fn number(text: &str, what: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        Ok(v) => Err(format!("{what} is {v}, not a finite number")),
-        Err(_) if text.is_empty() => Err(format!("{what} is empty")),
-        Err(_) => Err(format!("{what} is `{text}`, not a number")),
-    }
+fn number(text: &str, what: &str) -> Result<f64, RowError> {
+    let problem = match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => return Ok(v),
+        Ok(v) => NumberProblem::NotFinite(v),
+        Err(_) if text.is_empty() => NumberProblem::Empty,
+        Err(_) => NumberProblem::NotANumber(text.to_string()),
+    };
+    Err(RowError::Number {
+        field: what.to_string(),
+        problem,
+    })
 }
 
 /// Reads one line of the CSV of a sweep with `names` swept and `metrics` metrics: the field
 /// count, an index, finite numbers where numbers belong, and either metrics or a reason.
-pub fn parse_row(line: &str, names: &[String], metrics: &[String]) -> Result<Row, String> {
+pub fn parse_row(line: &str, names: &[String], metrics: &[String]) -> Result<Row, RowError> {
     let f = fields(line)?;
     let expected = 2 + names.len() + metrics.len();
     if f.len() != expected {
-        return Err(format!(
-            "{} fields where the header has {expected}",
-            f.len()
-        ));
+        return Err(RowError::FieldCount {
+            found: f.len(),
+            expected,
+        });
     }
-    let index: usize = f[0]
-        .parse()
-        .map_err(|_| format!("the index is `{}`, not a case number", f[0]))?;
+    let index: usize = f[0].parse().map_err(|_| RowError::Index(f[0].clone()))?;
     let swept = names
         .iter()
         .zip(&f[1..=names.len()])
@@ -148,9 +231,11 @@ pub fn parse_row(line: &str, names: &[String], metrics: &[String]) -> Result<Row
             .collect::<Result<Vec<_>, _>>()?)
     } else {
         if let Some((m, v)) = metrics.iter().zip(values).find(|(_, v)| !v.is_empty()) {
-            return Err(format!(
-                "the case failed (`{error}`) but the metric `{m}` has a value ({v})"
-            ));
+            return Err(RowError::ValueOfFailedCase {
+                reason: error.clone(),
+                metric: m.clone(),
+                value: v.clone(),
+            });
         }
         Err(error.clone())
     };
@@ -163,22 +248,21 @@ pub fn parse_row(line: &str, names: &[String], metrics: &[String]) -> Result<Row
 
 /// Checks a row against the sweep's definition: its index is a case of `grid`, and its swept
 /// values are that case's, to the last bit.
-pub fn check_row(row: &Row, grid: &Grid) -> Result<(), String> {
+pub fn check_row(row: &Row, grid: &Grid) -> Result<(), RowError> {
     if row.index >= grid.len() {
-        return Err(format!(
-            "case {} is outside the sweep's {} cases",
-            row.index,
-            grid.len()
-        ));
+        return Err(RowError::OutsideSweep {
+            index: row.index,
+            cases: grid.len(),
+        });
     }
     for ((name, &got), &want) in grid.names.iter().zip(&row.swept).zip(grid.case(row.index)) {
         if got.to_bits() != want.to_bits() {
-            return Err(format!(
-                "case {} has `{name}` = {} where the sweep gives {}",
-                row.index,
-                sulky_expr::shortest(got),
-                sulky_expr::shortest(want)
-            ));
+            return Err(RowError::OtherValue {
+                index: row.index,
+                name: name.clone(),
+                found: got,
+                expected: want,
+            });
         }
     }
     Ok(())
@@ -230,8 +314,50 @@ mod tests {
             ("1,2,3,oops", "has a value"),
             ("1,2,,\"open", "not closed"),
         ] {
-            let e = parse_row(line, &swept, &metrics).unwrap_err();
+            let e = parse_row(line, &swept, &metrics).unwrap_err().to_string();
             assert!(e.contains(why), "{line}: {e}");
         }
+    }
+
+    #[test]
+    fn row_errors_carry_the_field_and_the_values() {
+        let (swept, metrics) = (names(&["k"]), names(&["m"]));
+        let e = parse_row("1,2,inf,", &swept, &metrics).unwrap_err();
+        assert!(
+            matches!(&e, RowError::Number { field, problem: NumberProblem::NotFinite(v) }
+                if field == "the metric `m`" && v.is_infinite()),
+            "{e:?}"
+        );
+        assert_eq!(e.to_string(), "the metric `m` is inf, not a finite number");
+        let e = parse_row("1,\"2\"x,3,", &swept, &metrics).unwrap_err();
+        assert!(matches!(e, RowError::AfterQuote('x')), "{e:?}");
+        assert_eq!(e.to_string(), "`x` after the closing quote of a field");
+        let e = parse_row("1,2\",3,", &swept, &metrics).unwrap_err();
+        assert!(matches!(e, RowError::StrayQuote), "{e:?}");
+        let e = parse_row("18,20", &swept, &metrics).unwrap_err();
+        assert!(matches!(
+            e,
+            RowError::FieldCount {
+                found: 2,
+                expected: 4
+            }
+        ));
+        let ranges = [crate::Range::parse("k=[1, 2]").unwrap()];
+        let grid = Grid::expand(&ranges, &|_| Some(0.0), &sulky_expr::NoUnits).unwrap();
+        let row = parse_row("1,2.5,3,", &swept, &metrics).unwrap();
+        let e = check_row(&row, &grid).unwrap_err();
+        assert!(
+            matches!(&e, RowError::OtherValue { index: 1, name, found, expected }
+                if name == "k" && found.to_bits() == 2.5f64.to_bits() && expected.to_bits() == 2f64.to_bits()),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "case 1 has `k` = 2.5 where the sweep gives 2"
+        );
+        let row = parse_row("2,1,3,", &swept, &metrics).unwrap();
+        let e = check_row(&row, &grid).unwrap_err();
+        assert!(matches!(e, RowError::OutsideSweep { index: 2, cases: 2 }));
+        assert_eq!(e.to_string(), "case 2 is outside the sweep's 2 cases");
     }
 }
