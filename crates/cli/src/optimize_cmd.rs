@@ -141,7 +141,7 @@ fn run_passive(
     };
     let make = || {
         let mut e = evaluator.clone();
-        move |v: &[f64]| e.evaluate(v).map(|m| m[0])
+        move |v: &[f64]| e.evaluate(v).map(|m| m[0]).map_err(|e| e.to_string())
     };
     let o = optimize::minimize(&space, &search, &make).map_err(|e| {
         let help = match e {

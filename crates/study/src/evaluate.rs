@@ -11,7 +11,7 @@
 //!   models, with the sinusoids in the state: one matrix exponential per case), EXPR compiled to
 //!   a tape over [q, q', t, parameters] and reduced over the output points with t ≥ settle.
 
-use crate::error::SetupError;
+use crate::error::{CaseError, SetupError};
 use sulky_expr::{NoUnits, Tape, TapeWorkspace};
 use sulky_mech::{Equations, bytes_text};
 use sulky_modal::c64;
@@ -55,11 +55,11 @@ pub enum Path {
 struct Rows<'a> {
     values: &'a mut [f64],
     width: usize,
-    errors: &'a mut Vec<(usize, String)>,
+    errors: &'a mut Vec<(usize, CaseError)>,
 }
 
 impl Rows<'_> {
-    fn put(&mut self, r: usize, result: Result<Values, String>) {
+    fn put(&mut self, r: usize, result: Result<Values, CaseError>) {
         let row = &mut self.values[r * self.width..(r + 1) * self.width];
         match result {
             Ok(v) => row.copy_from_slice(&v),
@@ -129,7 +129,7 @@ pub struct Evaluator {
     /// Whether every metric is one part alone (no metric reads the parameters).
     all_lone: bool,
     /// Per batch: the lanes whose derived parameters failed, and why.
-    failed_lanes: Vec<(usize, String)>,
+    failed_lanes: Vec<(usize, CaseError)>,
     /// Whether a metric reads accelerations (filled per output row in the general path).
     reads_accelerations: bool,
     /// Per part: for an amplitude, the derivative it is of (0 the coordinate, 1 its rate, 2
@@ -455,7 +455,7 @@ impl Evaluator {
     }
 
     /// The metric values of one case (`values` in the order of the swept names).
-    pub fn evaluate(&mut self, values: &[f64]) -> Result<Vec<f64>, String> {
+    pub fn evaluate(&mut self, values: &[f64]) -> Result<Vec<f64>, CaseError> {
         let mut row = vec![0.0; self.width()];
         let mut errors = Vec::new();
         self.evaluate_into(values, &mut row, &mut errors);
@@ -467,13 +467,13 @@ impl Evaluator {
 
     /// The metric values of several cases, in order; the same numbers as [`Evaluator::evaluate`]
     /// case by case, computed in batches where the path allows.
-    pub fn evaluate_many(&mut self, cases: &[&[f64]]) -> Vec<Result<Vec<f64>, String>> {
+    pub fn evaluate_many(&mut self, cases: &[&[f64]]) -> Vec<Result<Vec<f64>, CaseError>> {
         let width = self.width();
         let flat: Vec<f64> = cases.iter().flat_map(|c| c.iter().copied()).collect();
         let mut values = vec![0.0; cases.len() * width];
         let mut errors = Vec::new();
         self.evaluate_into(&flat, &mut values, &mut errors);
-        let mut results: Vec<Result<Vec<f64>, String>> = values
+        let mut results: Vec<Result<Vec<f64>, CaseError>> = values
             .chunks_exact(width.max(1))
             .map(|row| Ok(row.to_vec()))
             .collect();
@@ -500,12 +500,12 @@ impl Evaluator {
         &mut self,
         cases: &[f64],
         values: &mut [f64],
-        errors: &mut Vec<(usize, String)>,
+        errors: &mut Vec<(usize, CaseError)>,
     ) {
         let before = errors.len();
         self.evaluate_rows(cases, values, errors);
         let width = self.width();
-        let mut bad: Vec<(usize, String)> = Vec::new();
+        let mut bad: Vec<(usize, CaseError)> = Vec::new();
         let mut known = errors[before..].iter().map(|e| e.0).peekable();
         for (r, row) in values.chunks_exact(width.max(1)).enumerate() {
             while known.next_if(|&k| k < r).is_some() {}
@@ -515,7 +515,10 @@ impl Evaluator {
             if let Some(k) = row.iter().position(|v| !v.is_finite()) {
                 bad.push((
                     r,
-                    format!("the metric `{}` is {}", self.metrics[k].text, row[k]),
+                    CaseError::MetricNotFinite {
+                        metric: self.metrics[k].text.clone(),
+                        value: row[k],
+                    },
                 ));
             }
         }
@@ -529,7 +532,7 @@ impl Evaluator {
         &mut self,
         cases: &[f64],
         values: &mut [f64],
-        errors: &mut Vec<(usize, String)>,
+        errors: &mut Vec<(usize, CaseError)>,
     ) {
         let width = self.width();
         let count = values.len().checked_div(width).unwrap_or(0);
@@ -567,7 +570,7 @@ impl Evaluator {
         family: &mut Family,
         batch: &[f64],
         lanes: usize,
-        failed: &mut Vec<(usize, String)>,
+        failed: &mut Vec<(usize, CaseError)>,
     ) {
         failed.clear();
         let d = self.swept.len();
@@ -625,7 +628,7 @@ impl Evaluator {
             let mut part_values: Values = smallvec::smallvec![0.0; self.amplitude_of.len()];
             for lane in 0..lanes {
                 let result = match failed.iter().position(|f| f.0 == lane) {
-                    Some(k) => Err(std::mem::take(&mut failed[k].1)),
+                    Some(k) => Err(failed[k].1.clone()),
                     None => family.amplitudes(lane, &mut amplitudes).and_then(|()| {
                         for (p, &k) in part_values.iter_mut().zip(&self.amplitude_part) {
                             *p = amplitudes[k];
@@ -661,7 +664,7 @@ impl Evaluator {
         for (lane, outcome) in outcomes.into_iter().enumerate() {
             let values = &batch[lane * d..(lane + 1) * d];
             let result = match (failed.iter().position(|f| f.0 == lane), outcome) {
-                (Some(k), _) => Err(std::mem::take(&mut failed[k].1)),
+                (Some(k), _) => Err(failed[k].1.clone()),
                 (None, Outcome::Values(parts)) => self.combine_case(values, &parts),
                 (None, Outcome::General) => self.evaluate_one(values),
             };
@@ -671,7 +674,7 @@ impl Evaluator {
     }
 
     /// Sets the swept values and recomputes the parameters derived from them.
-    fn set_case(&mut self, values: &[f64]) -> Result<(), String> {
+    fn set_case(&mut self, values: &[f64]) -> Result<(), CaseError> {
         for (&k, &v) in self.swept.iter().zip(values) {
             self.parameters[k].1 = v;
         }
@@ -681,7 +684,7 @@ impl Evaluator {
         let mut current: Vec<f64> = self.parameters.iter().map(|p| p.1).collect();
         self.definitions
             .recompute(&self.derived, &mut current)
-            .map_err(|e| format!("{e} for this case"))?;
+            .map_err(CaseError::Derived)?;
         for &k in &self.derived {
             self.parameters[k].1 = current[k];
         }
@@ -691,7 +694,7 @@ impl Evaluator {
     /// [`Evaluator::combine`] for case `values` of a batch: the parameters hold the batch's
     /// last case after its lanes were set, so a metric that reads parameters gets this case's
     /// back first.
-    fn combine_case(&mut self, values: &[f64], parts: &[f64]) -> Result<Values, String> {
+    fn combine_case(&mut self, values: &[f64], parts: &[f64]) -> Result<Values, CaseError> {
         if !self.all_lone {
             self.set_case(values)?;
         }
@@ -699,7 +702,7 @@ impl Evaluator {
     }
 
     /// Each metric's value from the values of its parts (placeholders) and the parameters.
-    fn combine(&self, part_values: &[f64]) -> Result<Values, String> {
+    fn combine(&self, part_values: &[f64]) -> Result<Values, CaseError> {
         let mut out = Values::new();
         let mut next = 0;
         for m in &self.metrics {
@@ -719,7 +722,10 @@ impl Evaluator {
             let v = m
                 .expr
                 .eval(&lookup, &NoUnits)
-                .map_err(|d| format!("metric '{}': {}", m.text, d.0[0].message))?;
+                .map_err(|d| CaseError::Metric {
+                    metric: m.text.clone(),
+                    reason: d.0[0].message.clone(),
+                })?;
             out.push(v);
         }
         Ok(out)

@@ -70,11 +70,14 @@ pub mod table;
 
 pub use active::{Active, ActiveError, Force, Limit, Objective, Parametrisation, Problem};
 pub use conic::SolverReport;
-pub use error::SetupError;
+pub use error::{CaseError, SetupError};
 pub use evaluate::{Evaluator, Path, Values};
 pub use grid::{Grid, MAX_CASES, Shard, ShardError};
 pub use metric::{Metric, Part};
 pub use optimize::{Bound, BoundError, OptimizeError, Optimum, Side, Space, minimize};
 pub use range::{Kind, Range, RangeError};
-pub use sweep::{BLOCK, Block, Extremes, Results, csv, extremes, fingerprint, run, run_blocks};
+pub use sweep::{
+    BLOCK, Block, Extremes, Results, RunError, ThreadsError, csv, extremes, fingerprint, run,
+    run_blocks,
+};
 pub use table::{NumberProblem, Row, RowError, check_row, csv_field, parse_row};

@@ -4,6 +4,7 @@
 
 use rayon::prelude::*;
 
+use crate::error::CaseError;
 use crate::evaluate::Evaluator;
 use crate::grid::{Grid, Shard};
 
@@ -12,7 +13,8 @@ const CHUNK: usize = 512;
 
 /// The results of a shard's cases, column by column: the r-th case of the shard is grid case
 /// `shard.index + r * shard.count`, its metrics are `values[r * width..(r + 1) * width]`, and
-/// the cases that failed are listed apart with the reason (their values are NaN).
+/// the cases that failed are listed apart with the reason (their values are NaN), as the CSV
+/// writes it (so that cases read back from a file, and those evaluated, are alike).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Results {
     /// The shard the cases belong to.
@@ -77,7 +79,29 @@ pub struct Block<'a> {
     /// Its cases' metric values, case after case.
     pub values: &'a [f64],
     /// (shard row, why) of each case that failed, in order.
-    pub errors: &'a [(usize, String)],
+    pub errors: &'a [(usize, CaseError)],
+}
+
+/// The worker threads of a sweep could not start.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot start {jobs} threads: {source}")]
+pub struct ThreadsError {
+    /// The threads asked for (0: one per core).
+    pub jobs: usize,
+    /// Why.
+    #[source]
+    pub source: rayon::ThreadPoolBuildError,
+}
+
+/// Why [`run_blocks`] stopped: the threads did not start, or the sink failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError<E> {
+    /// The worker threads could not start.
+    #[error("{0}")]
+    Threads(#[from] ThreadsError),
+    /// The sink's error.
+    #[error("{0}")]
+    Sink(E),
 }
 
 /// A thread's evaluator, taken from a shared stock and put back when the thread is done with
@@ -98,20 +122,20 @@ impl Drop for Lease<'_> {
 /// Evaluates the cases of `shard` from shard row `from` on, on `jobs` threads (0: one per
 /// core), in blocks of [`BLOCK`] rows, handing each block to `sink` in case order (a sink's
 /// error stops the run). `progress` is told how many of the shard's cases are done.
-pub fn run_blocks(
+pub fn run_blocks<E>(
     grid: &Grid,
     shard: Shard,
     evaluator: &Evaluator,
     jobs: usize,
     from: usize,
     progress: &(dyn Fn(usize) + Sync),
-    sink: &mut dyn FnMut(Block<'_>) -> Result<(), String>,
-) -> Result<(), String> {
+    sink: &mut dyn FnMut(Block<'_>) -> Result<(), E>,
+) -> Result<(), RunError<E>> {
     let count = shard.cases_of(grid.len());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| format!("cannot start {jobs} threads: {e}"))?;
+        .map_err(|source| ThreadsError { jobs, source })?;
     let width = evaluator.width();
     let d = grid.names.len();
     let done = std::sync::atomic::AtomicUsize::new(from);
@@ -126,7 +150,7 @@ pub fn run_blocks(
         values.resize(cases * width, 0.0);
         // Each chunk of cases is evaluated straight into its rows, its failures kept apart and
         // concatenated in order; the progress counter is touched once per chunk.
-        let errors: Vec<Vec<(usize, String)>> = pool.install(|| {
+        let errors: Vec<Vec<(usize, CaseError)>> = pool.install(|| {
             values
                 .par_chunks_mut(CHUNK * width.max(1))
                 .enumerate()
@@ -168,13 +192,14 @@ pub fn run_blocks(
                 )
                 .collect()
         });
-        let errors: Vec<(usize, String)> = errors.into_iter().flatten().collect();
+        let errors: Vec<(usize, CaseError)> = errors.into_iter().flatten().collect();
         sink(Block {
             first,
             width,
             values: &values,
             errors: &errors,
-        })?;
+        })
+        .map_err(RunError::Sink)?;
         first += cases;
         let rate = cases as f64 / started.elapsed().as_secs_f64().max(1e-6);
         size = ((rate * BLOCK_SECONDS / CHUNK as f64) as usize).clamp(1, BLOCK / CHUNK) * CHUNK;
@@ -190,26 +215,31 @@ pub fn run(
     evaluator: &Evaluator,
     jobs: usize,
     progress: &(dyn Fn(usize) + Sync),
-) -> Result<Results, String> {
+) -> Result<Results, ThreadsError> {
     let mut results = Results {
         shard,
         width: evaluator.width(),
         values: Vec::with_capacity(shard.cases_of(grid.len()) * evaluator.width()),
         errors: Vec::new(),
     };
-    run_blocks(grid, shard, evaluator, jobs, 0, progress, &mut |block| {
+    let run = run_blocks(grid, shard, evaluator, jobs, 0, progress, &mut |block| {
         results.extend(&block);
-        Ok(())
-    })?;
-    Ok(results)
+        Ok::<(), std::convert::Infallible>(())
+    });
+    match run {
+        Ok(()) => Ok(results),
+        Err(RunError::Threads(e)) => Err(e),
+        Err(RunError::Sink(never)) => match never {},
+    }
 }
 
 impl Results {
-    /// Appends a block (which must start at the next row).
+    /// Appends a block (which must start at the next row), its failures as their messages.
     pub fn extend(&mut self, block: &Block<'_>) {
         debug_assert_eq!(block.first, self.len());
         self.values.extend_from_slice(block.values);
-        self.errors.extend(block.errors.iter().cloned());
+        self.errors
+            .extend(block.errors.iter().map(|(r, e)| (*r, e.to_string())));
     }
 
     /// The CSV lines of rows `rows` (shard rows), without the header.
@@ -308,5 +338,46 @@ mod tests {
         let e = extremes(&["a".into(), "b".into()], &results);
         assert_eq!((e[0].min, e[0].max), (Some((1.0, 1)), Some((5.0, 7))));
         assert_eq!((e[1].min, e[1].max), (Some((2.0, 1)), Some((6.0, 7))));
+    }
+
+    #[test]
+    fn failed_cases_carry_their_typed_reason_until_the_results_record_its_text() {
+        let src = "sulky: 1\nunits: none\nparameters: {m: 1, k: 4, c: 0, zeta: 1}\ncoordinates: {x: {initial: 0}}\ninputs: {y: sin(2*t)}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: spring, name: spring, between: [x, y], stiffness: k}\n  - {type: damper, name: shock, between: [x, y], coefficient: c}\n";
+        let model = sulky_model::load_str(src, "sdof.yaml", &[]).unwrap();
+        let mut eqs = sulky_mech::derive(&model).unwrap();
+        let names = vec!["k".to_string()];
+        let metrics = [crate::Metric::parse("amplitude(x)").unwrap()];
+        let settings = sulky_ode::Settings::default();
+        let mut ev = Evaluator::new(&model, &mut eqs, &names, &metrics, settings, 0.0).unwrap();
+        // k = 4 with m = 1 and no damping resonates at ω = 2 rad/s.
+        let e = ev.evaluate(&[4.0]).unwrap_err();
+        assert!(
+            matches!(e, CaseError::Singular { omega } if omega.to_bits() == 2f64.to_bits()),
+            "{e:?}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with("amplitude(...): K − ω²M + iωC is singular at ω = 2 rad/s"),
+            "{e}"
+        );
+        let grid = Grid::expand(
+            &[crate::Range::parse("k=[1, 4, 9]").unwrap()],
+            &|_| Some(0.0),
+            &sulky_expr::NoUnits,
+        )
+        .unwrap();
+        let mut seen = Vec::new();
+        let stopped = run_blocks(&grid, Shard::ALL, &ev, 1, 0, &|_| {}, &mut |block| {
+            seen.extend(block.errors.iter().cloned());
+            Err("disk full")
+        });
+        assert!(matches!(stopped, Err(RunError::Sink("disk full"))));
+        assert_eq!(seen.len(), 1);
+        assert!(
+            matches!(seen[0], (1, CaseError::Singular { .. })),
+            "{seen:?}"
+        );
+        let results = run(&grid, Shard::ALL, &ev, 1, &|_| {}).unwrap();
+        assert_eq!(results.errors, vec![(1, seen[0].1.to_string())]);
     }
 }

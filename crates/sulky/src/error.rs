@@ -51,7 +51,7 @@ pub enum Error {
     Bound(#[from] sulky_study::BoundError),
     /// The sweep could not run (its worker threads could not start).
     #[error("{0}")]
-    Sweep(String),
+    Sweep(#[from] sulky_study::ThreadsError),
     /// A sweep or optimisation that cannot be set up on this model: a metric it cannot
     /// evaluate, a name that is not a parameter, a dense path above the memory budget.
     #[error("{0}")]

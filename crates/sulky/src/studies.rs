@@ -159,7 +159,7 @@ pub(crate) fn minimize(
     )?;
     let make = || {
         let mut e = evaluator.clone();
-        move |v: &[f64]| e.evaluate(v).map(|m| m[0])
+        move |v: &[f64]| e.evaluate(v).map(|m| m[0]).map_err(|e| e.to_string())
     };
     Ok(optimize::minimize(&space, &options.search, &make)?)
 }

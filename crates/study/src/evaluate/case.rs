@@ -6,7 +6,7 @@ use super::*;
 
 impl Evaluator {
     /// The metric values of one case through the general path.
-    pub(super) fn evaluate_one(&mut self, values: &[f64]) -> Result<Values, String> {
+    pub(super) fn evaluate_one(&mut self, values: &[f64]) -> Result<Values, CaseError> {
         self.set_case(values)?;
         let changed: Vec<(&str, f64)> = self
             .swept
@@ -14,15 +14,12 @@ impl Evaluator {
             .chain(&self.derived)
             .map(|&k| (self.parameters[k].0.as_str(), self.parameters[k].1))
             .collect();
-        self.mech
-            .set_parameters(&changed)
-            .map_err(|e| e.to_string())?;
+        self.mech.set_parameters(&changed)?;
         let parts = self.reductions.len();
         let mut part_values = vec![0.0; parts];
         let mut done = vec![false; parts];
         if self.path == Path::Simulation {
-            let sim =
-                simulate(&mut self.mech, &self.settings, &mut |_| {}).map_err(|e| e.to_string())?;
+            let sim = simulate(&mut self.mech, &self.settings, &mut |_| {})?;
             let n = sim.coordinates.len();
             let p0 = 2 * n + 1;
             for (k, (_, v)) in self.parameters.iter().enumerate() {
@@ -52,8 +49,7 @@ impl Evaluator {
                 self.slots[2 * n] = t;
                 if self.reads_accelerations {
                     self.mech
-                        .accelerations_at(t, &state[..n], &state[n..], &mut acceleration)
-                        .map_err(|e| e.to_string())?;
+                        .accelerations_at(t, &state[..n], &state[n..], &mut acceleration)?;
                     self.slots[a0..a0 + n].copy_from_slice(&acceleration);
                 }
                 for (j, red) in self.reductions.iter_mut().enumerate() {
@@ -61,23 +57,15 @@ impl Evaluator {
                         r.tape.eval(&self.slots, &mut r.ws, &mut out);
                         let mut v = out[0];
                         if !v.is_finite() {
-                            let massless = self.mech.massless();
-                            let why = if self.reads_accelerations
-                                && acceleration.iter().any(|a| a.is_nan())
-                            {
-                                format!(
-                                    " (it reads the acceleration of a coordinate with no mass: {} {} none)",
-                                    massless.join(", "),
-                                    if massless.len() == 1 { "has" } else { "have" }
-                                )
-                            } else {
-                                String::new()
-                            };
-                            return Err(format!(
-                                "`{}` is {} at t = {t}{why}",
-                                r.text,
-                                sulky_expr::shortest(v)
-                            ));
+                            let massless = (self.reads_accelerations
+                                && acceleration.iter().any(|a| a.is_nan()))
+                            .then(|| self.mech.massless());
+                            return Err(CaseError::NotFinite {
+                                expression: r.text.clone(),
+                                value: v,
+                                t,
+                                massless,
+                            });
                         }
                         if let Reduce::WeightedRms(filter) = &mut r.kind {
                             v = filter.step(v);
@@ -96,10 +84,10 @@ impl Evaluator {
                 if let Some(r) = red {
                     let (peak, sum, count) = acc[j];
                     if count == 0 {
-                        return Err(format!(
-                            "no output point after `settle` {} (the window ends at {})",
-                            self.settle, self.settings.t_end
-                        ));
+                        return Err(CaseError::NothingAfterSettle {
+                            settle: self.settle,
+                            t_end: self.settings.t_end,
+                        });
                     }
                     part_values[j] = match r.kind {
                         Reduce::Peak => peak,
@@ -126,9 +114,7 @@ impl Evaluator {
                     match part {
                         Part::MaxReEigenvalue => part_values[k] = max_re,
                         Part::MinDampingRatio => {
-                            part_values[k] = min_zeta.ok_or(
-                                "min_damping_ratio: no mode of this case oscillates (every eigenvalue is real, zero or infinite)",
-                            )?;
+                            part_values[k] = min_zeta.ok_or(CaseError::NoOscillatingMode)?;
                         }
                         _ => {}
                     }
@@ -143,14 +129,12 @@ impl Evaluator {
     /// into `self.fit`: a full least-squares fit (checked at independent points) for the first
     /// case and whenever the frequencies may have changed; otherwise (and for the first case
     /// too) interpolation at the cached sample times, checked at one more time.
-    fn forcing_coefficients(&mut self, t_end: f64) -> Result<(), String> {
+    fn forcing_coefficients(&mut self, t_end: f64) -> Result<(), CaseError> {
         let n = self.mech.coordinates().len();
         if let (Some(c), Some(fit)) = (self.interpolation.as_mut(), self.fit.as_mut()) {
             let nb = c.times.len();
             for (s, &t) in c.times.iter().enumerate() {
-                self.mech
-                    .forcing(t, &mut c.samples[s])
-                    .map_err(|e| e.to_string())?;
+                self.mech.forcing(t, &mut c.samples[s])?;
             }
             for i in 0..n {
                 for s in 0..nb {
@@ -161,9 +145,7 @@ impl Evaluator {
                     fit.coefficients.set(i, b, c.column[b]);
                 }
             }
-            self.mech
-                .forcing(c.check_time, &mut c.check)
-                .map_err(|e| e.to_string())?;
+            self.mech.forcing(c.check_time, &mut c.check)?;
             let scale = fit
                 .coefficients
                 .data
@@ -175,12 +157,11 @@ impl Evaluator {
                     .sum();
                 (value - c.check[i]).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE)
             });
-            return if ok { Ok(()) } else { Err(NOT_HARMONIC.into()) };
+            return if ok { Ok(()) } else { Err(NOT_HARMONIC) };
         }
         let h = self
             .mech
-            .harmonic_forcing(0.0, t_end)
-            .map_err(|e| e.to_string())?
+            .harmonic_forcing(0.0, t_end)?
             .ok_or(NOT_HARMONIC)?;
         let w = h.frequencies.clone();
         self.fit = Some(Fit {
@@ -222,12 +203,13 @@ impl Evaluator {
     /// Σ_ω |X(ω)| per coordinate, X = (K − ω²M + iωC)⁻¹ F̂.
     /// Per coordinate, the steady-state amplitude of the coordinate, its rate and its
     /// acceleration: Σ_j ω_j^order·|X_j| over the forcing's frequencies.
-    pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<[f64; 3]>, String> {
-        let (m, c, k) = self.mech.matrices().map_err(|e| e.to_string())?;
+    pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<[f64; 3]>, CaseError> {
+        let (m, c, k) = self.mech.matrices()?;
         let n = m.n();
         let t_end = self.settings.t_end.max(1.0);
         self.forcing_coefficients(t_end)?;
-        let h = self.fit.as_ref().ok_or("no forcing fit")?;
+        // Invariant: `forcing_coefficients` leaves a fit whenever it succeeds.
+        let h = self.fit.as_ref().expect("the forcing was fitted");
         let coefficient = |i: usize, b: usize| h.coefficients.get(i, b);
         // A ramp that the fit's rounding cannot explain (relative to the forcing's size over
         // the window) means there is no steady state.
@@ -237,10 +219,7 @@ impl Evaluator {
             .iter()
             .fold(0.0f64, |a, v| a.max(v.abs()));
         if (0..n).any(|i| coefficient(i, 1).abs() * t_end > 1e-9 * scale) {
-            return Err(
-                "amplitude(...): the forcing grows linearly in t, so there is no steady state"
-                    .into(),
-            );
+            return Err(CaseError::Ramp);
         }
         let mut total = vec![[0.0; 3]; n];
         let mut a = vec![c64::new(0.0, 0.0); n * n];
@@ -262,9 +241,7 @@ impl Evaluator {
                 })
                 .fold(0.0, f64::max);
             if !complex_solve(n, &mut a, &mut b, scale) {
-                return Err(format!(
-                    "amplitude(...): K − ω²M + iωC is singular at ω = {w} rad/s (undamped resonance, or a coordinate with no restoring force): the steady state is unbounded"
-                ));
+                return Err(CaseError::Singular { omega: w });
             }
             for (t, x) in total.iter_mut().zip(&b) {
                 let a = family::magnitude(*x);
@@ -278,20 +255,15 @@ impl Evaluator {
 
     /// The largest real part among the finite eigenvalues of the first-order system, and the
     /// smallest damping ratio among its oscillating modes (sulky-modal).
-    fn eigen_metrics(&mut self) -> Result<(f64, Option<f64>), String> {
-        let (m, c, k) = self
-            .mech
-            .matrices()
-            .map_err(|e| format!("max_re_eigenvalue and min_damping_ratio: {e}"))?;
+    fn eigen_metrics(&mut self) -> Result<(f64, Option<f64>), CaseError> {
+        let (m, c, k) = self.mech.matrices().map_err(CaseError::ModalMatrices)?;
         let rows = |d: &sulky_system::linalg::Dense| -> Vec<Vec<f64>> {
             (0..d.n()).map(|i| d.row(i).to_vec()).collect()
         };
         let names: Vec<&str> = self.mech.coordinates().iter().map(String::as_str).collect();
         let system =
-            sulky_modal::System::from_dense("case", &names, &rows(&m), &rows(&c), &rows(&k))
-                .map_err(|e| e.to_string())?;
-        let analysis = sulky_modal::analyse(&system, &sulky_modal::Settings::default())
-            .map_err(|e| e.to_string())?;
+            sulky_modal::System::from_dense("case", &names, &rows(&m), &rows(&c), &rows(&k))?;
+        let analysis = sulky_modal::analyse(&system, &sulky_modal::Settings::default())?;
         let max_re = analysis
             .eigenvalues
             .iter()

@@ -19,6 +19,7 @@ use sulky_expr::{BatchWorkspace, Expr, Leaf, Pool, Tape};
 use sulky_mech::Equations;
 use sulky_modal::c64;
 
+use crate::CaseError;
 use crate::evaluate::complex_solve;
 
 /// Cases evaluated together by one batched tape evaluation.
@@ -41,7 +42,7 @@ pub(crate) fn sample_times(count: usize, t_end: f64) -> (Vec<f64>, f64) {
 }
 
 /// Why the forcing is not a sum of sinusoids and constants.
-pub(crate) const NOT_HARMONIC: &str = "amplitude(...) needs inputs that are sums of A*sin(w*t + phi) and constants; this model's forcing is not (use peak(...) over a simulated window instead)";
+pub(crate) const NOT_HARMONIC: CaseError = CaseError::NotHarmonic;
 
 /// See the module documentation.
 #[derive(Clone, Debug)]
@@ -292,12 +293,12 @@ impl Family {
 
     /// Why lane `lane` has no steady state in closed form, if it has none: a ramp in the
     /// forcing, or a dynamic stiffness too close to singular (a NaN margin fails too).
-    fn closed_failure(&self, lane: usize) -> Option<String> {
+    fn closed_failure(&self, lane: usize) -> Option<CaseError> {
         let n = self.n;
         let output = |k: usize| self.out[k * LANES + lane];
         let ramps = if self.ramp { n } else { 0 };
         if (0..ramps).any(|i| output(i) != 0.0) {
-            return Some(RAMP.into());
+            return Some(RAMP);
         }
         self.frequencies
             .iter()
@@ -329,7 +330,11 @@ impl Family {
 
     /// Σ_ω |X(ω)| for each needed coordinate of lane `lane` (in the order given to
     /// [`Family::new`]), X = (K − ω²M + iωC)⁻¹ F̂, into `amplitudes`.
-    pub(crate) fn amplitudes(&mut self, lane: usize, amplitudes: &mut [f64]) -> Result<(), String> {
+    pub(crate) fn amplitudes(
+        &mut self,
+        lane: usize,
+        amplitudes: &mut [f64],
+    ) -> Result<(), CaseError> {
         if self.closed {
             if let Some(e) = self.closed_failure(lane) {
                 return Err(e);
@@ -349,7 +354,7 @@ impl Family {
         // coefficients.
         let coefficient = |i: usize, b: usize| output(entries + i * per + b);
         if self.ramp && (0..n).any(|i| coefficient(i, 1) != 0.0) {
-            return Err(RAMP.into());
+            return Err(RAMP);
         }
         amplitudes.fill(0.0);
         for (j, &w) in self.frequencies.iter().enumerate() {
@@ -415,13 +420,11 @@ pub(crate) fn fixed_parameters(
 }
 
 /// The error for a forcing with a ramp.
-const RAMP: &str = "amplitude(...): the forcing grows linearly in t, so there is no steady state";
+const RAMP: CaseError = CaseError::Ramp;
 
 /// The error for a singular dynamic stiffness.
-fn singular(w: f64) -> String {
-    format!(
-        "amplitude(...): K − ω²M + iωC is singular at ω = {w} rad/s (undamped resonance, or a coordinate with no restoring force): the steady state is unbounded"
-    )
+fn singular(w: f64) -> CaseError {
+    CaseError::Singular { omega: w }
 }
 
 /// The nonzero entries of M, C and K: positions and expressions.

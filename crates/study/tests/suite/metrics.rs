@@ -323,7 +323,10 @@ fn undamped_resonance_is_an_error_for_that_case() {
     let resonant = [m * w * w, 0.0];
     let fine = [2.0 * m * w * w, 0.0];
     let r = ev.evaluate_many(&[&resonant, &fine]);
-    assert!(r[0].as_ref().unwrap_err().contains("singular"), "{r:?}");
+    assert!(
+        r[0].as_ref().unwrap_err().to_string().contains("singular"),
+        "{r:?}"
+    );
     assert!(r[1].is_ok());
 
     // In a run of 100 cases (two batches), only the resonant one fails, and the others of its
@@ -341,7 +344,10 @@ fn undamped_resonance_is_an_error_for_that_case() {
     let batched = ev.evaluate_many(&refs);
     for (i, (case, got)) in cases.iter().zip(&batched).enumerate() {
         if i == 70 {
-            assert!(got.as_ref().unwrap_err().contains("singular"), "{got:?}");
+            assert!(
+                got.as_ref().unwrap_err().to_string().contains("singular"),
+                "{got:?}"
+            );
             continue;
         }
         let alone = ev.evaluate(case).unwrap();

@@ -59,7 +59,7 @@ fn passive_with(
     };
     let make = || {
         let mut e = ev.clone();
-        move |v: &[f64]| e.evaluate(v).map(|m| m[0])
+        move |v: &[f64]| e.evaluate(v).map(|m| m[0]).map_err(|e| e.to_string())
     };
     (optimize::minimize(&space, &settings, &make).unwrap(), ev)
 }
