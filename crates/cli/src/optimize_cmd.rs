@@ -141,11 +141,13 @@ fn run_passive(
     };
     let make = || {
         let mut e = evaluator.clone();
-        move |v: &[f64]| e.evaluate(v).map(|m| m[0])
+        move |v: &[f64]| e.evaluate(v).map(|m| m[0]).map_err(|e| e.to_string())
     };
     let o = optimize::minimize(&space, &search, &make).map_err(|e| {
         let help = match e {
-            optimize::OptimizeError::Settings(_) | optimize::OptimizeError::Bound(_) => "",
+            optimize::OptimizeError::Settings(_)
+            | optimize::OptimizeError::Bound(_)
+            | optimize::OptimizeError::Threads(_) => "",
             optimize::OptimizeError::Nowhere { .. } => {
                 "\n  = help: narrow the --vary intervals, or check the metric with `sulky sweep` at one point"
             }

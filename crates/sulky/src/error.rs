@@ -17,7 +17,7 @@ pub enum Error {
     /// A parameter that does not exist, or a value it cannot take (or that a parameter defined
     /// from it cannot be computed with).
     #[error("{0}")]
-    Parameter(String),
+    Parameter(#[from] sulky_model::ParameterError),
     /// The request would take more memory than the budget (the figure and the alternative).
     #[error("{0}")]
     TooLarge(String),
@@ -51,7 +51,7 @@ pub enum Error {
     Bound(#[from] sulky_study::BoundError),
     /// The sweep could not run (its worker threads could not start).
     #[error("{0}")]
-    Sweep(String),
+    Sweep(#[from] sulky_study::ThreadsError),
     /// A sweep or optimisation that cannot be set up on this model: a metric it cannot
     /// evaluate, a name that is not a parameter, a dense path above the memory budget.
     #[error("{0}")]
