@@ -11,7 +11,9 @@
 //! (first order, `E·y' = f(t, y)`) and [`SecondOrder`] (the residual form); the studies
 //! (`sulky-study`) read the forcing split and the matrices for their fast paths. The linear
 //! algebra under it ([`linalg`]: small dense LU; [`sparse`] and [`factor`]: fixed-pattern
-//! sparse matrices and their factorisation) is shared by those crates.
+//! sparse matrices and their factorisation) is shared by those crates, and
+//! [`linalg::complex`] solves the complex systems K − ω²M + iωC of steady states and
+//! frequency responses.
 //!
 //! | module | what |
 //! |---|---|

@@ -1,6 +1,9 @@
 //! Small dense linear algebra: row-major square matrices and an LU factorisation with partial
 //! pivoting that factors and solves in place, so a solver allocates its matrices once and never
-//! inside a step.
+//! inside a step; and [`complex`], the one solver of complex systems (the dynamic stiffness
+//! K − ω²M + iωC of steady states and frequency responses).
+
+pub mod complex;
 
 /// A dense square matrix, row-major.
 #[derive(Clone, Debug, PartialEq)]
@@ -215,9 +218,10 @@ fn rows_times(a: &[f64], cols: usize, x: &[f64], out: &mut [f64]) {
 pub struct Singular {
     /// The column whose pivot vanished.
     pub column: usize,
-    /// The pivot found.
+    /// The pivot found (its modulus, for a complex matrix).
     pub pivot: f64,
-    /// The matrix's ∞-norm, for scale.
+    /// What the pivot was measured against: the matrix's ∞-norm for [`Lu`], the size of the
+    /// entries before cancellation for [`complex::ComplexLu`].
     pub norm: f64,
 }
 
