@@ -6,14 +6,15 @@
 //! (K − ω²M + iωC)⁻¹ F, times (iω)ᵏ for its k-th rate: a transmissibility when u and y are both
 //! displacements, a receptance (displacement per force) when u is a force.
 //!
-//! [`FrfSolver`] allocates the complex matrix, the right-hand side, the pivots and the faer
-//! scratch space once; each frequency is one LU factorisation with partial pivoting and one
-//! solve in that workspace, with no allocation. A pivot that vanishes (an undamped resonance
-//! hit exactly, or a rigid-body mode at 0 Hz) is an error naming the frequency, never a NaN.
+//! [`FrfSolver`] allocates the complex matrix, the right-hand side and the solver's workspace
+//! once ([`sulky_system::linalg::complex::ComplexLu`], the solver the sweeps use too); each
+//! frequency is one LU factorisation with partial pivoting and one solve in that workspace,
+//! with no allocation. A pivot that vanishes against the size of K − ω²M + iωC before
+//! cancellation (an undamped resonance hit exactly, or a rigid-body mode at 0 Hz) is an error
+//! naming the frequency, never a NaN.
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::lu::partial_pivoting::{factor, solve};
-use faer::{Mat, Par, c64};
+use faer::c64;
+use sulky_system::linalg::complex::{ComplexLu, column_major, dynamic_scale};
 
 use sulky_mech::Equations;
 use sulky_model::Model;
@@ -152,21 +153,20 @@ pub struct Combination {
 
 /// A reusable frequency-response evaluator for one input and one output.
 pub struct FrfSolver {
-    m: Mat<f64>,
-    c: Mat<f64>,
-    k: Mat<f64>,
+    /// M, C, K column-major (the solver's layout), copied once.
+    m: Vec<f64>,
+    c: Vec<f64>,
+    k: Vec<f64>,
     /// ∂F/∂u, ∂F/∂u', ∂F/∂u''.
     b: [Vec<f64>; 3],
     output: usize,
     order: u8,
     /// A combined output instead of one coordinate ([`FrfSolver::with_combination`]).
     combination: Option<Combination>,
-    z: Mat<c64>,
-    rhs: Mat<c64>,
-    perm: Vec<usize>,
-    perm_inv: Vec<usize>,
-    scratch: MemBuffer,
-    norms: [f64; 3],
+    /// K − ω²M + iωC (column-major) and the right-hand side, then the solution.
+    z: Vec<c64>,
+    rhs: Vec<c64>,
+    lu: ComplexLu,
     names: Vec<String>,
 }
 
@@ -231,25 +231,17 @@ impl FrfSolver {
         }
         let d = system.dense();
         let n = system.len();
-        let req = StackReq::any_of(&[
-            factor::lu_in_place_scratch::<usize, c64>(n, n, Par::Seq, Default::default()),
-            solve::solve_in_place_scratch::<usize, c64>(n, 1, Par::Seq),
-        ]);
-        let norms = [d.k.norm_l2(), d.c.norm_l2(), d.m.norm_l2()];
         Ok(FrfSolver {
-            m: d.m,
-            c: d.c,
-            k: d.k,
+            m: column_major(d.m.as_ref()),
+            c: column_major(d.c.as_ref()),
+            k: column_major(d.k.as_ref()),
             b: columns.columns.clone(),
             output: index,
             order: order as u8,
             combination: None,
-            z: Mat::zeros(n, n),
-            rhs: Mat::zeros(n, 1),
-            perm: vec![0; n],
-            perm_inv: vec![0; n],
-            scratch: MemBuffer::new(req),
-            norms,
+            z: vec![c64::new(0.0, 0.0); n * n],
+            rhs: vec![c64::new(0.0, 0.0); n],
+            lu: ComplexLu::new(n),
             names: system.coordinates.clone(),
         })
     }
@@ -309,39 +301,24 @@ impl FrfSolver {
     /// The response at angular frequency `omega` (rad/s): one factorisation and one solve in
     /// the preallocated workspace.
     pub fn response(&mut self, omega: f64) -> Result<c64, ModalError> {
-        let n = self.k.nrows();
+        let n = self.lu.n();
         let w2 = omega * omega;
-        for j in 0..n {
-            for i in 0..n {
-                self.z[(i, j)] =
-                    c64::new(self.k[(i, j)] - w2 * self.m[(i, j)], omega * self.c[(i, j)]);
-            }
+        for (z, ((k, m), c)) in self
+            .z
+            .iter_mut()
+            .zip(self.k.iter().zip(&self.m).zip(&self.c))
+        {
+            *z = c64::new(k - w2 * m, omega * c);
         }
         for i in 0..n {
-            self.rhs[(i, 0)] = c64::new(self.b[0][i] - w2 * self.b[2][i], omega * self.b[1][i]);
+            self.rhs[i] = c64::new(self.b[0][i] - w2 * self.b[2][i], omega * self.b[1][i]);
         }
-        let stack = MemStack::new(&mut self.scratch);
-        let (_, perm) = factor::lu_in_place(
-            self.z.as_mut(),
-            &mut self.perm,
-            &mut self.perm_inv,
-            Par::Seq,
-            stack,
-            Default::default(),
-        );
-        // A pivot at rounding level relative to ‖K − ω²M + iωC‖ means a singular matrix.
-        let size = self.norms[0] + omega * self.norms[1] + w2 * self.norms[2];
-        let tiny = 1e-13 * size;
-        if let Some(i) =
-            (0..n).find(|&i| self.z[(i, i)].norm().is_nan() || self.z[(i, i)].norm() <= tiny)
-        {
-            return Err(self.singular(omega, i));
+        let scale = dynamic_scale(&self.m, &self.c, &self.k, omega);
+        if let Err(e) = self.lu.factor_solve(&mut self.z, &mut self.rhs, scale) {
+            return Err(self.singular(omega, e.column));
         }
-        let z = self.z.as_ref();
-        let stack = MemStack::new(&mut self.scratch);
-        solve::solve_in_place(z, z, perm, self.rhs.as_mut(), Par::Seq, stack);
         let iw = c64::new(0.0, omega);
-        let mut y = self.rhs[(self.output, 0)];
+        let mut y = self.rhs[self.output];
         if let Some(c) = &self.combination {
             // The input's own terms, then (w₀ + iω w₁ − ω² w₂)·X per coordinate.
             y = c64::new(c.direct[0] - w2 * c.direct[2], omega * c.direct[1]);
@@ -350,7 +327,7 @@ impl FrfSolver {
                     c.weights[0][i] - w2 * c.weights[2][i],
                     omega * c.weights[1][i],
                 );
-                y += w * self.rhs[(i, 0)];
+                y += w * self.rhs[i];
             }
         } else {
             for _ in 0..self.order {

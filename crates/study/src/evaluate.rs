@@ -29,7 +29,6 @@ mod case;
 // simulation per case.
 mod fast_amplitude;
 mod fast_transient;
-pub(crate) use case::complex_solve;
 
 /// The memory of the dense fast paths for n coordinates: complex n×n matrices and the exact
 /// discretisation of 2n states (a few matrices each).

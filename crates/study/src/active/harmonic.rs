@@ -1,6 +1,8 @@
 //! The harmonic actuator: a·sin ωt + b·cos ωt at the excitation frequency, chosen from the
 //! steady state X = X_p + h·F̂ by a second-order cone program.
 
+use sulky_system::linalg::complex::ComplexLu;
+
 use super::*;
 use crate::conic::{Cone, Conic};
 
@@ -42,7 +44,7 @@ impl Setup<'_> {
                     phasor(sa, cb)
                 })
                 .collect();
-            let x = complex_solve(n, a, f).ok_or_else(|| singular(w))?;
+            let x = solve_dynamic(a, f).ok_or_else(|| singular(w))?;
             out.push((w, self.rate(x[i], w)));
         }
         Ok(out)
@@ -123,8 +125,7 @@ impl Setup<'_> {
                 )
             })
             .collect();
-        let hx =
-            complex_solve(n, dynamic_stiffness(&m, &c, &k, w0), b).ok_or_else(|| singular(w0))?;
+        let hx = solve_dynamic(dynamic_stiffness(&m, &c, &k, w0), b).ok_or_else(|| singular(w0))?;
         let h = self.rate(hx[self.objective.coordinate], w0);
         if h.norm() == 0.0 {
             return Err(error(
@@ -238,24 +239,31 @@ impl Setup<'_> {
     }
 }
 
-/// K − ω²M + iωC, row-major.
+/// A = K − ω²M + iωC column-major (the complex solver's layout), with the size of its
+/// entries before cancellation, max |K_rs| + ω²|M_rs| + ω|C_rs|.
 fn dynamic_stiffness(
     m: &sulky_system::linalg::Dense,
     c: &sulky_system::linalg::Dense,
     k: &sulky_system::linalg::Dense,
     w: f64,
-) -> Vec<C> {
+) -> (Vec<C>, f64) {
     let n = m.n();
-    let mut a = Vec::with_capacity(n * n);
+    let mut a = vec![C::new(0.0, 0.0); n * n];
+    let mut scale = 0.0f64;
     for r in 0..n {
         for s in 0..n {
-            a.push(C::new(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]));
+            a[r + s * n] = C::new(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]);
+            scale = scale.max(k[(r, s)].abs() + w * w * m[(r, s)].abs() + w * c[(r, s)].abs());
         }
     }
-    a
+    (a, scale)
 }
 
-/// Solves A x = b (complex, partial pivoting; the sweep's solver); None when A is singular.
-fn complex_solve(n: usize, mut a: Vec<C>, mut b: Vec<C>) -> Option<Vec<C>> {
-    crate::evaluate::complex_solve(n, &mut a, &mut b, 0.0).then_some(b)
+/// Solves A x = b for A from [`dynamic_stiffness`] (the sweeps' complex solver); None when
+/// A is singular.
+fn solve_dynamic((mut a, scale): (Vec<C>, f64), mut b: Vec<C>) -> Option<Vec<C>> {
+    ComplexLu::new(b.len())
+        .factor_solve(&mut a, &mut b, scale)
+        .ok()?;
+    Some(b)
 }

@@ -2,6 +2,8 @@
 //! the metrics' tapes over its output, the steady state from a fit of the forcing on
 //! [1, t, sin ω_j t, cos ω_j t] and one complex solve per frequency, and the modal metrics.
 
+use sulky_system::linalg::complex::ComplexLu;
+
 use super::*;
 
 impl Evaluator {
@@ -243,12 +245,14 @@ impl Evaluator {
             );
         }
         let mut total = vec![[0.0; 3]; n];
+        // K − ω²M + iωC column-major, the complex solver's layout.
         let mut a = vec![c64::new(0.0, 0.0); n * n];
         let mut b = vec![c64::new(0.0, 0.0); n];
+        let mut lu = ComplexLu::new(n);
         for (j, &w) in h.frequencies.iter().enumerate() {
             for r in 0..n {
                 for s in 0..n {
-                    a[r * n + s] = c64::new(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]);
+                    a[r + s * n] = c64::new(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]);
                 }
                 // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
                 let (sa, cb) = (coefficient(r, 2 + 2 * j), coefficient(r, 3 + 2 * j));
@@ -261,7 +265,7 @@ impl Evaluator {
                     k[(r, s)].abs() + w * w * m[(r, s)].abs() + w * c[(r, s)].abs()
                 })
                 .fold(0.0, f64::max);
-            if !complex_solve(n, &mut a, &mut b, scale) {
+            if lu.factor_solve(&mut a, &mut b, scale).is_err() {
                 return Err(format!(
                     "amplitude(...): K − ω²M + iωC is singular at ω = {w} rad/s (undamped resonance, or a coordinate with no restoring force): the steady state is unbounded"
                 ));
@@ -304,52 +308,4 @@ impl Evaluator {
             .min_by(f64::total_cmp);
         Ok((max_re, min_zeta))
     }
-}
-
-/// Solves A x = b in place (complex, partial pivoting); false when A is singular: a pivot at
-/// or below 1e-14·n·`scale`, where `scale` is the size of A's entries before cancellation.
-pub(crate) fn complex_solve(n: usize, a: &mut [c64], b: &mut [c64], scale: f64) -> bool {
-    // Pivots are compared by squared magnitude (the same order as the magnitude, no square
-    // roots).
-    let norm = a.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr())).sqrt();
-    let tiny = 1e-14 * norm.max(scale) * n as f64;
-    let zero = c64::new(0.0, 0.0);
-    for col in 0..n {
-        let mut p = col;
-        for i in col + 1..n {
-            if a[i * n + col].norm_sqr() > a[p * n + col].norm_sqr() {
-                p = i;
-            }
-        }
-        let piv = a[p * n + col];
-        if norm == 0.0 || piv.norm_sqr() <= tiny * tiny {
-            return false;
-        }
-        if p != col {
-            for s in 0..n {
-                a.swap(p * n + s, col * n + s);
-            }
-            b.swap(p, col);
-        }
-        for r in col + 1..n {
-            let f = a[r * n + col] / a[col * n + col];
-            if f == zero {
-                continue;
-            }
-            for s in col..n {
-                let v = f * a[col * n + s];
-                a[r * n + s] -= v;
-            }
-            let v = f * b[col];
-            b[r] -= v;
-        }
-    }
-    for r in (0..n).rev() {
-        let mut acc = b[r];
-        for s in r + 1..n {
-            acc -= a[r * n + s] * b[s];
-        }
-        b[r] = acc / a[r * n + r];
-    }
-    true
 }

@@ -18,8 +18,7 @@ use std::collections::HashMap;
 use sulky_expr::{BatchWorkspace, Expr, Leaf, Pool, Tape};
 use sulky_mech::Equations;
 use sulky_modal::c64;
-
-use crate::evaluate::complex_solve;
+use sulky_system::linalg::complex::ComplexLu;
 
 /// Cases evaluated together by one batched tape evaluation.
 pub(crate) const LANES: usize = 64;
@@ -27,7 +26,8 @@ pub(crate) const LANES: usize = 64;
 /// The most coordinates for which the amplitudes are written in closed form (Cramer's rule),
 /// so that the batched tape computes them too. Cramer's rule is forward stable for 2×2
 /// systems (Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., §1.10.1) but not
-/// beyond; larger models solve K − ω²M + iωC with partial pivoting case by case.
+/// beyond; larger models solve K − ω²M + iωC with partial pivoting case by case
+/// ([`ComplexLu`]).
 const CLOSED_FORM_LIMIT: usize = 2;
 
 /// The golden-ratio sample times (fractions of the window) the forcing is read at, and the
@@ -69,9 +69,12 @@ pub(crate) struct Family {
     /// Whether the amplitudes come from the tape in closed form (Cramer's rule, n ≤ 2) rather
     /// than from a complex solve per case.
     closed: bool,
-    /// Per-case scratch: the complex matrix and right-hand side.
+    /// Per-case scratch: the complex matrix (column-major) and right-hand side, the solver's
+    /// workspace, and the entries' sizes before cancellation.
     a: Vec<c64>,
     b: Vec<c64>,
+    lu: ComplexLu,
+    size: Vec<f64>,
 }
 
 impl Family {
@@ -211,6 +214,8 @@ impl Family {
             closed,
             a: vec![c64::new(0.0, 0.0); n * n],
             b: vec![c64::new(0.0, 0.0); n],
+            lu: ComplexLu::new(n),
+            size: vec![0.0; n * n],
         })
     }
 
@@ -274,8 +279,12 @@ impl Family {
     /// The largest |K_rs| + ω²|M_rs| + ω|C_rs| of lane `lane`: the size of the dynamic
     /// stiffness before its parts cancel.
     pub(crate) fn scale(&self, lane: usize, w: f64) -> f64 {
-        let n = self.n;
-        let mut size = vec![0.0f64; n * n];
+        self.scale_in(lane, w, &mut vec![0.0; self.n * self.n])
+    }
+
+    /// [`Family::scale`] with the entries' sizes summed in `size` (n², overwritten).
+    fn scale_in(&self, lane: usize, w: f64, size: &mut [f64]) -> f64 {
+        size.fill(0.0);
         let mut k = 0;
         for (entries, factor) in [
             (&self.m_entries, w * w),
@@ -283,11 +292,11 @@ impl Family {
             (&self.k_entries, 1.0),
         ] {
             for &(r, s) in entries {
-                size[r * n + s] += factor * self.out[k * LANES + lane].abs();
+                size[r * self.n + s] += factor * self.out[k * LANES + lane].abs();
                 k += 1;
             }
         }
-        size.into_iter().fold(0.0, f64::max)
+        size.iter().copied().fold(0.0, f64::max)
     }
 
     /// Why lane `lane` has no steady state in closed form, if it has none: a ramp in the
@@ -353,18 +362,19 @@ impl Family {
         }
         amplitudes.fill(0.0);
         for (j, &w) in self.frequencies.iter().enumerate() {
+            // K − ω²M + iωC, column-major.
             self.a.fill(c64::new(0.0, 0.0));
             let mut k = 0;
             for &(r, s) in &self.m_entries {
-                self.a[r * n + s].re -= w * w * output(k);
+                self.a[r + s * n].re -= w * w * output(k);
                 k += 1;
             }
             for &(r, s) in &self.c_entries {
-                self.a[r * n + s].im += w * output(k);
+                self.a[r + s * n].im += w * output(k);
                 k += 1;
             }
             for &(r, s) in &self.k_entries {
-                self.a[r * n + s].re += output(k);
+                self.a[r + s * n].re += output(k);
                 k += 1;
             }
             for r in 0..n {
@@ -372,8 +382,14 @@ impl Family {
                 let (sa, cb) = (coefficient(r, 2 + 2 * j), coefficient(r, 3 + 2 * j));
                 self.b[r] = c64::new(cb, -sa);
             }
-            let scale = self.scale(lane, w);
-            if !complex_solve(n, &mut self.a, &mut self.b, scale) {
+            let mut size = std::mem::take(&mut self.size);
+            let scale = self.scale_in(lane, w, &mut size);
+            self.size = size;
+            if self
+                .lu
+                .factor_solve(&mut self.a, &mut self.b, scale)
+                .is_err()
+            {
                 return Err(singular(w));
             }
             for (a, &i) in amplitudes.iter_mut().zip(&self.needed) {

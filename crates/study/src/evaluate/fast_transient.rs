@@ -32,10 +32,10 @@
 
 use sulky_expr::{Expr, Func, Leaf, Node, Pool};
 use sulky_modal::c64;
+use sulky_system::linalg::complex::ComplexLu;
 use sulky_system::linalg::{Dense, Lu};
 
 use super::fast_amplitude::Family;
-use crate::evaluate::complex_solve;
 
 /// A metric part that is linear in the state: g·[q, q'] + g₀, its absolute value (`peak`
 /// only), reduced by maximum or root mean square.
@@ -249,10 +249,15 @@ impl Transient {
         xp0[..n].copy_from_slice(&q_static);
         let frequencies = family.frequencies();
         let mut responses = Vec::with_capacity(frequencies.len());
+        let mut solver = ComplexLu::new(n);
         for (j, &w) in frequencies.iter().enumerate() {
+            // K − ω²M + iωC column-major (m, c, k are row-major).
             let mut dyn_a = vec![c64::new(0.0, 0.0); n * n];
-            for e in 0..n * n {
-                dyn_a[e] = c64::new(k[e] - w * w * m[e], w * c[e]);
+            for r in 0..n {
+                for s in 0..n {
+                    let e = r * n + s;
+                    dyn_a[r + s * n] = c64::new(k[e] - w * w * m[e], w * c[e]);
+                }
             }
             // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
             let mut x: Vec<c64> = (0..n)
@@ -264,9 +269,9 @@ impl Transient {
                     c64::new(cb, -sa)
                 })
                 .collect();
-            if !complex_solve(n, &mut dyn_a, &mut x, family.scale(lane, w)) {
-                return None;
-            }
+            solver
+                .factor_solve(&mut dyn_a, &mut x, family.scale(lane, w))
+                .ok()?;
             for i in 0..n {
                 xp0[i] += x[i].re;
                 xp0[n + i] -= w * x[i].im;
