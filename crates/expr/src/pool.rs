@@ -166,8 +166,8 @@ pub struct Pool {
     index: hashbrown::HashTable<Expr>,
     names: Vec<String>,
     name_index: FastMap<String, Name>,
-    /// The tabulated functions, by [`TableId`].
-    tables: Vec<Arc<Table>>,
+    /// The tabulated functions, by [`TableId`] (their constructors are in `table.rs`).
+    pub(crate) tables: Vec<Arc<Table>>,
     /// The table [`Pool::diff`] memoises in, kept so each call need not allocate one.
     pub(crate) diff_memo: FastMap<Expr, Expr>,
     /// Operands the sum and product constructors have flattened so far (each is hashed,
@@ -223,47 +223,7 @@ impl Pool {
         &self.names[name.0 as usize]
     }
 
-    /// Stores a tabulated function; [`Pool::table`] builds its nodes.
-    pub fn add_table(&mut self, table: Arc<Table>) -> TableId {
-        // The same table loaded twice (two models compared in one pool) is one table.
-        if let Some(i) = self
-            .tables
-            .iter()
-            .position(|t| Arc::ptr_eq(t, &table) || **t == *table)
-        {
-            return TableId(i as u32);
-        }
-        self.tables.push(table);
-        TableId(self.tables.len() as u32 - 1)
-    }
-
-    /// The tabulated function behind a handle.
-    pub fn table_data(&self, id: TableId) -> &Arc<Table> {
-        &self.tables[id.0 as usize]
-    }
-
-    /// Every tabulated function, by [`TableId`] order.
-    pub fn tables(&self) -> &[Arc<Table>] {
-        &self.tables
-    }
-
-    /// The `order`-th derivative of the table `id` at `arg`: zero above the interpolation's
-    /// degree, folded when `arg` is a number inside the table's range.
-    pub fn table(&mut self, id: TableId, order: u8, arg: Expr) -> Expr {
-        let data = &self.tables[id.0 as usize];
-        if order > data.interpolation().degree() {
-            return self.num(0.0);
-        }
-        if let Some(x) = self.as_num(arg) {
-            let v = data.eval(x, order);
-            if v.is_finite() {
-                return self.num(v);
-            }
-        }
-        self.intern(Node::Table(id, order, arg))
-    }
-
-    fn intern(&mut self, node: Node) -> Expr {
+    pub(crate) fn intern(&mut self, node: Node) -> Expr {
         let hash = hash_node(&node);
         let nodes = &self.nodes;
         if let Some(&e) = self

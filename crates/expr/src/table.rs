@@ -21,6 +21,9 @@
 //! extrapolating silently.
 
 use std::fmt;
+use std::sync::Arc;
+
+use crate::pool::{Expr, Node, Pool, TableId};
 
 /// How a [`Table`] passes between its samples.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -231,6 +234,48 @@ impl Table {
             3 => 6.0 * c3,
             _ => 0.0,
         }
+    }
+}
+
+impl Pool {
+    /// Stores a tabulated function; [`Pool::table`] builds its nodes.
+    pub fn add_table(&mut self, table: Arc<Table>) -> TableId {
+        // The same table loaded twice (two models compared in one pool) is one table.
+        if let Some(i) = self
+            .tables
+            .iter()
+            .position(|t| Arc::ptr_eq(t, &table) || **t == *table)
+        {
+            return TableId(i as u32);
+        }
+        self.tables.push(table);
+        TableId(self.tables.len() as u32 - 1)
+    }
+
+    /// The tabulated function behind a handle.
+    pub fn table_data(&self, id: TableId) -> &Arc<Table> {
+        &self.tables[id.0 as usize]
+    }
+
+    /// Every tabulated function, by [`TableId`] order.
+    pub fn tables(&self) -> &[Arc<Table>] {
+        &self.tables
+    }
+
+    /// The `order`-th derivative of the table `id` at `arg`: zero above the interpolation's
+    /// degree, folded when `arg` is a number inside the table's range.
+    pub fn table(&mut self, id: TableId, order: u8, arg: Expr) -> Expr {
+        let data = &self.tables[id.0 as usize];
+        if order > data.interpolation().degree() {
+            return self.num(0.0);
+        }
+        if let Some(x) = self.as_num(arg) {
+            let v = data.eval(x, order);
+            if v.is_finite() {
+                return self.num(v);
+            }
+        }
+        self.intern(Node::Table(id, order, arg))
     }
 }
 
