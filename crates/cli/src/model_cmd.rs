@@ -363,10 +363,18 @@ fn matrix_json(eq: &Equations, m: &SymbolicMatrix) -> Value {
     json!({"format": "triplets", "shape": [m.n, m.n], "rows": rows, "cols": cols, "values": values})
 }
 
+/// M, C or K as dense rows (faer's matrix from [`NumericMatrix::dense`], row by row).
+fn dense_rows(m: &NumericMatrix) -> Vec<Vec<f64>> {
+    let d = m.dense();
+    (0..d.nrows())
+        .map(|i| (0..d.ncols()).map(|j| d[(i, j)]).collect())
+        .collect()
+}
+
 /// Numbers: dense rows for small models, sparse triplets above the limit.
 fn numbers_json(m: &NumericMatrix) -> Value {
     if m.n <= DENSE_LIMIT {
-        return json!(m.dense());
+        return json!(dense_rows(m));
     }
     let t = m.triplets();
     json!({
@@ -458,7 +466,7 @@ pub(crate) fn eom_text(
                     sulky_model::UnitSystem::None => "in the model's own units (units: none)",
                 };
                 out += &format!("\n{name} {units}:\n");
-                for row in m.dense() {
+                for row in dense_rows(m) {
                     let cells: Vec<String> = row.iter().map(|&v| short_number(v)).collect();
                     out += &format!("  [{}]\n", cells.join(", "));
                 }
@@ -699,8 +707,7 @@ fn linearised_text(l: &sulky_mech::Linearised) -> String {
             ("C", &l.matrices.c),
             ("K", &l.matrices.k),
         ] {
-            let rows: Vec<String> = m
-                .dense()
+            let rows: Vec<String> = dense_rows(m)
                 .iter()
                 .map(|r| {
                     r.iter()

@@ -32,12 +32,13 @@ pub struct NumericMatrix {
 }
 
 impl NumericMatrix {
-    /// The dense form (for small models).
-    pub fn dense(&self) -> Vec<Vec<f64>> {
-        let mut out = vec![vec![0.0; self.n]; self.n];
+    /// The dense form (for small models), as faer's `Mat<f64>`, the dense matrix type every
+    /// crate hands out; the rows themselves stay the form for large models.
+    pub fn dense(&self) -> faer::Mat<f64> {
+        let mut out = faer::Mat::zeros(self.n, self.n);
         for (i, row) in self.rows.iter().enumerate() {
             for &(j, v) in row {
-                out[i][j] = v;
+                out[(i, j)] = v;
             }
         }
         out
@@ -500,6 +501,14 @@ impl NumericMatrices {
 impl NumericMatrix {
     /// The dense form, for matrices up to 2,000 rows.
     fn dense_if_small(&self) -> Option<Vec<Vec<f64>>> {
-        (self.n <= 2000).then(|| self.dense())
+        (self.n <= 2000).then(|| {
+            let mut out = vec![vec![0.0; self.n]; self.n];
+            for (i, row) in self.rows.iter().enumerate() {
+                for &(j, v) in row {
+                    out[i][j] = v;
+                }
+            }
+            out
+        })
     }
 }

@@ -326,11 +326,11 @@ mod tests {
         // About the bottom: M = m l², K = m g l cos 0; about theta = 0.3: K = m g l cos 0.3 and
         // a static residual m g l sin 0.3 (not an equilibrium).
         let lin = eq.linearise(&[]).unwrap();
-        assert!((lin.matrices.m.dense()[0][0] - 2.0 * 0.25).abs() < 1e-15);
-        assert!((lin.matrices.k.dense()[0][0] - 2.0 * 9.81 * 0.5).abs() < 1e-12);
+        assert!((lin.matrices.m.dense()[(0, 0)] - 2.0 * 0.25).abs() < 1e-15);
+        assert!((lin.matrices.k.dense()[(0, 0)] - 2.0 * 9.81 * 0.5).abs() < 1e-12);
         assert!(lin.static_residual[0].abs() < 1e-15);
         let lin = eq.linearise(&[("theta".to_string(), 0.3)]).unwrap();
-        assert!((lin.matrices.k.dense()[0][0] - 2.0 * 9.81 * 0.5 * 0.3f64.cos()).abs() < 1e-12);
+        assert!((lin.matrices.k.dense()[(0, 0)] - 2.0 * 9.81 * 0.5 * 0.3f64.cos()).abs() < 1e-12);
         assert!((lin.static_residual[0] - 2.0 * 9.81 * 0.5 * 0.3f64.sin()).abs() < 1e-12);
         assert!(
             eq.linearise(&[("phi".to_string(), 1.0)])

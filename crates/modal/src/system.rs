@@ -1,7 +1,7 @@
 //! The linear system a modal analysis works on: M, C, K with coordinate labels, how the inputs
 //! enter, each component's share of the matrices, and where the numbers came from.
 
-use faer::Mat;
+use faer::{Mat, MatRef};
 use sulky_mech::{
     ComponentMatrices, InputColumns, NumericMatrices, NumericMatrix, OperatingPoint,
     component_matrices, derive,
@@ -194,31 +194,29 @@ impl System {
         Ok(system)
     }
 
-    /// A system from dense matrices given row by row (rows and columns in coordinate order),
-    /// with no inputs and no components.
+    /// A system from dense matrices (rows and columns in coordinate order), with no inputs
+    /// and no components.
     pub fn from_dense(
         name: &str,
         coordinates: &[&str],
-        m: &[Vec<f64>],
-        c: &[Vec<f64>],
-        k: &[Vec<f64>],
+        m: MatRef<'_, f64>,
+        c: MatRef<'_, f64>,
+        k: MatRef<'_, f64>,
     ) -> Result<System, ModalError> {
         let n = coordinates.len();
-        let sparse = |label: &str, rows: &[Vec<f64>]| -> Result<NumericMatrix, ModalError> {
-            if rows.len() != n || rows.iter().any(|r| r.len() != n) {
+        let sparse = |label: &str, a: MatRef<'_, f64>| -> Result<NumericMatrix, ModalError> {
+            if a.nrows() != n || a.ncols() != n {
                 return Err(ModalError::Shape(format!(
                     "{label} must be {n} × {n} (one row and column per coordinate)"
                 )));
             }
             Ok(NumericMatrix {
                 n,
-                rows: rows
-                    .iter()
-                    .map(|r| {
-                        r.iter()
-                            .enumerate()
-                            .filter(|&(_, &v)| v != 0.0)
-                            .map(|(j, &v)| (j, v))
+                rows: (0..n)
+                    .map(|i| {
+                        (0..n)
+                            .map(|j| (j, a[(i, j)]))
+                            .filter(|&(_, v)| v != 0.0)
                             .collect()
                     })
                     .collect(),
@@ -318,19 +316,10 @@ impl System {
 
     /// The dense matrices.
     pub(crate) fn dense(&self) -> Dense {
-        let to = |a: &NumericMatrix| {
-            let mut out = Mat::zeros(a.n, a.n);
-            for (i, row) in a.rows.iter().enumerate() {
-                for &(j, v) in row {
-                    out[(i, j)] = v;
-                }
-            }
-            out
-        };
         Dense {
-            m: to(&self.matrices.m),
-            c: to(&self.matrices.c),
-            k: to(&self.matrices.k),
+            m: self.matrices.m.dense(),
+            c: self.matrices.c.dense(),
+            k: self.matrices.k.dense(),
         }
     }
 

@@ -5,12 +5,12 @@
 use std::path::Path;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use sulky_mech::{Assembled, Equations, OperatingPoint, derive};
+use sulky_mech::{Assembled, Equations, NumericMatrix, OperatingPoint, derive};
 use sulky_modal::{FrfSolver, System};
 use sulky_system::Mechanical;
 
 use crate::error::{Error, Result};
-use crate::results::{Matrices, Mck, Modes, Simulation, SparseMatrices, dense, sparse};
+use crate::results::{Matrices, Mck, Modes, Simulation, SparseMatrices, sparse};
 use crate::studies::{OptimizeOptions, Sweep, SweepOptions};
 use crate::{Comparison, Complex64, Equilibrium, ModalOptions, Optimum, SimulateOptions};
 
@@ -239,7 +239,10 @@ impl Model {
             )));
         }
         let mut st = self.lock();
-        Ok(Mck::of(&Model::system(&mut st, &self.file)?, dense))
+        Ok(Mck::of(
+            &Model::system(&mut st, &self.file)?,
+            NumericMatrix::dense,
+        ))
     }
 
     /// Numeric M, C and K as sparse matrices (compressed columns), for a model of any size.

@@ -51,16 +51,6 @@ impl<T> Mck<T> {
     }
 }
 
-pub(crate) fn dense(m: &NumericMatrix) -> Mat<f64> {
-    let mut out = Mat::zeros(m.n, m.n);
-    for (i, row) in m.rows.iter().enumerate() {
-        for &(j, v) in row {
-            out[(i, j)] = v;
-        }
-    }
-    out
-}
-
 pub(crate) fn sparse(m: &NumericMatrix) -> SparseColMat<usize, f64> {
     let entries: Vec<Triplet<usize, usize, f64>> = m
         .rows

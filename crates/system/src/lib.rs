@@ -72,7 +72,7 @@ mod system;
 
 pub use error::{CompileError, EvalError, ProblemError};
 pub use linear_rhs::{LinearRhs, Wave};
-pub use mechanical::{Lti, Mechanical};
+pub use mechanical::{DenseMatrices, Lti, Mechanical};
 /// The most memory one computation's matrices may take (1 GiB): a form whose matrices would
 /// need more is refused before it allocates, with the figure.
 pub use sulky_mech::MEMORY_BUDGET;

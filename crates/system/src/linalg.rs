@@ -2,6 +2,10 @@
 //! pivoting that factors and solves in place, so a solver allocates its matrices once and never
 //! inside a step; and [`complex`], the one solver of complex systems (the dynamic stiffness
 //! K − ω²M + iωC of steady states and frequency responses).
+//!
+//! These are this crate's kernels and the integrators' (`sulky-ode` reads [`Dense`] and
+//! [`Rect`] in [`crate::Lti`], [`crate::LinearRhs`] and the forcing fit). Dense M, C and K leave
+//! the crate as faer's `Mat<f64>` ([`crate::Mechanical::matrices`]), the workspace's dense type.
 
 pub mod complex;
 

@@ -30,6 +30,7 @@
 //! and error messages still come from the full tapes. The reduced form's A and B are applied
 //! by their nonzero entries.
 
+use faer::Mat;
 use sulky_expr::{Expr, Leaf, Pool, Tape, TapeWorkspace};
 use sulky_mech::Equations;
 use sulky_model::ParameterDefinitions;
@@ -45,6 +46,9 @@ use crate::system::{JacobianWork, SecondOrder, System};
 mod reduction;
 
 use reduction::{ExpandWork, Mode, SplitTerm};
+
+/// Dense M, C and K as faer's matrices, in this order ([`Mechanical::matrices`]).
+pub type DenseMatrices = (Mat<f64>, Mat<f64>, Mat<f64>);
 
 /// A linear time-invariant form x' = A·x + B·g(t).
 #[derive(Clone, Debug, PartialEq)]
@@ -649,8 +653,8 @@ impl Mechanical {
         matches!(self.mode, Mode::Descriptor(_))
     }
 
-    /// M, C and K of a linear model at the current parameter values (dense).
-    pub fn matrices(&mut self) -> Result<(Dense, Dense, Dense), CompileError> {
+    /// M, C and K of a linear model at the current parameter values, as faer's dense matrices.
+    pub fn matrices(&mut self) -> Result<DenseMatrices, CompileError> {
         if !self.linear {
             return Err(CompileError::Nonlinear);
         }
@@ -659,7 +663,7 @@ impl Mechanical {
             .map_err(|e| CompileError::Model(e.0))?;
         self.fill_tangent(0.0, &zero, &zero, &zero)
             .map_err(|e| CompileError::Model(e.0))?;
-        Ok((self.m.to_dense(), self.ct.to_dense(), self.kt.to_dense()))
+        Ok((self.m.to_mat(), self.ct.to_mat(), self.kt.to_mat()))
     }
 
     /// The forcing F(t) of a linear model over [t0, t1] as a combination of 1, t and the

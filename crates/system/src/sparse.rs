@@ -215,6 +215,15 @@ impl Sparse {
         d
     }
 
+    /// The dense form as faer's matrix (the dense type outside this crate).
+    pub fn to_mat(&self) -> faer::Mat<f64> {
+        let mut d = faer::Mat::zeros(self.n, self.n);
+        for (i, j, v) in self.entries() {
+            d[(i, j)] = v;
+        }
+        d
+    }
+
     /// Whether every stored value off the diagonal is zero.
     pub fn is_diagonal(&self) -> bool {
         self.entries().all(|(i, j, v)| i == j || v == 0.0)

@@ -30,7 +30,7 @@ fn component_shares_add_up_to_the_linearised_matrices_on_every_model() {
                     sum[i][j] += v;
                 }
             }
-            let whole = whole.dense();
+            let whole = crate::rows(whole);
             let scale = whole
                 .iter()
                 .flatten()

@@ -31,7 +31,7 @@ fn left_arm_energies_give_a_positive_stiffness() {
     let forcing: Vec<String> = a.forcing.iter().map(|&f| eq.pool.to_text(f)).collect();
     assert_eq!(forcing, ["0", "F"]);
     let n = eq.numeric(&a).unwrap();
-    assert_eq!(n.k.dense(), [[4200.0, -4200.0], [-4200.0, 4200.0]]);
+    assert_eq!(crate::rows(&n.k), [[4200.0, -4200.0], [-4200.0, 4200.0]]);
 }
 
 #[test]
@@ -40,8 +40,8 @@ fn left_arm_as_printed_keeps_the_wrong_sign() {
     assert_eq!(eq.formulation, Formulation::Matrices);
     let a = eq.assemble();
     let n = eq.numeric(&a).unwrap();
-    assert_eq!(n.k.dense(), [[-4200.0, 4200.0], [4200.0, -4200.0]]);
-    assert_eq!(n.m.dense(), [[17.25, 0.0], [0.0, 3.0]]);
+    assert_eq!(crate::rows(&n.k), [[-4200.0, 4200.0], [4200.0, -4200.0]]);
+    assert_eq!(crate::rows(&n.m), [[17.25, 0.0], [0.0, 3.0]]);
 }
 
 #[test]
@@ -135,8 +135,11 @@ fn quarter_car_matrices_are_the_textbook_ones() {
     let forcing: Vec<String> = a.forcing.iter().map(|&f| eq.pool.to_text(f)).collect();
     assert_eq!(forcing, ["0", "kt*r"]);
     let n = eq.numeric(&a).unwrap();
-    assert_eq!(n.k.dense(), [[20000.0, -20000.0], [-20000.0, 200000.0]]);
-    assert_eq!(n.c.dense(), [[1500.0, -1500.0], [-1500.0, 1500.0]]);
+    assert_eq!(
+        crate::rows(&n.k),
+        [[20000.0, -20000.0], [-20000.0, 200000.0]]
+    );
+    assert_eq!(crate::rows(&n.c), [[1500.0, -1500.0], [-1500.0, 1500.0]]);
 }
 
 #[test]
@@ -146,14 +149,14 @@ fn appendix_b_as_coded_has_a_negative_stiffness_on_the_diagonal() {
     let n = eq.numeric(&a).unwrap();
     let m1 = 17.25 + 2.966 / (14.0f64 / 12.0).powi(2);
     assert!(
-        (n.k.dense()[0][0] + 4200.0 / m1).abs() < 1e-9,
+        (crate::rows(&n.k)[0][0] + 4200.0 / m1).abs() < 1e-9,
         "K11 = {}",
-        n.k.dense()[0][0]
+        crate::rows(&n.k)[0][0]
     );
     assert!(
-        (n.k.dense()[1][1] + 4200.0 / 3.0).abs() < 1e-9,
+        (crate::rows(&n.k)[1][1] + 4200.0 / 3.0).abs() < 1e-9,
         "K22 = {}",
-        n.k.dense()[1][1]
+        crate::rows(&n.k)[1][1]
     );
     // Masses 3 and 4: no stiffness, no damping.
     assert!(n.k.rows[2].is_empty() && n.k.rows[3].is_empty());

@@ -10,6 +10,15 @@ mod thesis_models;
 
 use std::path::{Path, PathBuf};
 
+/// A numeric matrix's dense form ([`sulky_mech::NumericMatrix::dense`]) as rows, to compare
+/// with nested arrays.
+fn rows(m: &sulky_mech::NumericMatrix) -> Vec<Vec<f64>> {
+    let d = m.dense();
+    (0..d.nrows())
+        .map(|i| (0..d.ncols()).map(|j| d[(i, j)]).collect())
+        .collect()
+}
+
 /// Every model file under `models/`, sorted.
 fn model_files() -> Vec<PathBuf> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {

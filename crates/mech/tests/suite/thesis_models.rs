@@ -80,15 +80,15 @@ fn left_arm_tilted_keeps_the_flat_x_direction_and_uncoupled_y() {
     let mut eq = load("left-arm-tilted.yaml");
     let a = eq.assemble();
     let n = eq.numeric(&a).unwrap();
-    assert_eq!(n.m.dense(), diag(&[M1, M2, M1, M2]));
+    assert_eq!(crate::rows(&n.m), diag(&[M1, M2, M1, M2]));
     let x_only = |v: f64| {
         let mut m = vec![vec![0.0; 4]; 4];
         m[0][..2].copy_from_slice(&[v, -v]);
         m[1][..2].copy_from_slice(&[-v, v]);
         m
     };
-    assert_eq!(n.k.dense(), x_only(K));
-    assert_eq!(n.c.dense(), x_only(C));
+    assert_eq!(crate::rows(&n.k), x_only(K));
+    assert_eq!(crate::rows(&n.c), x_only(C));
 }
 
 #[test]
@@ -101,7 +101,7 @@ fn right_arm_has_no_stiffness_and_no_damping() {
     assert!(a.c.rows.iter().all(Vec::is_empty), "C must be zero");
     assert_eq!(eq.dense_text(&a.m), [["m3", "0"], ["0", "m4"]]);
     assert_eq!(forcing(&eq, &a), ["F3", "F2"]);
-    assert_eq!(eq.numeric(&a).unwrap().m.dense(), diag(&[M3, M4]));
+    assert_eq!(crate::rows(&eq.numeric(&a).unwrap().m), diag(&[M3, M4]));
 }
 
 #[test]
@@ -114,7 +114,7 @@ fn eight_dof_stiffness_has_plus_k1_on_the_diagonal() {
     let a = eq.assemble();
     assert!(a.linear);
     let n = eq.numeric(&a).unwrap();
-    assert_eq!(n.k.dense(), eight_dof_coupling(K, K, K));
+    assert_eq!(crate::rows(&n.k), eight_dof_coupling(K, K, K));
     assert_eq!(eq.dense_text(&a.k)[0][0], "k1");
 }
 
@@ -125,7 +125,7 @@ fn eight_dof_mass_matrix_has_zero_rows_for_y3_and_y4() {
     let a = eq.assemble();
     assert!(a.m.rows[6].is_empty() && a.m.rows[7].is_empty());
     let n = eq.numeric(&a).unwrap();
-    assert_eq!(n.m.dense(), diag(&[M1, M2, M3, M4, M1, M2, 0.0, 0.0]));
+    assert_eq!(crate::rows(&n.m), diag(&[M1, M2, M3, M4, M1, M2, 0.0, 0.0]));
 }
 
 #[test]
@@ -133,7 +133,7 @@ fn eight_dof_damping_is_the_shock_and_the_horse_attachment() {
     let mut eq = load("eight-dof.yaml");
     let a = eq.assemble();
     let n = eq.numeric(&a).unwrap();
-    assert_eq!(n.c.dense(), eight_dof_coupling(C, C, C));
+    assert_eq!(crate::rows(&n.c), eight_dof_coupling(C, C, C));
     let row = |i: usize| eq.dense_text(&a.c)[i].clone();
     assert_eq!(row(4), ["0", "0", "0", "0", "c2", "0", "-c2", "0"]);
     assert_eq!(row(7), ["0", "0", "0", "0", "0", "-c3", "0", "c3"]);
@@ -168,15 +168,15 @@ fn eight_dof_wheels_add_i_over_r_squared_to_masses_1_and_3() {
     assert_eq!(m[0][0], "I/R^2 + m1");
     assert_eq!(m[2][2], "I/R^2 + m3");
     let n = eq.numeric(&a).unwrap();
-    let md = n.m.dense();
+    let md = crate::rows(&n.m);
     assert!(close(md[0][0], M1 + wheel()), "M11 = {}", md[0][0]);
     assert!(close(md[2][2], M3 + wheel()), "M33 = {}", md[2][2]);
     let mut rest = md.clone();
     rest[0][0] = M1;
     rest[2][2] = M3;
     assert_eq!(rest, diag(&[M1, M2, M3, M4, M1, M2, 0.0, 0.0]));
-    assert_eq!(n.k.dense(), eight_dof_coupling(K, K, K));
-    assert_eq!(n.c.dense(), eight_dof_coupling(C, C, C));
+    assert_eq!(crate::rows(&n.k), eight_dof_coupling(K, K, K));
+    assert_eq!(crate::rows(&n.c), eight_dof_coupling(C, C, C));
 }
 
 #[test]
@@ -184,10 +184,10 @@ fn eight_dof_printed_stiffness_has_the_wrong_sign() {
     let mut printed = load("eight-dof-as-printed.yaml");
     assert_eq!(printed.formulation, Formulation::Matrices);
     let a = printed.assemble();
-    let kp = printed.numeric(&a).unwrap().k.dense();
+    let kp = crate::rows(&printed.numeric(&a).unwrap().k);
     let mut derived = load("eight-dof-wheels.yaml");
     let b = derived.assemble();
-    let kd = derived.numeric(&b).unwrap().k.dense();
+    let kd = crate::rows(&derived.numeric(&b).unwrap().k);
     assert_eq!(kp[0][..2], [-K, K]);
     assert_eq!(kp[1][..2], [K, -K]);
     assert_eq!(kd[0][..2], [K, -K]);
@@ -206,7 +206,7 @@ fn eight_dof_printed_mass_matrix_counts_masses_twice_and_is_regular() {
     assert_eq!(m[0][0], "I/R^2 + m1");
     assert_eq!(m[4][4], "m1 + m2");
     assert_eq!(m[5][5], "m2 + m4");
-    let md = eq.numeric(&a).unwrap().m.dense();
+    let md = crate::rows(&eq.numeric(&a).unwrap().m);
     let want = [M1 + wheel(), M2, M3 + wheel(), M4, M1 + M2, M2 + M4, M3, M4];
     for (i, &w) in want.iter().enumerate() {
         assert!(

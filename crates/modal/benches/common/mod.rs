@@ -46,7 +46,15 @@ pub fn chain(n: usize, damped: bool) -> System {
                 .collect()
         })
         .collect();
-    System::from_dense(&format!("chain-{n}"), &refs, &m, &c, &k).expect("a chain is a valid system")
+    let dense = |a: &[Vec<f64>]| faer::Mat::from_fn(n, n, |i, j| a[i][j]);
+    System::from_dense(
+        &format!("chain-{n}"),
+        &refs,
+        dense(&m).as_ref(),
+        dense(&c).as_ref(),
+        dense(&k).as_ref(),
+    )
+    .expect("a chain is a valid system")
 }
 
 /// The corrected eight-DOF thesis model (models/thesis/eight-dof.yaml).

@@ -33,7 +33,15 @@ fn chain(n: usize, free_end: bool, damping: Option<(f64, f64)>) -> System {
             .map(|i| (0..n).map(|j| a * m[i][j] + b * k[i][j]).collect())
             .collect(),
     };
-    System::from_dense("chain", &refs, &m, &c, &k).unwrap()
+    let dense = |a: &[Vec<f64>]| Mat::from_fn(n, n, |i, j| a[i][j]);
+    System::from_dense(
+        "chain",
+        &refs,
+        dense(&m).as_ref(),
+        dense(&c).as_ref(),
+        dense(&k).as_ref(),
+    )
+    .unwrap()
 }
 
 fn analytic(n: usize, free_end: bool, j: usize) -> f64 {

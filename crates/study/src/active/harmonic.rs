@@ -1,7 +1,7 @@
 //! The harmonic actuator: a·sin ωt + b·cos ωt at the excitation frequency, chosen from the
 //! steady state X = X_p + h·F̂ by a second-order cone program.
 
-use sulky_system::linalg::complex::ComplexLu;
+use sulky_system::linalg::complex::{ComplexLu, column_major, dynamic_scale};
 
 use super::*;
 use crate::conic::{Cone, Conic};
@@ -34,6 +34,11 @@ impl Setup<'_> {
         let (m, c, k) = mech
             .matrices()
             .map_err(|e| error(About::Model, e.to_string()))?;
+        let (m, c, k) = (
+            column_major(m.as_ref()),
+            column_major(c.as_ref()),
+            column_major(k.as_ref()),
+        );
         let i = self.objective.coordinate;
         let mut out = Vec::new();
         for (j, &w) in fit.frequencies.iter().enumerate() {
@@ -116,6 +121,11 @@ impl Setup<'_> {
             .base
             .matrices()
             .map_err(|e| error(About::Model, e.to_string()))?;
+        let (m, c, k) = (
+            column_major(m.as_ref()),
+            column_major(c.as_ref()),
+            column_major(k.as_ref()),
+        );
         let n = self.eqs.coordinates.len();
         let b: Vec<C> = (0..n)
             .map(|r| {
@@ -239,24 +249,16 @@ impl Setup<'_> {
     }
 }
 
-/// A = K − ω²M + iωC column-major (the complex solver's layout), with the size of its
-/// entries before cancellation, max |K_rs| + ω²|M_rs| + ω|C_rs|.
-fn dynamic_stiffness(
-    m: &sulky_system::linalg::Dense,
-    c: &sulky_system::linalg::Dense,
-    k: &sulky_system::linalg::Dense,
-    w: f64,
-) -> (Vec<C>, f64) {
-    let n = m.n();
-    let mut a = vec![C::new(0.0, 0.0); n * n];
-    let mut scale = 0.0f64;
-    for r in 0..n {
-        for s in 0..n {
-            a[r + s * n] = C::new(k[(r, s)] - w * w * m[(r, s)], w * c[(r, s)]);
-            scale = scale.max(k[(r, s)].abs() + w * w * m[(r, s)].abs() + w * c[(r, s)].abs());
-        }
-    }
-    (a, scale)
+/// A = K − ω²M + iωC from column-major M, C, K (the complex solver's layout), with the size
+/// of its entries before cancellation ([`dynamic_scale`]).
+fn dynamic_stiffness(m: &[f64], c: &[f64], k: &[f64], w: f64) -> (Vec<C>, f64) {
+    let a = k
+        .iter()
+        .zip(m)
+        .zip(c)
+        .map(|((k, m), c)| C::new(k - w * w * m, w * c))
+        .collect();
+    (a, dynamic_scale(m, c, k, w))
 }
 
 /// Solves A x = b for A from [`dynamic_stiffness`] (the sweeps' complex solver); None when

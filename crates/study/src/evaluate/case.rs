@@ -226,7 +226,7 @@ impl Evaluator {
     /// acceleration: Σ_j ω_j^order·|X_j| over the forcing's frequencies.
     pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<[f64; 3]>, String> {
         let (m, c, k) = self.mech.matrices().map_err(|e| e.to_string())?;
-        let n = m.n();
+        let n = m.nrows();
         let t_end = self.settings.t_end.max(1.0);
         self.forcing_coefficients(t_end)?;
         let h = self.fit.as_ref().ok_or("no forcing fit")?;
@@ -287,12 +287,9 @@ impl Evaluator {
             .mech
             .matrices()
             .map_err(|e| format!("max_re_eigenvalue and min_damping_ratio: {e}"))?;
-        let rows = |d: &sulky_system::linalg::Dense| -> Vec<Vec<f64>> {
-            (0..d.n()).map(|i| d.row(i).to_vec()).collect()
-        };
         let names: Vec<&str> = self.mech.coordinates().iter().map(String::as_str).collect();
         let system =
-            sulky_modal::System::from_dense("case", &names, &rows(&m), &rows(&c), &rows(&k))
+            sulky_modal::System::from_dense("case", &names, m.as_ref(), c.as_ref(), k.as_ref())
                 .map_err(|e| e.to_string())?;
         let analysis = sulky_modal::analyse(&system, &sulky_modal::Settings::default())
             .map_err(|e| e.to_string())?;
