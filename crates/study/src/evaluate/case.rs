@@ -207,7 +207,7 @@ impl Evaluator {
     /// acceleration: Σ_j ω_j^order·|X_j| over the forcing's frequencies.
     pub(super) fn steady_state_amplitudes(&mut self) -> Result<Vec<[f64; 3]>, CaseError> {
         let (m, c, k) = self.mech.matrices()?;
-        let n = m.n();
+        let n = m.nrows();
         let t_end = self.settings.t_end.max(1.0);
         self.forcing_coefficients(t_end)?;
         // Invariant: `forcing_coefficients` leaves a fit whenever it succeeds.
@@ -261,12 +261,9 @@ impl Evaluator {
     /// smallest damping ratio among its oscillating modes (sulky-modal).
     fn eigen_metrics(&mut self) -> Result<(f64, Option<f64>), CaseError> {
         let (m, c, k) = self.mech.matrices().map_err(CaseError::ModalMatrices)?;
-        let rows = |d: &sulky_system::linalg::Dense| -> Vec<Vec<f64>> {
-            (0..d.n()).map(|i| d.row(i).to_vec()).collect()
-        };
         let names: Vec<&str> = self.mech.coordinates().iter().map(String::as_str).collect();
         let system =
-            sulky_modal::System::from_dense("case", &names, &rows(&m), &rows(&c), &rows(&k))?;
+            sulky_modal::System::from_dense("case", &names, m.as_ref(), c.as_ref(), k.as_ref())?;
         let analysis = sulky_modal::analyse(&system, &sulky_modal::Settings::default())?;
         let max_re = analysis
             .eigenvalues
