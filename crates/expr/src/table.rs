@@ -13,8 +13,8 @@
 //!   is piecewise constant and the second is zero between the knots (the jumps at the knots are
 //!   not represented), so a model that uses the second derivative of a linear table sees none.
 //!
-//! The pool stores tables ([`Pool::add_table`](crate::Pool::add_table)); a node
-//! [`Node::Table`](crate::Node::Table) is the table's `order`-th derivative at an argument, so
+//! The pool stores tables ([`Pool::add_table`]); a node
+//! [`Node::Table`] is the table's `order`-th derivative at an argument, so
 //! differentiating a tabulated input gives the derivative of the interpolant, and tapes
 //! evaluate it without the pool. Outside `[x₀, xₙ]` a table has no value (NaN), so a
 //! simulation that runs past the end of a recording fails at the time it leaves it instead of
