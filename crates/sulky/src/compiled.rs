@@ -2,6 +2,7 @@
 //! change. Every analysis reads the same derived equations: changing a parameter re-evaluates
 //! numbers (the parameters are inputs of the compiled equations) and never re-derives.
 
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
@@ -11,7 +12,7 @@ use sulky_system::Mechanical;
 
 use crate::error::{Error, Result};
 use crate::results::{Matrices, Mck, Modes, Simulation, SparseMatrices, sparse};
-use crate::studies::{OptimizeOptions, Sweep, SweepOptions};
+use crate::studies::{OptimizeOptions, Sweep, SweepGrid, SweepOptions};
 use crate::{Comparison, Complex64, Equilibrium, ModalOptions, Optimum, SimulateOptions};
 
 /// A model: the validated file and its equations of motion, derived once.
@@ -314,8 +315,37 @@ impl Model {
     /// `peak(abs(theta))`. Cases run in parallel and the result is the same on any number of
     /// threads.
     pub fn sweep(&self, vary: &[&str], metrics: &[&str], options: &SweepOptions) -> Result<Sweep> {
+        let grid = self.grid(vary)?;
+        self.sweep_grid(&grid, metrics, options, &mut |_, _| {
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// The cases of the ranges `vary` (written as for [`Model::sweep`]), made and counted
+    /// before anything is evaluated.
+    pub fn grid(&self, vary: &[&str]) -> Result<SweepGrid> {
+        crate::studies::grid(&self.file, &self.lock().equations, vary)
+    }
+
+    /// The cases of parameter values given as SI numbers, `(name, values)`: every
+    /// combination, the last parameter varying fastest.
+    pub fn grid_of_values(&self, vary: &[(&str, &[f64])]) -> Result<SweepGrid> {
+        crate::studies::grid_of_values(&self.lock().equations, vary)
+    }
+
+    /// Evaluates `metrics` at every case of `grid`. Between blocks of cases (about every half
+    /// second, on the calling thread) `progress` is told how many cases are done and how many
+    /// there are; returning [`ControlFlow::Break`] stops the sweep with
+    /// [`Error::Interrupted`].
+    pub fn sweep_grid(
+        &self,
+        grid: &SweepGrid,
+        metrics: &[&str],
+        options: &SweepOptions,
+        progress: &mut dyn FnMut(usize, usize) -> ControlFlow<()>,
+    ) -> Result<Sweep> {
         let equations = self.lock().equations.clone();
-        crate::studies::sweep(&self.file, equations, vary, metrics, options)
+        crate::studies::sweep(&self.file, equations, grid, metrics, options, progress)
     }
 
     /// Minimises one metric over the box `vary` (`k=20..80` as `sulky optimize --vary`

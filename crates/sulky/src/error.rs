@@ -52,6 +52,15 @@ pub enum Error {
     /// The sweep could not run (its worker threads could not start).
     #[error("{0}")]
     Sweep(#[from] sulky_study::ThreadsError),
+    /// The sweep was stopped by its progress callback ([`Model::sweep_grid`](crate::Model::sweep_grid))
+    /// after `done` of its `total` cases.
+    #[error("the sweep was interrupted after {done} of {total} cases")]
+    Interrupted {
+        /// Cases evaluated.
+        done: usize,
+        /// Cases in the grid.
+        total: usize,
+    },
     /// A sweep or optimisation that cannot be set up on this model: a metric it cannot
     /// evaluate, a name that is not a parameter, a dense path above the memory budget.
     #[error("{0}")]

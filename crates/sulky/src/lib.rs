@@ -78,7 +78,7 @@ mod studies;
 pub use compiled::Model;
 pub use error::{Error, Result};
 pub use results::{Matrices, Mck, Modes, Simulation, SparseMatrices};
-pub use studies::{OptimizeOptions, Sweep, SweepOptions};
+pub use studies::{OptimizeOptions, Sweep, SweepGrid, SweepOptions};
 
 /// A complex number, as faer's and num-complex's `Complex<f64>`.
 pub use sulky_modal::c64 as Complex64;

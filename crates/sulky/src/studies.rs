@@ -2,8 +2,13 @@
 //! [`Model::minimize`](crate::Model::minimize), with the ranges, bounds and metrics written as
 //! on the command line.
 
+use std::ops::ControlFlow;
+
 use sulky_mech::Equations;
-use sulky_study::{Bound, Evaluator, Grid, Metric, Range, Shard, Space, optimize};
+use sulky_study::{
+    Block, Bound, Evaluator, Grid, MAX_CASES, Metric, Range, RangeError, Results, RunError, Shard,
+    Space, optimize, run_blocks,
+};
 
 use crate::error::{Error, Result};
 use crate::{Optimum, SimulateOptions};
@@ -74,14 +79,49 @@ fn metrics(texts: &[&str]) -> Result<Vec<Metric>> {
     Ok(parsed.collect::<Result<_, _>>()?)
 }
 
-pub(crate) fn sweep(
+/// The cases of a sweep, made before it runs: from ranges written as on the command line
+/// ([`Model::grid`](crate::Model::grid)) or from lists of SI values
+/// ([`Model::grid_of_values`](crate::Model::grid_of_values)). Its size is known before any
+/// case is evaluated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepGrid {
+    grid: Grid,
+    notes: Vec<String>,
+}
+
+impl SweepGrid {
+    /// The number of cases.
+    pub fn len(&self) -> usize {
+        self.grid.len()
+    }
+
+    /// Whether there are no cases (never, for a grid the model made).
+    pub fn is_empty(&self) -> bool {
+        self.grid.len() == 0
+    }
+
+    /// The varied parameters, in order.
+    pub fn parameters(&self) -> &[String] {
+        &self.grid.names
+    }
+
+    /// The SI values of case `k` (`k < len()`), in the order of [`SweepGrid::parameters`].
+    pub fn case(&self, k: usize) -> &[f64] {
+        self.grid.case(k)
+    }
+
+    /// How bare numbers in the ranges were read (in the parameter's written unit).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+}
+
+/// The grid of ranges such as `k=linspace(20, 80, 7)` (see [`Model::sweep`](crate::Model::sweep)).
+pub(crate) fn grid(
     file: &sulky_model::Model,
-    mut equations: Equations,
+    equations: &Equations,
     vary: &[&str],
-    metric_texts: &[&str],
-    options: &SweepOptions,
-) -> Result<Sweep> {
-    options.simulate.validate()?;
+) -> Result<SweepGrid> {
     let mut ranges = vary
         .iter()
         .map(|v| Range::parse(v))
@@ -90,11 +130,86 @@ pub(crate) fn sweep(
     for r in &mut ranges {
         notes.extend(r.read_units(file)?);
     }
-    let metrics = metrics(metric_texts)?;
-    let grid = {
-        let params = |n: &str| equations.parameter(n);
-        Grid::expand(&ranges, &params, file.units.resolver())?
+    let params = |n: &str| equations.parameter(n);
+    let grid = Grid::expand(&ranges, &params, file.units.resolver())?;
+    Ok(SweepGrid { grid, notes })
+}
+
+/// The Cartesian product of SI value lists, the last parameter fastest (as a grid of ranges).
+pub(crate) fn grid_of_values(equations: &Equations, vary: &[(&str, &[f64])]) -> Result<SweepGrid> {
+    let fault = |name: &str, message: String| {
+        Error::Range(RangeError {
+            text: name.to_string(),
+            message,
+        })
     };
+    let mut total: usize = 1;
+    for (i, &(name, values)) in vary.iter().enumerate() {
+        if equations.parameter(name).is_none() {
+            let known: Vec<&str> = equations.parameters.iter().map(|p| p.0.as_str()).collect();
+            return Err(fault(
+                name,
+                format!(
+                    "`{name}` is not a parameter of the model; the parameters are {}",
+                    known.join(", ")
+                ),
+            ));
+        }
+        if vary[..i].iter().any(|v| v.0 == name) {
+            return Err(fault(name, format!("`{name}` is swept twice")));
+        }
+        if values.is_empty() {
+            return Err(fault(name, format!("`{name}` is given no values")));
+        }
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(fault(
+                name,
+                format!("the values of `{name}` must be finite, not {v}"),
+            ));
+        }
+        total = total
+            .checked_mul(values.len())
+            .filter(|&t| t <= MAX_CASES)
+            .ok_or_else(|| {
+                fault(
+                    name,
+                    format!("the sweep would have more than {MAX_CASES} cases: split it"),
+                )
+            })?;
+    }
+    let mut grid = Grid {
+        names: vary.iter().map(|v| v.0.to_string()).collect(),
+        values: Vec::with_capacity(total * vary.len()),
+    };
+    for k in 0..total {
+        // Case k in mixed radix, the last parameter the fastest digit.
+        let mut rest = k;
+        let start = grid.values.len();
+        grid.values.resize(start + vary.len(), 0.0);
+        for (j, &(_, values)) in vary.iter().enumerate().rev() {
+            grid.values[start + j] = values[rest % values.len()];
+            rest /= values.len();
+        }
+    }
+    Ok(SweepGrid {
+        grid,
+        notes: Vec::new(),
+    })
+}
+
+/// Evaluates `metric_texts` at every case of `grid`; `progress` hears (cases done, cases in
+/// all) between blocks of cases and may stop the sweep.
+pub(crate) fn sweep(
+    file: &sulky_model::Model,
+    mut equations: Equations,
+    grid: &SweepGrid,
+    metric_texts: &[&str],
+    options: &SweepOptions,
+    progress: &mut dyn FnMut(usize, usize) -> ControlFlow<()>,
+) -> Result<Sweep> {
+    options.simulate.validate()?;
+    let metrics = metrics(metric_texts)?;
+    let SweepGrid { grid, notes } = grid;
     let mut evaluator = Evaluator::new(
         file,
         &mut equations,
@@ -104,8 +219,38 @@ pub(crate) fn sweep(
         options.settle,
     )?;
     let path = evaluator.path_description();
-    let results = sulky_study::run(&grid, Shard::ALL, &evaluator, options.jobs, &|_| {})
-        .map_err(Error::Sweep)?;
+    let total = grid.len();
+    let mut results = Results {
+        shard: Shard::ALL,
+        width: evaluator.width(),
+        values: Vec::with_capacity(total * evaluator.width()),
+        errors: Vec::new(),
+    };
+    let mut sink = |block: Block<'_>| {
+        results.extend(&block);
+        match progress(results.len(), total) {
+            ControlFlow::Continue(()) => Ok(()),
+            ControlFlow::Break(()) => Err(()),
+        }
+    };
+    match run_blocks(
+        grid,
+        Shard::ALL,
+        &evaluator,
+        options.jobs,
+        0,
+        &|_| {},
+        &mut sink,
+    ) {
+        Ok(()) => {}
+        Err(RunError::Threads(e)) => return Err(Error::Sweep(e)),
+        Err(RunError::Sink(())) => {
+            return Err(Error::Interrupted {
+                done: results.len(),
+                total,
+            });
+        }
+    }
     let width = results.width;
     let mut failures = results.errors.iter().peekable();
     let values = (0..results.len())
@@ -120,7 +265,7 @@ pub(crate) fn sweep(
         cases: (0..grid.len()).map(|k| grid.case(k).to_vec()).collect(),
         values,
         path,
-        notes,
+        notes: notes.clone(),
     })
 }
 

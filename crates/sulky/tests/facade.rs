@@ -556,3 +556,82 @@ fn a_tabulated_input_gives_the_analytic_response_at_the_splines_order() {
         "{err}"
     );
 }
+
+#[test]
+fn a_grid_of_si_values_is_the_product_with_the_last_parameter_fastest() {
+    let model = oscillator();
+    let ks = [40.0, 60.0];
+    let ms = [1.0, 2.0, 3.0];
+    let grid = model.grid_of_values(&[("k", &ks), ("m", &ms)]).unwrap();
+    assert_eq!(grid.len(), 6);
+    assert_eq!(grid.parameters(), ["k", "m"]);
+    assert_eq!(grid.case(1), [40.0, 2.0]);
+    assert_eq!(grid.case(3), [60.0, 1.0]);
+    // The same cases as the command line's ranges, and the same amplitudes from them.
+    let options = SweepOptions::default();
+    let metrics = ["amplitude(x)"];
+    let by_text = model.grid(&["k=[40, 60]", "m=[1, 2, 3]"]).unwrap();
+    assert_eq!(
+        (0..6).map(|k| by_text.case(k)).collect::<Vec<_>>(),
+        (0..6).map(|k| grid.case(k)).collect::<Vec<_>>()
+    );
+    let continue_ = &mut |_: usize, _: usize| std::ops::ControlFlow::Continue(());
+    let a = model
+        .sweep_grid(&grid, &metrics, &options, continue_)
+        .unwrap();
+    let b = model
+        .sweep_grid(&by_text, &metrics, &options, continue_)
+        .unwrap();
+    assert_eq!(a.values, b.values);
+    for (case, value) in a.cases.iter().zip(a.column("amplitude(x)").unwrap()) {
+        let (k, m) = (case[0], case[1]);
+        let expect = 0.002 * response(m, 2.0 * 0.05 * (k * m).sqrt(), k, 3.0).norm();
+        assert!(
+            close(value, expect, 1e-9),
+            "k = {k}, m = {m}: {value} vs {expect}"
+        );
+    }
+    // Faults name the parameter.
+    let fault = |vary: &[(&str, &[f64])]| model.grid_of_values(vary).unwrap_err().to_string();
+    assert!(
+        fault(&[("kk", &ks)])
+            .contains("`kk` is not a parameter of the model; the parameters are m, k, zeta, c")
+    );
+    assert!(fault(&[("k", &ks), ("k", &ms)]).contains("`k` is swept twice"));
+    assert!(fault(&[("k", &[])]).contains("`k` is given no values"));
+    assert!(fault(&[("k", &[1.0, f64::NAN])]).contains("must be finite, not NaN"));
+    let many = vec![1.0; 10_000];
+    assert!(fault(&[("k", &many), ("m", &many)]).contains("more than 50000000 cases"));
+}
+
+#[test]
+fn a_sweep_reports_progress_and_stops_when_told() {
+    let model = oscillator();
+    let ks: Vec<f64> = (0..3000).map(|i| 20.0 + i as f64 * 0.01).collect();
+    let grid = model.grid_of_values(&[("k", &ks)]).unwrap();
+    let options = SweepOptions {
+        jobs: 1,
+        ..Default::default()
+    };
+    let mut heard = Vec::new();
+    let all = model
+        .sweep_grid(&grid, &["amplitude(x)"], &options, &mut |done, total| {
+            heard.push((done, total));
+            std::ops::ControlFlow::Continue(())
+        })
+        .unwrap();
+    assert_eq!(all.values.len(), 3000);
+    assert_eq!(heard.last(), Some(&(3000, 3000)));
+    assert!(heard.windows(2).all(|w| w[0].0 < w[1].0), "{heard:?}");
+    // Stopped after the first block: the error says how far it got.
+    let stopped = model.sweep_grid(&grid, &["amplitude(x)"], &options, &mut |_, _| {
+        std::ops::ControlFlow::Break(())
+    });
+    match stopped {
+        Err(Error::Interrupted { done, total }) => {
+            assert_eq!(total, 3000);
+            assert!(done > 0 && done < 3000, "{done}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
