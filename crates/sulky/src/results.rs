@@ -161,4 +161,13 @@ impl Simulation {
         let i = self.names.iter().position(|n| n == name.trim())?;
         Some(&self.columns[i])
     }
+
+    /// The time column and the named columns, moved out (for handing the vectors on without
+    /// copying them).
+    pub fn into_columns(self) -> (Vec<f64>, Vec<(String, Vec<f64>)>) {
+        (
+            self.time,
+            self.names.into_iter().zip(self.columns).collect(),
+        )
+    }
 }

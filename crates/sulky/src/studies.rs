@@ -48,29 +48,71 @@ pub struct OptimizeOptions {
 }
 
 /// The result of a sweep: one row per case, in grid order (the last varied parameter
-/// fastest).
+/// fastest). Stored flat, as the sweep made it: a million cases are two vectors, not a
+/// million small ones.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {
     /// The varied parameters, in the order given.
     pub parameters: Vec<String>,
     /// The metrics, as written.
     pub metrics: Vec<String>,
-    /// Per case, the parameter values (SI), in the order of `parameters`.
-    pub cases: Vec<Vec<f64>>,
-    /// Per case, the metric values, or why the case failed.
-    pub values: Vec<Result<Vec<f64>, String>>,
     /// How the metrics were computed (frequency response, simulation, batched).
     pub path: String,
     /// How bare numbers in the ranges were read (in the parameter's written unit).
     pub notes: Vec<String>,
+    grid: Grid,
+    /// The metric values, case after case (`metrics.len()` per case).
+    values: Vec<f64>,
+    /// (case, why) for each case that failed, in order.
+    errors: Vec<(usize, String)>,
 }
 
 impl Sweep {
-    /// The values of metric `name` per case (NaN where the case failed).
+    /// The number of cases.
+    pub fn len(&self) -> usize {
+        self.grid.len()
+    }
+
+    /// Whether there are no cases.
+    pub fn is_empty(&self) -> bool {
+        self.grid.len() == 0
+    }
+
+    /// The parameter values (SI) of case `k`, in the order of `parameters`.
+    pub fn case(&self, k: usize) -> &[f64] {
+        self.grid.case(k)
+    }
+
+    /// The metric values of case `k`, in the order of `metrics`, or why the case failed.
+    pub fn row(&self, k: usize) -> Result<&[f64], &str> {
+        match self.errors.binary_search_by_key(&k, |e| e.0) {
+            Ok(i) => Err(&self.errors[i].1),
+            Err(_) => {
+                let w = self.metrics.len();
+                Ok(&self.values[k * w..(k + 1) * w])
+            }
+        }
+    }
+
+    /// The cases that failed, `(case, why)`, in order.
+    pub fn errors(&self) -> &[(usize, String)] {
+        &self.errors
+    }
+
+    /// The values per case of a varied parameter (SI) or of a metric (NaN where the case
+    /// failed).
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let k = self.metrics.iter().position(|m| m == name.trim())?;
-        let value = |row: &Result<Vec<f64>, String>| row.as_ref().map_or(f64::NAN, |v| v[k]);
-        Some(self.values.iter().map(value).collect())
+        let name = name.trim();
+        if let Some(j) = self.parameters.iter().position(|p| p == name) {
+            return Some((0..self.len()).map(|k| self.grid.case(k)[j]).collect());
+        }
+        let j = self.metrics.iter().position(|m| m == name)?;
+        let w = self.metrics.len();
+        let mut column: Vec<f64> = self.values.iter().skip(j).step_by(w).copied().collect();
+        for (k, _) in &self.errors {
+            column[*k] = f64::NAN;
+        }
+        Some(column)
     }
 }
 
@@ -251,21 +293,14 @@ pub(crate) fn sweep(
             });
         }
     }
-    let width = results.width;
-    let mut failures = results.errors.iter().peekable();
-    let values = (0..results.len())
-        .map(|r| match failures.next_if(|(k, _)| *k == r) {
-            Some((_, why)) => Err(why.clone()),
-            None => Ok(results.values[r * width..(r + 1) * width].to_vec()),
-        })
-        .collect();
     Ok(Sweep {
         parameters: grid.names.clone(),
         metrics: metric_texts.iter().map(|m| m.trim().to_string()).collect(),
-        cases: (0..grid.len()).map(|k| grid.case(k).to_vec()).collect(),
-        values,
         path,
         notes: notes.clone(),
+        grid: grid.clone(),
+        values: results.values,
+        errors: results.errors,
     })
 }
 

@@ -227,9 +227,11 @@ fn sweeps_and_optimisation_read_the_ranges_as_the_command_line_does() {
         sweep.notes,
         ["k: numbers without a unit are read in [N/m], the unit the model writes `k` in"]
     );
-    assert_eq!(sweep.cases, [[40.0], [50.0], [60.0]]);
+    assert_eq!(sweep.column("k").unwrap(), [40.0, 50.0, 60.0]);
+    assert_eq!((sweep.len(), sweep.errors()), (3, &[][..]));
     let amplitudes = sweep.column("amplitude(x)").unwrap();
-    for (case, a) in sweep.cases.iter().zip(&amplitudes) {
+    assert_eq!(sweep.row(1), Ok(&amplitudes[1..2]));
+    for (case, a) in (0..3).map(|k| sweep.case(k)).zip(&amplitudes) {
         let k = case[0];
         let c = 2.0 * 0.05 * (k * 2.0).sqrt();
         let expect = 0.002 * response(2.0, c, k, 3.0).norm();
@@ -454,12 +456,13 @@ fn a_parameter_set_by_name_stays_set_in_sweeps_and_simulations() {
         .sweep(&["k=[40, 60]"], &["amplitude(x)"], &SweepOptions::default())
         .unwrap();
     for (case, a) in sweep
-        .cases
+        .column("k")
+        .unwrap()
         .iter()
         .zip(sweep.column("amplitude(x)").unwrap())
     {
-        let expect = 0.002 * response(2.0, 1.5, case[0], 3.0).norm();
-        assert!(close(a, expect, 1e-9), "k = {}: {a} vs {expect}", case[0]);
+        let expect = 0.002 * response(2.0, 1.5, *case, 3.0).norm();
+        assert!(close(a, expect, 1e-9), "k = {case}: {a} vs {expect}");
     }
     // ... nor in the compiled form, made before k changes.
     let options = SimulateOptions {
@@ -582,8 +585,11 @@ fn a_grid_of_si_values_is_the_product_with_the_last_parameter_fastest() {
     let b = model
         .sweep_grid(&by_text, &metrics, &options, continue_)
         .unwrap();
-    assert_eq!(a.values, b.values);
-    for (case, value) in a.cases.iter().zip(a.column("amplitude(x)").unwrap()) {
+    assert_eq!(a.column("amplitude(x)"), b.column("amplitude(x)"));
+    for (case, value) in (0..a.len())
+        .map(|k| a.case(k))
+        .zip(a.column("amplitude(x)").unwrap())
+    {
         let (k, m) = (case[0], case[1]);
         let expect = 0.002 * response(m, 2.0 * 0.05 * (k * m).sqrt(), k, 3.0).norm();
         assert!(
@@ -620,7 +626,7 @@ fn a_sweep_reports_progress_and_stops_when_told() {
             std::ops::ControlFlow::Continue(())
         })
         .unwrap();
-    assert_eq!(all.values.len(), 3000);
+    assert_eq!(all.len(), 3000);
     assert_eq!(heard.last(), Some(&(3000, 3000)));
     assert!(heard.windows(2).all(|w| w[0].0 < w[1].0), "{heard:?}");
     // Stopped after the first block: the error says how far it got.
