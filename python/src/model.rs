@@ -271,6 +271,24 @@ impl Model {
         Modes::new(py, modes)
     }
 
+    /// The static equilibrium, searched from the initial positions (t and the inputs at 0):
+    /// a dict with positions ({coordinate: SI value}), iterations, residual, free (the
+    /// coordinates nothing holds) and stiff (whether it is a stable rest).
+    fn equilibrium<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let eq = self.apply(py, |m| m.equilibrium())?;
+        let out = PyDict::new(py);
+        let positions = PyDict::new(py);
+        for (name, value) in &eq.positions {
+            positions.set_item(name, value)?;
+        }
+        out.set_item("positions", positions)?;
+        out.set_item("iterations", eq.iterations)?;
+        out.set_item("residual", eq.residual)?;
+        out.set_item("free", &eq.free)?;
+        out.set_item("stiff", eq.stiff)?;
+        Ok(out)
+    }
+
     /// Simulates from the initial state. Settings not given come from the model's
     /// `simulate:` block, then the defaults (method `auto`, rtol 1e-6, atol 1e-9).
     #[pyo3(signature = (t_end = None, *, method = None, output_step = None, dt = None, rtol = None, atol = None, max_steps = None))]
@@ -390,9 +408,10 @@ impl Model {
         Sweep::new(py, sweep, notes)
     }
 
-    /// Minimises one metric over the box `vary`: `{name: 'LOW..HIGH'}` written as on the
-    /// command line (`'20..80'`, `'20 [N/m]..80 [N/m]'`; bare numbers in the parameter's
-    /// written unit). A grid, then Nelder–Mead from its best points.
+    /// Minimises one metric over the box `vary`: `{name: (low, high)}` in SI, or
+    /// `{name: 'LOW..HIGH'}` written as on the command line (`'20..80'`,
+    /// `'20 [N/m]..80 [N/m]'`; bare numbers in the parameter's written unit; a bound may read
+    /// an earlier variable). A grid, then Nelder–Mead from its best points.
     #[pyo3(signature = (vary, objective, *, t_end = None, settle = 0.0, method = None, output_step = None, dt = None, rtol = None, atol = None))]
     #[allow(clippy::too_many_arguments)]
     fn minimize(
@@ -424,19 +443,35 @@ impl Model {
             settle,
             ..Default::default()
         };
-        let mut bounds = Vec::new();
+        let mut texts = Vec::new();
+        let mut values = Vec::new();
         for (k, v) in vary.iter() {
             let name: String = k.extract()?;
-            let text: String = v.extract().map_err(|_| {
-                PyTypeError::new_err(format!(
-                    "vary['{name}'] must be a range written as on the command line, such as '20..80'"
-                ))
-            })?;
-            bounds.push(format!("{name}={text}"));
+            if v.is_instance_of::<PyString>() {
+                texts.push(format!("{name}={}", v.extract::<String>()?));
+            } else {
+                let (low, high): (f64, f64) = v.extract().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "vary['{name}'] must be (low, high) in SI or a range written as on the command line, such as '20..80'"
+                    ))
+                })?;
+                values.push((name, low, high));
+            }
+        }
+        if !texts.is_empty() && !values.is_empty() {
+            return Err(PyTypeError::new_err(
+                "give every bound as text ('20..80') or every bound as (low, high) in SI, not both",
+            ));
         }
         let optimum = self.apply(py, |m| {
-            let refs: Vec<&str> = bounds.iter().map(String::as_str).collect();
-            m.minimize(&refs, objective, &options)
+            if values.is_empty() {
+                let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+                m.minimize(&refs, objective, &options)
+            } else {
+                let refs: Vec<(&str, f64, f64)> =
+                    values.iter().map(|(n, l, h)| (n.as_str(), *l, *h)).collect();
+                m.minimize_si(&refs, objective, &options)
+            }
         })?;
         Ok(Optimum::new(optimum))
     }

@@ -82,6 +82,9 @@ class Model:
         """Numeric M, C, K (of the linearisation, for a nonlinear model)."""
     def modes(self) -> Modes:
         """Modes and stability, with the diagnosis of anything unstable or undamped."""
+    def equilibrium(self) -> dict[str, Any]:
+        """The static equilibrium from the initial positions: positions ({coordinate: SI
+        value}), iterations, residual, free, stiff. AnalysisError when there is none."""
     def simulate(
         self,
         t_end: Optional[float] = None,
@@ -123,7 +126,7 @@ class Model:
         (KeyboardInterrupt)."""
     def minimize(
         self,
-        vary: Mapping[str, str],
+        vary: Mapping[str, Union[str, tuple[float, float]]],
         objective: str,
         *,
         t_end: Optional[float] = None,
@@ -134,8 +137,9 @@ class Model:
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
     ) -> Optimum:
-        """Minimises one metric over the box `vary` ({'k': '20..80'}, as on the command
-        line): a grid, then Nelder-Mead from its best points."""
+        """Minimises one metric over the box `vary`: {'k': (low, high)} in SI, or
+        {'k': '20..80'} as on the command line (bare numbers in the parameter's written
+        unit). A grid, then Nelder-Mead from its best points."""
     def compare(self, other: Model) -> Comparison:
         """Compares the equations with `other`'s at random states, naming every term that
         differs."""

@@ -325,6 +325,34 @@ def test_minimize_finds_the_bound_where_the_amplitude_is_least():
     assert best.value == pytest.approx(0.002 * abs(response(2.0, c, 1000.0, 3.0)), rel=1e-6)
 
 
+def test_minimize_takes_si_bounds_where_the_file_writes_another_unit(root):
+    # smart-sulky writes k in lbf/ft; (low, high) are N/m, and the best k lies inside them.
+    model = sulky.Model.load(root / "models" / "smart-sulky.yaml")
+    best = model.minimize({"k": (1000.0, 3000.0)}, "amplitude(theta)")
+    assert 1000.0 <= best.best["k"] <= 3000.0
+    as_text = model.minimize({"k": "1000 [N/m]..3000 [N/m]"}, "amplitude(theta)")
+    assert best.best["k"] == pytest.approx(as_text.best["k"], rel=1e-12)
+
+
+def test_the_equilibrium_of_a_hanging_mass():
+    # m g = k x: a 2 kg mass on a 50 N/m spring hangs 0.392 m below where the spring is free.
+    text = """\
+sulky: 1
+parameters:
+  m: 2 [kg]
+  k: 50 [N/m]
+coordinates:
+  x: {unit: m}
+components:
+  - {type: mass, coordinate: x, value: m}
+  - {type: spring, between: [x, 0], stiffness: k}
+  - {type: force, at: x, value: "-m*9.80665 [m/s^2]"}
+"""
+    eq = sulky.Model.from_yaml(text).equilibrium()
+    assert eq["positions"]["x"] == pytest.approx(-2 * 9.80665 / 50, rel=1e-12)
+    assert eq["stiff"] and eq["free"] == []
+
+
 # --- hostile input: every refusal an exception, never a crash --------------------------------
 
 
@@ -345,7 +373,9 @@ def test_minimize_finds_the_bound_where_the_amplitude_is_least():
         (lambda m: m.sweep({"k": "linspace(1, 2"}, "amplitude(x)"), ValueError, "linspace"),
         (lambda m: m.sweep({"k": [1.0]}, "peak(abs(x))"), ValueError, "no end time"),
         (lambda m: m.sweep({"k": [1.0]}, 7), TypeError, "metric"),
-        (lambda m: m.minimize({"k": [1, 2]}, "amplitude(x)"), TypeError, "'20..80'"),
+        (lambda m: m.minimize({"k": [1, 2, 3]}, "amplitude(x)"), TypeError, "'20..80'"),
+        (lambda m: m.minimize({"k": (1.0, 2.0), "m": "1..2"}, "amplitude(x)"), TypeError, "not both"),
+        (lambda m: m.minimize({"k": (float("nan"), 2.0)}, "amplitude(x)"), ValueError, "finite"),
         (lambda m: m.with_initial({"nope": 1.0}), ValueError, "not a coordinate"),
         (lambda m: m.with_initial({"x": "high"}), TypeError, "initial state"),
         (lambda m: m.with_initial({"x": float("nan")}), ValueError, "finite"),

@@ -357,8 +357,21 @@ impl Model {
         objective: &str,
         options: &OptimizeOptions,
     ) -> Result<Optimum> {
+        let bounds = crate::studies::bounds_of_text(&self.file, vary)?;
         let equations = self.lock().equations.clone();
-        crate::studies::minimize(&self.file, equations, vary, objective, options)
+        crate::studies::minimize(&self.file, equations, bounds, objective, options)
+    }
+
+    /// [`Model::minimize`] over a box given in SI numbers, `(name, low, high)`.
+    pub fn minimize_si(
+        &self,
+        vary: &[(&str, f64, f64)],
+        objective: &str,
+        options: &OptimizeOptions,
+    ) -> Result<Optimum> {
+        let bounds = crate::studies::bounds_of_values(vary)?;
+        let equations = self.lock().equations.clone();
+        crate::studies::minimize(&self.file, equations, bounds, objective, options)
     }
 
     /// Compares this model's equations with `other`'s by their accelerations at random states,

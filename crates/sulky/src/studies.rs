@@ -304,14 +304,9 @@ pub(crate) fn sweep(
     })
 }
 
-pub(crate) fn minimize(
-    file: &sulky_model::Model,
-    mut equations: Equations,
-    vary: &[&str],
-    objective: &str,
-    options: &OptimizeOptions,
-) -> Result<Optimum> {
-    options.simulate.validate()?;
+/// The bounds `k=20..80` as the command line reads them (bare numbers in the parameter's
+/// written unit).
+pub(crate) fn bounds_of_text(file: &sulky_model::Model, vary: &[&str]) -> Result<Vec<Bound>> {
     let mut bounds = vary
         .iter()
         .map(|v| Bound::parse(v))
@@ -319,6 +314,33 @@ pub(crate) fn minimize(
     for b in &mut bounds {
         b.read_units(file)?;
     }
+    Ok(bounds)
+}
+
+/// Bounds given as SI numbers `(name, low, high)`: written as literals that read back to the
+/// same `f64`, and not converted.
+pub(crate) fn bounds_of_values(vary: &[(&str, f64, f64)]) -> Result<Vec<Bound>> {
+    vary.iter()
+        .map(|&(name, low, high)| {
+            if !(low.is_finite() && high.is_finite()) {
+                return Err(Error::Bound(sulky_study::BoundError {
+                    text: name.to_string(),
+                    message: format!("the bounds of `{name}` must be finite, not {low} and {high}"),
+                }));
+            }
+            Ok(Bound::parse(&format!("{name}={low:?}..{high:?}"))?)
+        })
+        .collect()
+}
+
+pub(crate) fn minimize(
+    file: &sulky_model::Model,
+    mut equations: Equations,
+    bounds: Vec<Bound>,
+    objective: &str,
+    options: &OptimizeOptions,
+) -> Result<Optimum> {
+    options.simulate.validate()?;
     let metric = metrics(&[objective])?.remove(0);
     let values = equations.parameters.clone();
     let params = |n: &str| values.iter().find(|(p, _)| p == n).map(|p| p.1);

@@ -247,6 +247,13 @@ fn sweeps_and_optimisation_read_the_ranges_as_the_command_line_does() {
     let expect = 0.002 * response(2.0, c, 1000.0, 3.0).norm();
     assert!(close(best.best.value, expect, 1e-6));
     assert_eq!(best.sides[0], sulky::study::Side::Upper);
+    // The same box in SI numbers (k's written unit is N/m, so they are the same numbers).
+    let si = model
+        .minimize_si(&[("k", 100.0, 1000.0)], "amplitude(x)", &Default::default())
+        .unwrap();
+    assert_eq!(si.best.values, best.best.values);
+    let bad = model.minimize_si(&[("k", f64::NAN, 1.0)], "amplitude(x)", &Default::default());
+    assert!(bad.unwrap_err().to_string().contains("the bounds of `k` must be finite"));
 }
 
 #[test]
