@@ -468,8 +468,10 @@ impl Model {
                 let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
                 m.minimize(&refs, objective, &options)
             } else {
-                let refs: Vec<(&str, f64, f64)> =
-                    values.iter().map(|(n, l, h)| (n.as_str(), *l, *h)).collect();
+                let refs: Vec<(&str, f64, f64)> = values
+                    .iter()
+                    .map(|(n, l, h)| (n.as_str(), *l, *h))
+                    .collect();
                 m.minimize_si(&refs, objective, &options)
             }
         })?;

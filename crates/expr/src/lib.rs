@@ -76,7 +76,7 @@ pub use expand::EXPAND_BUDGET;
 pub use lower::Scope;
 pub use poly::{Linear, NotPolynomial, Quadratic};
 pub use pool::{Expr, Leaf, Name, Node, Pool, TableId};
-pub use print::{shortest, write_shortest};
+pub use print::{shortest, write_integer, write_shortest};
 pub use sinusoid::{Sinusoid, Sinusoidal};
 pub use table::{Interpolation, Table, TableError};
 pub use tape::{BatchWorkspace, MissingInput, Tape, TapeError, TapeWorkspace};

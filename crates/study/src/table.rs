@@ -4,8 +4,6 @@
 //! and the reason, quoted when it holds a comma or a quote, on one line. Reading a row back
 //! checks every field, so that `merge` and `--resume` never copy a corrupt line.
 
-use std::fmt::Write as _;
-
 use crate::grid::Grid;
 
 /// A CSV field, quoted when it holds a comma, quote or newline.
@@ -36,7 +34,7 @@ pub fn write_row(
     metrics: usize,
     row: Result<&[f64], &str>,
 ) {
-    let _ = write!(out, "{index}");
+    let _ = sulky_expr::write_integer(out, index as i64);
     for &v in swept {
         out.push(',');
         let _ = sulky_expr::write_shortest(out, v);

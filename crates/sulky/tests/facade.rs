@@ -253,7 +253,11 @@ fn sweeps_and_optimisation_read_the_ranges_as_the_command_line_does() {
         .unwrap();
     assert_eq!(si.best.values, best.best.values);
     let bad = model.minimize_si(&[("k", f64::NAN, 1.0)], "amplitude(x)", &Default::default());
-    assert!(bad.unwrap_err().to_string().contains("the bounds of `k` must be finite"));
+    assert!(
+        bad.unwrap_err()
+            .to_string()
+            .contains("the bounds of `k` must be finite")
+    );
 }
 
 #[test]
