@@ -41,6 +41,7 @@ use crate::order::{compare, compare_terms};
 use crate::table::Table;
 
 mod groups;
+mod trig;
 use groups::Groups;
 
 /// A handle to a node of a [`Pool`]. Equal handles are equal expressions.
@@ -379,6 +380,12 @@ impl Pool {
                     out.push((rest, self.scale(c, rest)));
                 }
             }
+        }
+        if let Some(mut merged) = self.pythagoras(&out) {
+            for c in constants {
+                merged.push(self.num(c));
+            }
+            return self.add(merged);
         }
         out.sort_by(|&(ra, a), &(rb, b)| {
             compare_terms(self, ra, rb).then_with(|| compare(self, a, b))
