@@ -11,5 +11,6 @@ mod fuzz_models;
 mod hardening;
 mod hardening_files;
 mod optimize;
+mod planar;
 mod signal;
 mod sweep;

@@ -261,25 +261,59 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
 
 /// Which way each `gravity` component pulls, in words: its `direction` is easy to misread.
 fn gravity_in_words(model: &Model) -> Vec<String> {
+    use sulky_model::ComponentKind;
+    let on_line = model
+        .components
+        .iter()
+        .any(|c| matches!(c.kind, ComponentKind::Mass { .. }));
+    let in_plane = model.components.iter().any(|c| {
+        matches!(
+            c.kind,
+            ComponentKind::PlanarMass { .. } | ComponentKind::Body { .. }
+        )
+    });
     model
         .components
         .iter()
         .filter_map(|c| match &c.kind {
-            sulky_model::ComponentKind::Gravity { g, direction, .. } => {
-                let dir = direction.text.trim();
-                let pull = match dir {
-                    "1" | "1.0" => "toward decreasing values of each mass's point (direction 1, the default: the coordinates point up); write `direction: -1` if they point down".to_string(),
-                    "-1" | "-1.0" => "toward increasing values of each mass's point (direction -1: the coordinates point down)".to_string(),
-                    _ => format!("toward decreasing ({dir})·p for each mass's point p"),
-                };
-                Some(format!(
-                    "`{}` (g = {}) adds V = m·g·({dir})·p per mass and pulls {pull}",
-                    c.name,
-                    g.text.trim()
-                ))
+            ComponentKind::Gravity {
+                g,
+                direction,
+                plane,
+                ..
+            } => {
+                let mut said = Vec::new();
+                if on_line || !in_plane {
+                    let dir = direction.text.trim();
+                    let pull = match dir {
+                        "1" | "1.0" => "toward decreasing values of each mass's point (direction 1, the default: the coordinates point up); write `direction: -1` if they point down".to_string(),
+                        "-1" | "-1.0" => "toward increasing values of each mass's point (direction -1: the coordinates point down)".to_string(),
+                        _ => format!("toward decreasing ({dir})·p for each mass's point p"),
+                    };
+                    said.push(format!(
+                        "`{}` (g = {}) adds V = m·g·({dir})·p per mass and pulls {pull}",
+                        c.name,
+                        g.text.trim()
+                    ));
+                }
+                if in_plane {
+                    let (x, y) = (plane[0].text.trim(), plane[1].text.trim());
+                    let words = match (x, y) {
+                        ("0", "-1") => " (the default: down, with y up)",
+                        ("0", "1") => " (up the page: y points down)",
+                        _ => "",
+                    };
+                    said.push(format!(
+                        "`{}` (g = {}) pulls every mass and body centre of mass in the plane along [{x}, {y}]{words}",
+                        c.name,
+                        g.text.trim()
+                    ));
+                }
+                Some(said)
             }
             _ => None,
         })
+        .flatten()
         .collect()
 }
 

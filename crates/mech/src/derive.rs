@@ -17,6 +17,8 @@ pub(crate) struct Lowering<'m> {
     /// The names that vary in time (coordinates and inputs), built once: asking the model by
     /// scanning its lists would make lowering an N-coordinate model O(N²).
     varying: HashSet<String>,
+    /// Where each body's frame is (`component::planar`), filled when first asked for.
+    pub(crate) frames: Vec<crate::component::planar::Placement>,
 }
 
 impl<'m> Lowering<'m> {
@@ -37,6 +39,7 @@ impl<'m> Lowering<'m> {
             model,
             problems: Vec::new(),
             varying,
+            frames: Vec::new(),
         }
     }
 

@@ -423,16 +423,75 @@ impl Equations {
             (ComponentKind::Force { at, value }, "force") => {
                 Ok((low.expr(value), energy_per(dim_of(at))))
             }
+            (
+                ComponentKind::PlanarSpring {
+                    between,
+                    along,
+                    length,
+                    stiffness,
+                    potential,
+                },
+                "force",
+            ) => {
+                // The tension along the line between the ends, dV/d(stretch).
+                let stretch = low.planar_stretch(between, along.as_ref(), length.as_ref());
+                let e = match (stiffness, potential) {
+                    (_, Some(p)) => {
+                        let v = low.expr(p);
+                        let s = low.pool.sym_leaf("stretch", 0);
+                        let dv = low.pool.diff(v, s);
+                        let symbol = low.pool.sym("stretch", 0);
+                        let map: HashMap<_, _> = [(symbol, stretch)].into_iter().collect();
+                        low.pool.substitute(dv, &map)
+                    }
+                    (Some(k), None) => {
+                        let k = low.expr(k);
+                        low.pool.mul([k, stretch])
+                    }
+                    (None, None) => low.pool.num(0.0),
+                };
+                Ok((e, Some(Dim::FORCE)))
+            }
+            (
+                ComponentKind::PlanarDamper {
+                    between,
+                    along,
+                    coefficient,
+                },
+                "force",
+            ) => {
+                let d = low.extent(between, along.as_ref());
+                let rate = low.dt(d);
+                let coefficient = low.expr(coefficient);
+                Ok((low.pool.mul([coefficient, rate]), Some(Dim::FORCE)))
+            }
+            (ComponentKind::PlanarForce { value, .. }, "force") => {
+                // Its magnitude: the direction is the point's, not one coordinate's.
+                let squares = [&value[0], &value[1]].map(|v| {
+                    let v = low.expr(v);
+                    low.pool.powf(v, 2.0)
+                });
+                let sum = low.pool.add(squares);
+                Ok((
+                    low.pool.call(sulky_expr::Func::Sqrt, &[sum]),
+                    Some(Dim::FORCE),
+                ))
+            }
             (kind, "force") => Err(QuantityError::NoForce {
                 component: name.to_string(),
                 kind: crate::component::kind_name(kind),
             }),
-            (ComponentKind::Damper { .. } | ComponentKind::Force { .. }, _) => {
-                Err(QuantityError::NoEnergy {
-                    component: name.to_string(),
-                    kind: crate::component::kind_name(&c.kind),
-                })
-            }
+            (
+                ComponentKind::Damper { .. }
+                | ComponentKind::Force { .. }
+                | ComponentKind::PlanarDamper { .. }
+                | ComponentKind::PlanarForce { .. }
+                | ComponentKind::Torque { .. },
+                _,
+            ) => Err(QuantityError::NoEnergy {
+                component: name.to_string(),
+                kind: crate::component::kind_name(&c.kind),
+            }),
             _ => {
                 let mut e = crate::component::Energies::new(model.coordinates.len());
                 crate::component::add_component(&mut low, &mut e, c);

@@ -104,6 +104,16 @@ pub fn stamp(model: &Model) -> Result<NumericMatrices, NotStampable> {
                 add_outer(&mut c, &d, constant(&mut low, coefficient).map_err(fail)?);
             }
             ComponentKind::Force { .. } | ComponentKind::Gravity { .. } => {}
+            ComponentKind::PlanarMass { .. }
+            | ComponentKind::PlanarSpring { .. }
+            | ComponentKind::PlanarDamper { .. }
+            | ComponentKind::PlanarForce { .. }
+            | ComponentKind::Torque { .. }
+            | ComponentKind::Body { .. } => {
+                return Err(fail(
+                    "it lies in the plane, whose geometry is derived symbolically".into(),
+                ));
+            }
         }
     }
     let sparse = |entries: HashMap<(usize, usize), f64>| {

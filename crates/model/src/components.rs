@@ -8,14 +8,15 @@ use sulky_units::Dim;
 
 use crate::ctx::{Ctx, join, list};
 use crate::forloop::{Loop, member, parse_loop};
-use crate::model::{Component, ComponentKind, Expression, UnitSystem};
+use crate::model::{Body, Component, ComponentKind, Expression, Frame, PlanarPoint, UnitSystem};
 use crate::names::{Allowed, Sym, Symbols, is_identifier, is_reserved, over};
 use crate::params::is_zero_literal;
+use crate::planar::{ReadPoint, check_point, literal};
 use crate::raw::Yaml;
 
 /// The component types.
-pub(crate) const TYPES: [&str; 7] = [
-    "mass", "inertia", "spring", "damper", "wheel", "force", "gravity",
+pub(crate) const TYPES: [&str; 8] = [
+    "mass", "inertia", "spring", "damper", "wheel", "force", "torque", "gravity",
 ];
 
 /// The keys of each component type (besides `type`, `name` and `for`).
@@ -23,10 +24,11 @@ pub(crate) fn keys(ty: &str) -> &'static [&'static str] {
     match ty {
         "mass" => &["coordinate", "at", "value"],
         "inertia" => &["coordinate", "value"],
-        "spring" => &["between", "stiffness", "potential"],
-        "damper" => &["between", "coefficient"],
+        "spring" => &["between", "stiffness", "potential", "length", "along"],
+        "damper" => &["between", "coefficient", "along"],
         "wheel" => &["coordinate", "radius", "inertia"],
-        "force" => &["at", "value"],
+        "force" => &["at", "value", "frame"],
+        "torque" => &["body", "value"],
         _ => &["g", "masses", "direction"],
     }
 }
@@ -39,6 +41,7 @@ pub(crate) fn required(ty: &str) -> &'static [&'static str] {
         "damper" => &["between", "coefficient"],
         "wheel" => &["coordinate", "radius", "inertia"],
         "force" => &["at", "value"],
+        "torque" => &["body", "value"],
         _ => &["g"],
     }
 }
@@ -58,6 +61,7 @@ pub(crate) fn components(
     node: &Yaml,
     syms: &Symbols,
     taken: &mut HashMap<String, Span>,
+    bodies: &[Body],
 ) -> Vec<Component> {
     let Some(items) = cx.seq(node, "components", "one map per component") else {
         return Vec::new();
@@ -80,7 +84,7 @@ pub(crate) fn components(
             .name
             .clone()
             .unwrap_or_else(|| format!("{}[{idx}]", entry.ty));
-        let Some(template) = Template::read(cx, &entry) else {
+        let Some(template) = Template::read(cx, &entry, bodies) else {
             continue;
         };
         let members: Vec<Option<i64>> = match &lp {
@@ -110,7 +114,7 @@ pub(crate) fn components(
             }
         }
     }
-    check_gravity(cx, &mut out, &gravity);
+    check_gravity(cx, &mut out, &gravity, bodies);
     out
 }
 
@@ -219,34 +223,59 @@ fn read_entry<'y>(
     })
 }
 
-/// The parsed expressions of one entry, before the loop variable is substituted.
+/// The parsed expressions and points of one entry, before the loop variable is substituted.
 struct Template {
     exprs: HashMap<&'static str, Expression>,
-    between: Option<[Expression; 2]>,
+    /// `at:` of a mass or a force.
+    at: Option<ReadPoint>,
+    /// `between:` of a spring or a damper.
+    between: Option<[ReadPoint; 2]>,
+    /// `value: [Fx, Fy]` of a force in the plane, `direction: [dx, dy]` of gravity.
+    pair: Option<[Expression; 2]>,
+    /// `frame:` of a force, `body:` of a torque.
+    frame: Option<Frame>,
+    /// `along: [nx, ny]` of a spring or damper in the plane.
+    along: Option<[Expression; 2]>,
     masses: Vec<(String, Span)>,
 }
 
+/// The keys that name a point or a frame, read apart from the expressions.
+const POINT_KEYS: [&str; 6] = ["at", "between", "masses", "frame", "body", "along"];
+
 impl Template {
-    fn read(cx: &mut Ctx, entry: &Entry) -> Option<Template> {
+    fn read(cx: &mut Ctx, entry: &Entry, bodies: &[Body]) -> Option<Template> {
         let before = cx.error_count();
         let mut exprs = HashMap::new();
+        let mut pair = None;
         for key in keys(entry.ty) {
-            if matches!(*key, "between" | "masses") {
+            if POINT_KEYS.contains(key) {
                 continue;
             }
-            if let Some(node) = entry.fields.get(key)
-                && let Some(e) = cx.expr(node, &join(&entry.path, key))
-            {
+            let Some(node) = entry.fields.get(key) else {
+                continue;
+            };
+            let path = join(&entry.path, key);
+            let pair_key = matches!(
+                (entry.ty, *key),
+                ("force", "value") | ("gravity", "direction")
+            );
+            if pair_key && matches!(node.kind, crate::raw::Kind::Seq(_)) {
+                pair = read_pair(cx, node, &path);
+            } else if let Some(e) = cx.expr(node, &path) {
                 exprs.insert(*key, e);
             }
         }
+        let at = match entry.fields.get("at") {
+            Some(node) => crate::planar::point(cx, node, &join(&entry.path, "at"), bodies),
+            None => None,
+        };
         let mut between = None;
         if let Some(node) = entry.fields.get("between") {
             let path = join(&entry.path, "between");
             if let Some(items) = cx.seq(node, &path, "the two points, such as `[x1, x2]`") {
                 if items.len() == 2 {
-                    let a = cx.expr(&items[0], &format!("{path}[0]"));
-                    let b = cx.expr(&items[1], &format!("{path}[1]"));
+                    let a = crate::planar::point(cx, &items[0], &format!("{path}[0]"), bodies);
+                    let b = crate::planar::point(cx, &items[1], &format!("{path}[1]"), bodies);
                     if let (Some(a), Some(b)) = (a, b) {
                         between = Some([a, b]);
                     }
@@ -260,11 +289,24 @@ impl Template {
                 }
             }
         }
+        let along = match entry.fields.get("along") {
+            Some(node) => read_pair(cx, node, &join(&entry.path, "along")),
+            None => None,
+        };
+        let mut frame = None;
+        for key in ["frame", "body"] {
+            if let Some(node) = entry.fields.get(key) {
+                let path = join(&entry.path, key);
+                if let Some(name) = cx.text(node, &path, "the name of a body") {
+                    frame = crate::planar::frame_named(cx, name, node.text_span(), &path, bodies);
+                }
+            }
+        }
         let mut masses = Vec::new();
         if let Some(node) = entry.fields.get("masses") {
             let path = join(&entry.path, "masses");
             for (i, item) in cx
-                .seq(node, &path, "names of mass components")
+                .seq(node, &path, "names of mass components and bodies")
                 .unwrap_or(&[])
                 .iter()
                 .enumerate()
@@ -272,7 +314,7 @@ impl Template {
                 if let Some(t) = cx.text(
                     item,
                     &format!("{path}[{i}]"),
-                    "the name of a mass component",
+                    "the name of a mass component or a body",
                 ) {
                     masses.push((t.to_string(), item.text_span()));
                 }
@@ -280,7 +322,11 @@ impl Template {
         }
         (cx.error_count() == before).then_some(Template {
             exprs,
+            at,
             between,
+            pair,
+            frame,
+            along,
             masses,
         })
     }
@@ -295,31 +341,43 @@ impl Template {
     ) -> Option<ComponentKind> {
         let get = |k: &str| self.exprs.get(k).map(|e| member(e, bind));
         let mut ok = true;
+        let mut points_ok = true;
         let mut names = |cx: &mut Ctx, e: &Expression, extra: &[&str]| {
             let good = cx.check_names(e, syms, Allowed::Model, extra);
             ok &= good;
             good
         };
         let what = |key: &str| format!("the {key} of {} `{name}`", entry.ty);
+        let at = self.at.as_ref().map(|p| member_point(p, bind));
+        let pair = self
+            .pair
+            .as_ref()
+            .map(|[x, y]| [member(x, bind), member(y, bind)]);
         let kind = match entry.ty {
             "mass" | "inertia" => {
                 let value = get("value")?;
-                let at = match (get("at"), get("coordinate")) {
-                    (Some(at), _) => at,
-                    (None, Some(c)) => c,
-                    (None, None) => return None,
-                };
-                let (at_ok, value_ok) = (names(cx, &at, &[]), names(cx, &value, &[]));
+                let value_ok = names(cx, &value, &[]);
                 if entry.ty == "mass" {
                     if value_ok {
                         cx.check_dim(&value, syms, Dim::MASS, &what("mass"), &|_| None);
                         positive(cx, syms, &value, &what("mass"));
                     }
-                    if at_ok {
-                        cx.dim_of(&at, syms, &|_| None);
+                    match (at, get("coordinate")) {
+                        (Some(ReadPoint::Plane(at)), _) => {
+                            points_ok &= check_point(cx, syms, &at);
+                            ComponentKind::PlanarMass { at, value }
+                        }
+                        (Some(ReadPoint::Line(at)), _) | (None, Some(at)) => {
+                            if names(cx, &at, &[]) {
+                                cx.dim_of(&at, syms, &|_| None);
+                            }
+                            ComponentKind::Mass { at, value }
+                        }
+                        (None, None) => return None,
                     }
-                    ComponentKind::Mass { at, value }
                 } else {
+                    let at = get("coordinate")?;
+                    let at_ok = names(cx, &at, &[]);
                     if value_ok {
                         cx.check_dim(
                             &value,
@@ -336,52 +394,152 @@ impl Template {
             }
             "spring" | "damper" => {
                 let [a, b] = self.between.as_ref()?;
-                let (a, b) = (member(a, bind), member(b, bind));
-                let (a_ok, b_ok) = (names(cx, &a, &[]), names(cx, &b, &[]));
-                same_point(cx, &a, &b, entry);
-                let point = if a_ok && b_ok {
-                    point_dim(cx, syms, &a, &b)
-                } else {
-                    None
-                };
-                if entry.ty == "spring" {
-                    let stiffness = get("stiffness");
-                    let potential = get("potential");
-                    if let Some(k) = &stiffness
-                        && names(cx, k, &[])
-                    {
-                        if let Some(expected) = point.and_then(|p| over(Dim::ENERGY, p, 2)) {
-                            cx.check_dim(k, syms, expected, &what("stiffness"), &|_| None);
+                let (a, b) = (member_point(a, bind), member_point(b, bind));
+                match (a, b) {
+                    (ReadPoint::Line(a), ReadPoint::Line(b)) => {
+                        if let Some(l) = get("length") {
+                            cx.error(
+                                l.file_span(),
+                                &l.path,
+                                "a spring between positions on a line has no free length",
+                                "its ends are positions measured from where it is unstretched; `length` is for springs between points in the plane",
+                            );
+                            return None;
                         }
-                        not_negative(cx, syms, k, &what("stiffness"));
-                    }
-                    if let Some(v) = &potential
-                        && names(cx, v, &["stretch"])
-                        && let Some(p) = point
-                    {
-                        cx.check_dim(v, syms, Dim::ENERGY, &what("potential"), &|n| {
-                            (n == "stretch").then_some(p)
-                        });
-                    }
-                    ComponentKind::Spring {
-                        between: [a, b],
-                        stiffness,
-                        potential,
-                    }
-                } else {
-                    let c = get("coefficient")?;
-                    if names(cx, &c, &[]) {
-                        let rate = point.and_then(|p| p.checked_div(Dim::TIME));
-                        if let Some(expected) = rate.and_then(|r| over(Dim::POWER, r, 2)) {
-                            cx.check_dim(&c, syms, expected, &what("damping coefficient"), &|_| {
-                                None
-                            });
+                        if let Some([n, _]) = &self.along {
+                            cx.error(
+                                n.file_span(),
+                                &n.path,
+                                format!("a {} between positions on a line acts along that line already", entry.ty),
+                                "`along` is for springs and dampers between points in the plane; remove it",
+                            );
+                            return None;
                         }
-                        not_negative(cx, syms, &c, &what("damping coefficient"));
+                        let (a_ok, b_ok) = (names(cx, &a, &[]), names(cx, &b, &[]));
+                        same_point(cx, &a, &b, entry);
+                        let point = if a_ok && b_ok {
+                            point_dim(cx, syms, &a, &b)
+                        } else {
+                            None
+                        };
+                        if entry.ty == "spring" {
+                            let stiffness = get("stiffness");
+                            let potential = get("potential");
+                            if let Some(k) = &stiffness
+                                && names(cx, k, &[])
+                            {
+                                if let Some(expected) = point.and_then(|p| over(Dim::ENERGY, p, 2))
+                                {
+                                    cx.check_dim(k, syms, expected, &what("stiffness"), &|_| None);
+                                }
+                                not_negative(cx, syms, k, &what("stiffness"));
+                            }
+                            if let Some(v) = &potential
+                                && names(cx, v, &["stretch"])
+                                && let Some(p) = point
+                            {
+                                cx.check_dim(v, syms, Dim::ENERGY, &what("potential"), &|n| {
+                                    (n == "stretch").then_some(p)
+                                });
+                            }
+                            ComponentKind::Spring {
+                                between: [a, b],
+                                stiffness,
+                                potential,
+                            }
+                        } else {
+                            let c = get("coefficient")?;
+                            if names(cx, &c, &[]) {
+                                let rate = point.and_then(|p| p.checked_div(Dim::TIME));
+                                if let Some(expected) = rate.and_then(|r| over(Dim::POWER, r, 2)) {
+                                    cx.check_dim(
+                                        &c,
+                                        syms,
+                                        expected,
+                                        &what("damping coefficient"),
+                                        &|_| None,
+                                    );
+                                }
+                                not_negative(cx, syms, &c, &what("damping coefficient"));
+                            }
+                            ComponentKind::Damper {
+                                between: [a, b],
+                                coefficient: c,
+                            }
+                        }
                     }
-                    ComponentKind::Damper {
-                        between: [a, b],
-                        coefficient: c,
+                    (a, b) => {
+                        let (a, b) = (plane_end(cx, a, entry)?, plane_end(cx, b, entry)?);
+                        points_ok &= check_point(cx, syms, &a) & check_point(cx, syms, &b);
+                        same_plane_point(cx, &a, &b, entry);
+                        let along = self
+                            .along
+                            .as_ref()
+                            .map(|[x, y]| [member(x, bind), member(y, bind)]);
+                        for n in along.iter().flatten() {
+                            if names(cx, n, &[]) {
+                                cx.check_dim(
+                                    n,
+                                    syms,
+                                    Dim::DIMENSIONLESS,
+                                    &what("direction"),
+                                    &|_| None,
+                                );
+                            }
+                        }
+                        if entry.ty == "spring" {
+                            let (stiffness, potential, length) =
+                                (get("stiffness"), get("potential"), get("length"));
+                            if let Some(k) = &stiffness
+                                && names(cx, k, &[])
+                            {
+                                cx.check_dim(k, syms, Dim::STIFFNESS, &what("stiffness"), &|_| {
+                                    None
+                                });
+                                not_negative(cx, syms, k, &what("stiffness"));
+                            }
+                            if let Some(v) = &potential
+                                && names(cx, v, &["stretch"])
+                            {
+                                cx.check_dim(v, syms, Dim::ENERGY, &what("potential"), &|n| {
+                                    (n == "stretch").then_some(Dim::LENGTH)
+                                });
+                            }
+                            if let Some(l) = &length
+                                && names(cx, l, &[])
+                            {
+                                cx.check_dim(l, syms, Dim::LENGTH, &what("free length"), &|_| None);
+                                if let Some(v) = constant(cx, syms, l)
+                                    && v < 0.0
+                                {
+                                    cx.error(l.file_span(), &l.path, format!("{} cannot be negative, found {v}", what("free length")), "a free length is the distance between the ends when the spring is unstretched: zero or more");
+                                }
+                            }
+                            ComponentKind::PlanarSpring {
+                                between: Box::new([a, b]),
+                                along,
+                                length,
+                                stiffness,
+                                potential,
+                            }
+                        } else {
+                            let c = get("coefficient")?;
+                            if names(cx, &c, &[]) {
+                                cx.check_dim(
+                                    &c,
+                                    syms,
+                                    Dim::DAMPING,
+                                    &what("damping coefficient"),
+                                    &|_| None,
+                                );
+                                not_negative(cx, syms, &c, &what("damping coefficient"));
+                            }
+                            ComponentKind::PlanarDamper {
+                                between: Box::new([a, b]),
+                                along,
+                                coefficient: c,
+                            }
+                        }
                     }
                 }
             }
@@ -427,17 +585,70 @@ impl Template {
                     inertia,
                 }
             }
-            "force" => {
-                let (at, value) = (get("at")?, get("value")?);
-                let at_ok = names(cx, &at, &[]);
+            "force" => match at? {
+                ReadPoint::Plane(at) => {
+                    points_ok &= check_point(cx, syms, &at);
+                    let Some(value) = pair else {
+                        let v = get("value")?;
+                        cx.error(
+                            v.file_span(),
+                            &v.path,
+                            format!("a force at the point `{}` in the plane has two components", at.text),
+                            "write `value: [Fx, Fy]` (in the ground's frame, or in a body's with `frame: BODY`)",
+                        );
+                        return None;
+                    };
+                    for e in &value {
+                        if names(cx, e, &[]) && !is_zero_literal(e) {
+                            cx.check_dim(e, syms, Dim::FORCE, &what("value"), &|_| None);
+                        }
+                    }
+                    ComponentKind::PlanarForce {
+                        at,
+                        value,
+                        frame: self.frame.unwrap_or(Frame::Ground),
+                    }
+                }
+                ReadPoint::Line(at) => {
+                    if pair.is_some() || self.frame.is_some() {
+                        cx.error(
+                            at.file_span(),
+                            &at.path,
+                            format!("`{}` is a position on a line: a force there has one value and no frame", at.text.trim()),
+                            "write `value: F` along the point's direction, or give `at` a point in the plane (`{x: .., y: ..}` or `body.point`)",
+                        );
+                        return None;
+                    }
+                    let value = get("value")?;
+                    let at_ok = names(cx, &at, &[]);
+                    if names(cx, &value, &[])
+                        && at_ok
+                        && let Some(p) = cx.dim_of(&at, syms, &|_| None)
+                        && let Some(expected) = over(Dim::ENERGY, p, 1)
+                    {
+                        cx.check_dim(&value, syms, expected, &what("value"), &|_| None);
+                    }
+                    ComponentKind::Force { at, value }
+                }
+            },
+            "torque" => {
+                let value = get("value")?;
+                let Some(Frame::Body(body)) = self.frame else {
+                    let node = entry.fields.get("body")?;
+                    cx.error(
+                        node.text_span(),
+                        &join(&entry.path, "body"),
+                        "a torque acts on a body, not on the ground",
+                        "name a body under `bodies:`",
+                    );
+                    return None;
+                };
                 if names(cx, &value, &[])
-                    && at_ok
-                    && let Some(p) = cx.dim_of(&at, syms, &|_| None)
-                    && let Some(expected) = over(Dim::ENERGY, p, 1)
+                    && let Some(expected) = over(Dim::ENERGY, Dim::ANGLE, 1)
                 {
                     cx.check_dim(&value, syms, expected, &what("value"), &|_| None);
                 }
-                ComponentKind::Force { at, value }
+                ComponentKind::Torque { body, value }
             }
             _ => {
                 let g = get("g")?;
@@ -452,30 +663,107 @@ impl Template {
                 }
                 let direction = match get("direction") {
                     Some(d) => d,
-                    None => Expression {
-                        text: "1".to_string(),
-                        ast: sulky_expr::Ast::new(AstKind::Number(1.0), Span::new(0, 1)),
-                        offset: entry.span.start,
-                        path: join(&entry.path, "direction"),
-                    },
+                    None => literal(1.0, entry.span.start, &join(&entry.path, "direction")),
                 };
-                if names(cx, &direction, &[]) {
-                    cx.check_dim(
-                        &direction,
-                        syms,
-                        Dim::DIMENSIONLESS,
-                        &what("direction"),
-                        &|_| None,
-                    );
+                let plane = match pair {
+                    Some(p) => p,
+                    None => {
+                        let path = join(&entry.path, "direction");
+                        [
+                            literal(0.0, entry.span.start, &path),
+                            literal(-1.0, entry.span.start, &path),
+                        ]
+                    }
+                };
+                for d in std::iter::once(&direction).chain(&plane) {
+                    if names(cx, d, &[]) {
+                        cx.check_dim(d, syms, Dim::DIMENSIONLESS, &what("direction"), &|_| None);
+                    }
                 }
                 ComponentKind::Gravity {
                     g,
                     masses: self.masses.iter().map(|(m, _)| m.clone()).collect(),
                     direction,
+                    plane,
                 }
             }
         };
-        ok.then_some(kind)
+        (ok && points_ok).then_some(kind)
+    }
+}
+
+/// `[x, y]`: a force's components or gravity's direction in the plane.
+fn read_pair(cx: &mut Ctx, node: &Yaml, path: &str) -> Option<[Expression; 2]> {
+    let items = cx.seq(node, path, "two components, such as `[0, -1]`")?;
+    if items.len() != 2 {
+        cx.error(
+            node.span,
+            path,
+            format!(
+                "`{path}` takes two components, x and y, found {}",
+                items.len()
+            ),
+            "write `[x, y]` (quote values with units: `[\"10 [N]\", 0]`)",
+        );
+        return None;
+    }
+    let x = cx.expr(&items[0], &format!("{path}[0]"));
+    let y = cx.expr(&items[1], &format!("{path}[1]"));
+    Some([x?, y?])
+}
+
+/// The member of a point for one value of the loop.
+fn member_point(p: &ReadPoint, bind: Option<(&str, i64)>) -> ReadPoint {
+    match p {
+        ReadPoint::Line(e) => ReadPoint::Line(member(e, bind)),
+        ReadPoint::Plane(p) => ReadPoint::Plane(PlanarPoint {
+            x: member(&p.x, bind),
+            y: member(&p.y, bind),
+            ..p.clone()
+        }),
+    }
+}
+
+/// An end of a spring or damper whose other end is in the plane: the ground `0` is the
+/// ground's origin; any other position on a line cannot be joined to a point in the plane.
+fn plane_end(cx: &mut Ctx, p: ReadPoint, entry: &Entry) -> Option<PlanarPoint> {
+    match p {
+        ReadPoint::Plane(p) => Some(p),
+        ReadPoint::Line(e) if is_zero_literal(&e) => Some(PlanarPoint {
+            frame: Frame::Ground,
+            x: literal(0.0, e.offset, &e.path),
+            y: literal(0.0, e.offset, &e.path),
+            text: "0".to_string(),
+            span: e.file_span(),
+            path: e.path.clone(),
+        }),
+        ReadPoint::Line(e) => {
+            cx.error(
+                e.file_span(),
+                &e.path,
+                format!(
+                    "this {} joins a point in the plane to `{}`, a position on a line",
+                    entry.ty,
+                    e.text.trim()
+                ),
+                "give both ends in the plane (`{x: .., y: ..}` or `body.point`); `0` is the ground's origin",
+            );
+            None
+        }
+    }
+}
+
+fn same_plane_point(cx: &mut Ctx, a: &PlanarPoint, b: &PlanarPoint, entry: &Entry) {
+    let same = a.frame == b.frame
+        && a.x.text.trim() == b.x.text.trim()
+        && a.y.text.trim() == b.y.text.trim();
+    if same {
+        cx.error(
+            b.span,
+            &b.path,
+            format!("this {} connects `{}` to itself", entry.ty, b.text),
+            "a spring or damper joins two different points",
+        );
     }
 }
 
@@ -548,7 +836,7 @@ fn same_point(cx: &mut Ctx, a: &Expression, b: &Expression, entry: &Entry) {
 }
 
 /// The value of `e` when it is a constant of parameters, reporting evaluation errors.
-fn constant(cx: &mut Ctx, syms: &Symbols, e: &Expression) -> Option<f64> {
+pub(crate) fn constant(cx: &mut Ctx, syms: &Symbols, e: &Expression) -> Option<f64> {
     if !syms.is_constant(&e.ast) || !syms.resolved(&e.ast) {
         return None;
     }
@@ -588,12 +876,24 @@ fn not_negative(cx: &mut Ctx, syms: &Symbols, e: &Expression, what: &str) {
     }
 }
 
-/// `masses:` of gravity must name mass components (a loop's base name means all its members).
-fn check_gravity(cx: &mut Ctx, out: &mut [Component], gravity: &[(usize, Vec<Span>)]) {
+/// `masses:` of gravity must name mass components or bodies (a loop's base name means all its
+/// members).
+fn check_gravity(
+    cx: &mut Ctx,
+    out: &mut [Component],
+    gravity: &[(usize, Vec<Span>)],
+    bodies: &[Body],
+) {
     let masses: Vec<String> = out
         .iter()
-        .filter(|c| matches!(c.kind, ComponentKind::Mass { .. }))
+        .filter(|c| {
+            matches!(
+                c.kind,
+                ComponentKind::Mass { .. } | ComponentKind::PlanarMass { .. }
+            )
+        })
         .map(|c| c.name.clone())
+        .chain(bodies.iter().map(|b| b.name.clone()))
         .collect();
     for (g, spans) in gravity {
         let g = *g;
@@ -612,13 +912,14 @@ fn check_gravity(cx: &mut Ctx, out: &mut [Component], gravity: &[(usize, Vec<Spa
                 let help = match crate::ctx::did_you_mean(m, masses.iter().map(String::as_str)) {
                     Some(s) => format!("did you mean `{s}`?"),
                     None => {
-                        "list the names of mass components (give each mass a `name:`)".to_string()
+                        "list the names of mass components (give each mass a `name:`) or bodies"
+                            .to_string()
                     }
                 };
                 cx.error(
                     spans.get(i).copied().unwrap_or(out[g].span),
                     &path,
-                    format!("`{m}` is not the name of a mass component"),
+                    format!("`{m}` is not the name of a mass component or a body"),
                     &help,
                 );
             }

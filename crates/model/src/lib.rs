@@ -63,6 +63,7 @@ mod load;
 pub mod model;
 mod names;
 mod params;
+mod planar;
 mod raw;
 pub mod schema;
 pub mod simulate;
@@ -75,6 +76,7 @@ pub use load::{
     read_text,
 };
 pub use model::{
-    Component, ComponentKind, Coordinate, Equation, Expression, Input, InputDefinition, Lagrangian,
-    Matrices, Model, Parameter, Simulate, Source, TabulatedInput, UnitSystem,
+    Body, Component, ComponentKind, Coordinate, Equation, Expression, Frame, Input,
+    InputDefinition, Joint, Lagrangian, Matrices, Model, Parameter, PlanarPoint, Simulate, Source,
+    TabulatedInput, UnitSystem,
 };

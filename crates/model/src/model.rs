@@ -231,16 +231,183 @@ pub enum ComponentKind {
         /// The force.
         value: Expression,
     },
-    /// Gravity on mass components: V += m·g·direction·p for each mass at point p.
+    /// Gravity on mass components and bodies: V += m·g·direction·p for each mass at a point p
+    /// on a line, V −= m·g·(d·p) for each mass or body centre of mass p in the plane.
     Gravity {
         /// The acceleration of gravity.
         g: Expression,
-        /// The names of the mass components it acts on (all masses when empty).
+        /// The names of the mass components and bodies it acts on (all of them when empty).
         masses: Vec<String>,
-        /// The factor that turns a point's position into height (1 when positions point up;
-        /// `cos(alpha)` on a track tilted by alpha).
+        /// The factor that turns a point's position on a line into height (1 when positions
+        /// point up; `cos(alpha)` on a track tilted by alpha).
         direction: Expression,
+        /// The direction gravity pulls in the plane, in the ground frame (`[0, -1]` unless
+        /// given: y points up).
+        plane: [Expression; 2],
     },
+    /// A point mass at a point in the plane: T += ½·m·|p'|².
+    PlanarMass {
+        /// The point that moves with the mass.
+        at: PlanarPoint,
+        /// The mass.
+        value: Expression,
+    },
+    /// A spring between two points in the plane, acting along the line between them:
+    /// V += ½·k·(|a − b| − L0)², or `potential` in `stretch` = |a − b| − L0 (or along a fixed
+    /// direction).
+    PlanarSpring {
+        /// The two points (boxed: a point in the plane is large beside an expression).
+        between: Box<[PlanarPoint; 2]>,
+        /// A fixed direction (in the ground's frame) the spring acts along instead, its
+        /// stretch n̂·(a − b) − L0 (a tyre's vertical stiffness).
+        along: Option<[Expression; 2]>,
+        /// The free length L0 (`None`: zero, and V = ½·k·|a − b|², smooth everywhere).
+        length: Option<Expression>,
+        /// The stiffness (absent when `potential` is given).
+        stiffness: Option<Expression>,
+        /// A nonlinear potential in the name `stretch`.
+        potential: Option<Expression>,
+    },
+    /// A damper between two points in the plane, along the line between them:
+    /// D += ½·c·(d|a − b|/dt)².
+    PlanarDamper {
+        /// The two points (boxed).
+        between: Box<[PlanarPoint; 2]>,
+        /// A fixed direction (in the ground's frame) it acts along instead: D += ½·c·(n̂·(a' − b'))².
+        along: Option<[Expression; 2]>,
+        /// The damping coefficient.
+        coefficient: Expression,
+    },
+    /// A force at a point in the plane: Q_i += F·∂p/∂q_i, its components in the ground frame
+    /// or in a body's (turning with it).
+    PlanarForce {
+        /// The point it acts at.
+        at: PlanarPoint,
+        /// Its x and y components.
+        value: [Expression; 2],
+        /// The frame they are written in.
+        frame: Frame,
+    },
+    /// A torque on a body: Q_i += τ·∂φ/∂q_i for the body's angle φ.
+    Torque {
+        /// The index of the body in [`Model::bodies`].
+        body: usize,
+        /// The torque, positive counter-clockwise.
+        value: Expression,
+    },
+    /// The inertia of a body of [`Model::bodies`]: T += ½·m·|c'|² + ½·I·φ'² for its centre of
+    /// mass c and angle φ (the body's own entry, named as the body, at `bodies.NAME`).
+    Body {
+        /// The index of the body in [`Model::bodies`].
+        body: usize,
+    },
+}
+
+/// The frame a point's coordinates are written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Frame {
+    /// The fixed ground (x to the right, y up unless gravity says otherwise).
+    Ground,
+    /// A body's own frame, by index in [`Model::bodies`]: its origin at the body's joint, its
+    /// axes turning with it.
+    Body(usize),
+}
+
+/// A point in the plane: its coordinates in a frame, expressions of parameters (and, for
+/// points that move within a frame, of coordinates, inputs and `t`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarPoint {
+    /// The frame `x` and `y` are written in.
+    pub frame: Frame,
+    /// Its coordinates in that frame.
+    pub x: Expression,
+    /// Its coordinates in that frame.
+    pub y: Expression,
+    /// The point as written (`arm.tip`, `{x: xh, y: 0.9 [m]}`), for messages.
+    pub text: String,
+    /// Where it is written, and its place in the document (`components[2].between[0]`).
+    pub span: Span,
+    /// Its place in the document.
+    pub path: String,
+}
+
+/// A rigid body in the plane (`bodies:`), joined to its parent: the bodies form a tree whose
+/// root is the ground.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// Its name.
+    pub name: String,
+    /// The frame it is joined to (a body earlier in [`Model::bodies`], or the ground).
+    pub parent: Frame,
+    /// How it moves relative to its parent.
+    pub joint: Joint,
+    /// Its mass (may be 0 for a massless link).
+    pub mass: Expression,
+    /// Its moment of inertia about its centre of mass (0 unless given).
+    pub inertia: Expression,
+    /// Its centre of mass in its own frame.
+    pub com: [Expression; 2],
+    /// Its named points in its own frame (`points: {tip: [0, -l]}`).
+    pub points: Vec<(String, [Expression; 2])>,
+    /// Its place in the document, `bodies.NAME`.
+    pub path: String,
+    /// Where it is in the file.
+    pub span: Span,
+}
+
+/// How a body moves relative to its parent. `at` is the joint's point in the parent's frame;
+/// the body's frame has its origin there (moved along the axis for a slider) and is turned by
+/// the joint's angle.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Joint {
+    /// Turns about `at` by `angle` (counter-clockwise, 0 with the parent's axes).
+    Hinge {
+        /// The pivot in the parent's frame.
+        at: [Expression; 2],
+        /// The angle, usually a coordinate.
+        angle: Expression,
+    },
+    /// Slides from `at` along the unit `axis` (in the parent's frame) by `distance`, turning
+    /// with the parent.
+    Slider {
+        /// Where the travel is zero, in the parent's frame.
+        at: [Expression; 2],
+        /// The direction of travel in the parent's frame (normalised).
+        axis: [Expression; 2],
+        /// The travel, usually a coordinate.
+        distance: Expression,
+    },
+    /// Rigidly attached at `at`, turned by the constant `angle`.
+    Fixed {
+        /// Where, in the parent's frame.
+        at: [Expression; 2],
+        /// Its angle to the parent.
+        angle: Expression,
+    },
+    /// Moves freely in the plane: the origin at `at + (x, y)` and the angle, all in the
+    /// parent's frame.
+    Free {
+        /// The reference point in the parent's frame.
+        at: [Expression; 2],
+        /// The origin's x travel.
+        x: Expression,
+        /// The origin's y travel.
+        y: Expression,
+        /// The angle.
+        angle: Expression,
+    },
+}
+
+impl Joint {
+    /// The joint's type as written (`hinge`, `slider`, `fixed`, `free`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Joint::Hinge { .. } => "hinge",
+            Joint::Slider { .. } => "slider",
+            Joint::Fixed { .. } => "fixed",
+            Joint::Free { .. } => "free",
+        }
+    }
 }
 
 /// Energies and forces given directly (`lagrangian:`).
@@ -297,7 +464,10 @@ pub struct Model {
     pub coordinates: Vec<Coordinate>,
     /// Inputs in declaration order.
     pub inputs: Vec<Input>,
-    /// Components, `for` loops expanded.
+    /// Planar bodies (`bodies:`), each after its parent. Each also has a component of kind
+    /// [`ComponentKind::Body`] for its inertia.
+    pub bodies: Vec<Body>,
+    /// Components, `for` loops expanded (and one [`ComponentKind::Body`] per body).
     pub components: Vec<Component>,
     /// Energies given directly (added to those of the components).
     pub lagrangian: Option<Lagrangian>,
@@ -326,6 +496,14 @@ impl Model {
     /// The input called `name`.
     pub fn input(&self, name: &str) -> Option<&Input> {
         self.inputs.iter().find(|i| i.name == name)
+    }
+
+    /// The name of a frame (`ground` or the body's).
+    pub fn frame_name(&self, frame: Frame) -> &str {
+        match frame {
+            Frame::Ground => "ground",
+            Frame::Body(b) => &self.bodies[b].name,
+        }
     }
 }
 

@@ -24,7 +24,23 @@ fn describe(key: &str) -> &'static str {
         "parameters" => "Named constants: name -> expression. Any order; cycles are errors.",
         "coordinates" => "Generalised coordinates, in this order everywhere.",
         "inputs" => "Prescribed functions of t: name -> expression, or a table read from a file.",
-        "components" => "Masses, inertias, springs, dampers, wheels, forces and gravity.",
+        "components" => "Masses, inertias, springs, dampers, wheels, forces, torques and gravity.",
+        "bodies" => {
+            "Rigid bodies in the plane, each joined to its parent (ground or another body): name -> body."
+        }
+        "parent" => "The body it is joined to, or `ground` (the default).",
+        "joint" => "How it moves relative to its parent: hinge, slider, fixed or free.",
+        "mass" => "The body's mass (0 for a massless link).",
+        "com" => "Its centre of mass [x, y] in its own frame (default [0, 0]).",
+        "points" => "Named points of the body: name -> [x, y] in its own frame.",
+        "axis" => "A slider's direction of travel [x, y] in the parent's frame (default [1, 0]).",
+        "angle" => "A fixed joint's angle to its parent (default 0).",
+        "length" => "A spring's free length between points in the plane (default 0).",
+        "along" => "A fixed direction [x, y] a spring or damper in the plane acts along.",
+        "frame" => {
+            "The body whose frame a force's components are written in (default the ground's)."
+        }
+        "body" => "The body a torque acts on.",
         "lagrangian" => {
             "Energies and generalised forces given directly (added to the components')."
         }
@@ -46,7 +62,9 @@ fn describe(key: &str) -> &'static str {
         "rate" => "Initial rate.",
         "count" => "Makes a family name[1] ... name[count].",
         "coordinate" => "The coordinate it acts on.",
-        "at" => "The point it acts at (an expression of coordinates and inputs; 0 is the ground).",
+        "at" => {
+            "The point it acts at: an expression of coordinates and inputs (0 is the ground), a point in the plane {x, y} or body.point."
+        }
         "value" => "Its mass, inertia or force.",
         "between" => "The two points it joins.",
         "stiffness" => "Spring constant.",
@@ -142,9 +160,56 @@ fn component(ty: &str) -> Value {
         "for" => {
             json!({"type": "string", "description": "Repeats the component: `i in 1..N`.", "pattern": "^\\s*[A-Za-z_][A-Za-z0-9_]*\\s+in\\s+.+\\.\\..+$"})
         }
-        "between" => json!({"type": "array", "items": expression(), "minItems": 2, "maxItems": 2}),
+        "between" => json!({"type": "array", "items": point(), "minItems": 2, "maxItems": 2}),
+        "at" => point(),
+        "value" if ty == "force" => json!({"oneOf": [expression(), pair()]}),
+        "direction" => json!({"oneOf": [expression(), pair()]}),
+        "along" => pair(),
+        "frame" | "body" => json!({"type": "string"}),
         "masses" => json!({"type": "array", "items": {"type": "string"}}),
         "coordinate" => json!({"type": "string"}),
+        _ => expression(),
+    })
+}
+
+/// `[x, y]`: a point's coordinates in a frame, or a direction.
+fn pair() -> Value {
+    json!({"type": "array", "items": expression(), "minItems": 2, "maxItems": 2})
+}
+
+/// A point: an expression on a line, `{x, y}` (with `body:` for a body's frame) in the plane,
+/// or a body's named point `body.point` (a string, as an expression is).
+fn point() -> Value {
+    json!({"oneOf": [
+        expression(),
+        {"type": "object", "properties": {"x": expression(), "y": expression(), "body": {"type": "string"}}, "required": ["x", "y"], "additionalProperties": false},
+    ]})
+}
+
+/// A body of `bodies:`.
+fn body() -> Value {
+    use crate::planar::{BODY_KEYS, JOINT_TYPES, joint_keys};
+    let joints: Vec<Value> = JOINT_TYPES
+        .iter()
+        .map(|&ty| {
+            object(joint_keys(ty), &["type"], |k| match k {
+                "type" => json!({"const": ty}),
+                "at" => json!({"description": "The joint's point [x, y] in the parent's frame (default [0, 0]).", "type": "array", "items": expression(), "minItems": 2, "maxItems": 2}),
+                "axis" => pair(),
+                "coordinates" => json!({"description": "A free joint's x travel, y travel and angle.", "type": "array", "items": expression(), "minItems": 3, "maxItems": 3}),
+                "coordinate" => json!({"description": "The joint's coordinate: a hinge's angle or a slider's travel (an expression, usually a coordinate's name).", "oneOf": [expression()]}),
+                _ => expression(),
+            })
+        })
+        .collect();
+    object(&BODY_KEYS, &["joint", "mass"], |k| match k {
+        "parent" => json!({"type": "string"}),
+        "joint" => json!({"oneOf": joints}),
+        "com" => pair(),
+        "points" => json!({"type": "object", "additionalProperties": pair()}),
+        "inertia" => {
+            json!({"description": "Its moment of inertia about its centre of mass (default 0).", "oneOf": [expression()]})
+        }
         _ => expression(),
     })
 }
@@ -169,6 +234,9 @@ pub fn schema() -> Value {
             "additionalProperties": {"oneOf": [expression(), table_input()]},
         }),
         "coordinates" => json!({"type": "object", "additionalProperties": coordinate}),
+        "bodies" => {
+            json!({"type": "object", "description": describe(k), "additionalProperties": body()})
+        }
         "components" => {
             json!({"type": "array", "items": {"oneOf": TYPES.iter().map(|t| component(t)).collect::<Vec<_>>()}})
         }

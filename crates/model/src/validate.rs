@@ -6,12 +6,12 @@ use std::collections::HashMap;
 use sulky_expr::{Diagnostic, Span};
 
 use crate::ctx::{Ctx, Fields, list};
-use crate::model::{Model, Source, UnitSystem};
+use crate::model::{Component, ComponentKind, Model, Source, UnitSystem};
 use crate::names::{Sym, Symbols, is_identifier, is_reserved};
 use crate::raw::Yaml;
 
 /// The top-level keys.
-pub(crate) const TOP: [&str; 12] = [
+pub(crate) const TOP: [&str; 13] = [
     "sulky",
     "name",
     "description",
@@ -19,6 +19,7 @@ pub(crate) const TOP: [&str; 12] = [
     "parameters",
     "coordinates",
     "inputs",
+    "bodies",
     "components",
     "lagrangian",
     "equations",
@@ -135,10 +136,27 @@ fn build(
     }
 
     formulation_exclusive(cx, &top);
-    let components = match top.get("components") {
-        Some(n) => crate::components::components(cx, n, &syms, &mut taken),
+    let bodies = match top.get("bodies") {
+        Some(n) => crate::planar::bodies(cx, n, &syms, &mut taken),
         None => Vec::new(),
     };
+    // Each body's inertia is a component of its own, named as the body, so that everything
+    // that reads components (energies, shares of M and K, blame, force() and energy()) sees it.
+    let mut components: Vec<Component> = bodies
+        .iter()
+        .enumerate()
+        .map(|(i, b)| Component {
+            name: b.name.clone(),
+            kind: ComponentKind::Body { body: i },
+            path: b.path.clone(),
+            span: b.span,
+        })
+        .collect();
+    if let Some(n) = top.get("components") {
+        components.extend(crate::components::components(
+            cx, n, &syms, &mut taken, &bodies,
+        ));
+    }
     let lagrangian = top
         .get("lagrangian")
         .and_then(|n| crate::formulation::lagrangian(cx, n, &syms, &coordinates));
@@ -167,6 +185,7 @@ fn build(
         parameters,
         coordinates,
         inputs,
+        bodies,
         components,
         lagrangian,
         equations,
@@ -256,15 +275,21 @@ fn units(cx: &mut Ctx, top: &Fields) -> UnitSystem {
 
 /// Components and/or lagrangian, or equations, or matrices.
 fn formulation_exclusive(cx: &mut Ctx, top: &Fields) {
-    let present: Vec<&str> = ["components", "lagrangian", "equations", "matrices"]
-        .into_iter()
-        .filter(|k| top.get(k).is_some())
-        .collect();
+    let present: Vec<&str> = [
+        "bodies",
+        "components",
+        "lagrangian",
+        "equations",
+        "matrices",
+    ]
+    .into_iter()
+    .filter(|k| top.get(k).is_some())
+    .collect();
     for alone in ["equations", "matrices"] {
         if present.contains(&alone) && present.len() > 1 {
             let others: Vec<&str> = present.iter().copied().filter(|k| *k != alone).collect();
             if let Some(key) = top.key(alone) {
-                cx.error(key.span, alone, format!("`{alone}` cannot be combined with {}", list(&others)), "a model uses components and/or lagrangian, or equations, or matrices: keep one formulation");
+                cx.error(key.span, alone, format!("`{alone}` cannot be combined with {}", list(&others)), "a model uses bodies, components and/or lagrangian, or equations, or matrices: keep one formulation");
             }
             return;
         }
@@ -274,7 +299,7 @@ fn formulation_exclusive(cx: &mut Ctx, top: &Fields) {
             Span::new(top.node.span.start, top.node.span.start),
             "",
             "the model has no formulation",
-            "add `components:`, `lagrangian:`, `equations:` or `matrices:`",
+            "add `components:` (with `bodies:` in the plane), `lagrangian:`, `equations:` or `matrices:`",
         );
     }
 }

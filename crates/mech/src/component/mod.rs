@@ -9,6 +9,7 @@ mod force;
 mod gravity;
 mod inertia;
 mod mass;
+pub(crate) mod planar;
 mod spring;
 mod wheel;
 
@@ -75,7 +76,34 @@ pub(crate) fn add_component(low: &mut Lowering, e: &mut Energies, c: &Component)
             g,
             masses,
             direction,
-        } => gravity::add(low, e, g, masses, direction),
+            plane,
+        } => gravity::add(low, e, g, masses, direction, plane),
+        ComponentKind::PlanarMass { at, value } => planar::add_mass(low, e, at, value),
+        ComponentKind::PlanarSpring {
+            between,
+            along,
+            length,
+            stiffness,
+            potential,
+        } => planar::add_spring(
+            low,
+            e,
+            between,
+            along.as_ref(),
+            length.as_ref(),
+            stiffness.as_ref(),
+            potential.as_ref(),
+        ),
+        ComponentKind::PlanarDamper {
+            between,
+            along,
+            coefficient,
+        } => planar::add_damper(low, e, between, along.as_ref(), coefficient),
+        ComponentKind::PlanarForce { at, value, frame } => {
+            planar::add_force(low, e, at, value, *frame);
+        }
+        ComponentKind::Torque { body, value } => planar::add_torque(low, e, *body, value),
+        ComponentKind::Body { body } => planar::add_body(low, e, *body),
     }
 }
 
@@ -104,13 +132,15 @@ pub(crate) fn add_lagrangian(low: &mut Lowering, e: &mut Energies) {
 /// The kind of a component as written in YAML (`spring`, `mass`, ...).
 pub(crate) fn kind_name(kind: &ComponentKind) -> &'static str {
     match kind {
-        ComponentKind::Mass { .. } => "mass",
+        ComponentKind::Mass { .. } | ComponentKind::PlanarMass { .. } => "mass",
         ComponentKind::Inertia { .. } => "inertia",
-        ComponentKind::Spring { .. } => "spring",
-        ComponentKind::Damper { .. } => "damper",
+        ComponentKind::Spring { .. } | ComponentKind::PlanarSpring { .. } => "spring",
+        ComponentKind::Damper { .. } | ComponentKind::PlanarDamper { .. } => "damper",
         ComponentKind::Wheel { .. } => "wheel",
-        ComponentKind::Force { .. } => "force",
+        ComponentKind::Force { .. } | ComponentKind::PlanarForce { .. } => "force",
+        ComponentKind::Torque { .. } => "torque",
         ComponentKind::Gravity { .. } => "gravity",
+        ComponentKind::Body { .. } => "body",
     }
 }
 

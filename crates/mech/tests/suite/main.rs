@@ -4,6 +4,7 @@
 mod compare;
 mod contributions;
 mod derive;
+mod planar;
 mod stamp;
 mod sympy_golden;
 mod thesis_models;

@@ -22,6 +22,9 @@ use sulky_model::Model;
 use sulky_units::SiUnits;
 
 const DATA: &str = include_str!("../data/sympy_lagrange.json");
+/// The planar trees (bodies, joints, springs and dampers between points in the plane), from
+/// `scripts/oracle/sympy_planar.py` with `RigidBody` and turned reference frames.
+const PLANAR: &str = include_str!("../data/sympy_planar.json");
 const TOLERANCE: f64 = 1e-12;
 
 // A minimal JSON reader: the golden file is plain JSON (objects, arrays, strings without
@@ -302,7 +305,17 @@ fn relative(got: f64, want: f64, scale: f64) -> f64 {
 
 #[test]
 fn equations_agree_with_sympy_mechanics() {
-    let doc = parse_json(DATA);
+    agree_with(DATA);
+}
+
+#[test]
+fn planar_trees_agree_with_sympy_mechanics() {
+    agree_with(PLANAR);
+}
+
+/// Every state of every system of a golden file: sulky's M and f against SymPy's.
+fn agree_with(data: &str) {
+    let doc = parse_json(data);
     let systems = doc.get("systems").arr();
     assert_eq!(systems.len(), 3);
     let mut failures = Vec::new();

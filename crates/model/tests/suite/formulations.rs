@@ -129,6 +129,7 @@ lagrangian:
             } => all.extend([radius, inertia]),
             ComponentKind::Force { at, value } => all.extend([at, value]),
             ComponentKind::Gravity { g, direction, .. } => all.extend([g, direction]),
+            other => panic!("the model has no bodies or points in the plane: {other:?}"),
         }
     }
     all.extend(l.forces.iter().map(|(_, e)| e));

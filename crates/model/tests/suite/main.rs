@@ -6,6 +6,7 @@ mod common;
 mod examples;
 mod formulations;
 mod models_dir;
+mod planar;
 mod robustness;
 mod schema;
 mod tables;

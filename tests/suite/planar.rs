@@ -1,0 +1,94 @@
+//! Models with bodies and joints, end to end: conservation laws of the simulated motion and
+//! the statics of the equilibrium, both independent of how the equations were derived.
+
+use crate::common::{stderr, stdout, sulky};
+
+/// The last column of a simulation's CSV, as numbers.
+fn last_column(csv: &str) -> Vec<f64> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect()
+}
+
+fn energy(extra: &[&str]) -> Vec<f64> {
+    let mut args = vec![
+        "simulate",
+        "models/examples/double-pendulum-tree.yaml",
+        "--set",
+        "T0=0 [N*m]",
+        "--t-end",
+        "100",
+        "--method",
+        "dopri5",
+        "--rtol",
+        "1e-10",
+        "--atol",
+        "1e-12",
+        "--output-step",
+        "0.25",
+        "--column",
+        "kinetic + potential",
+    ];
+    args.extend_from_slice(extra);
+    let o = sulky(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    last_column(&stdout(&o))
+}
+
+#[test]
+fn an_undamped_tree_keeps_its_energy_for_100_s_and_a_damped_one_loses_it() {
+    // The double pendulum of rods on an elastic cord swings chaotically from th1 = 1, th2 = 0.5;
+    // T + V is constant to the integrator's tolerance without the damper and the motor.
+    let e = energy(&["--set", "c=0 [N*s/m]"]);
+    assert_eq!(e.len(), 401);
+    let e0 = e[0];
+    let drift = e.iter().fold(0.0f64, |m, v| m.max((v - e0).abs()));
+    assert!(drift < 1e-7 * e0.abs(), "drift {drift} of {e0}");
+    // With the damper along the cord, the energy never rises (beyond the same tolerance) and
+    // ends lower.
+    let e = energy(&[]);
+    assert!(
+        e.windows(2).all(|w| w[1] <= w[0] + 1e-7 * e0.abs()),
+        "{e:?}"
+    );
+    assert!(e[400] < e[0] - 0.1, "{} then {}", e[0], e[400]);
+}
+
+#[test]
+fn the_linked_quarter_car_rests_on_a_tyre_force_equal_to_its_weight() {
+    // The slider carries the chassis vertically, so its constraint pushes only sideways: at
+    // rest the tyre alone holds up the chassis, the arm and the wheel, (300 + 8 + 40) kg·g.
+    let o = sulky(&[
+        "simulate",
+        "models/examples/quarter-car-link.yaml",
+        "--from",
+        "equilibrium",
+        "--set",
+        "h=0 [m]",
+        "--t-end",
+        "0.5",
+        "--output-step",
+        "0.25",
+        "--column",
+        "force(tyre)",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let weight = 348.0 * 9.80665;
+    for f in last_column(&stdout(&o)) {
+        assert!(
+            (f + weight).abs() < 1e-6 * weight,
+            "{f} against {}",
+            -weight
+        );
+    }
+    // Its equations name the bodies' coordinates and its modes come from the equilibrium.
+    let o = sulky(&["modes", "models/examples/quarter-car-link.yaml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("linearised about the static equilibrium"),
+        "{text}"
+    );
+    assert!(text.contains("stable"), "{text}");
+}
