@@ -92,3 +92,33 @@ fn the_linked_quarter_car_rests_on_a_tyre_force_equal_to_its_weight() {
     );
     assert!(text.contains("stable"), "{text}");
 }
+
+#[test]
+fn check_warns_when_the_ends_of_a_spring_along_its_line_meet_at_the_start() {
+    // A damper, or a spring with a free length, acts along the line between its ends: where
+    // they meet that line has no direction (the equations divide by the length). A spring
+    // without a free length is smooth there and is not mentioned.
+    let file = crate::common::model_file(
+        "planar-meeting-ends",
+        "meet.yaml",
+        "sulky: 1\nparameters:\n  k: 100 [N/m]\n  L0: 0.5 [m]\n  c: 1 [N*s/m]\n  m: 1 [kg]\n\
+         coordinates: {x: {unit: m, initial: 0}, y: {unit: m, initial: 0}}\ncomponents:\n  \
+         - {type: mass, at: {x: x, y: y}, value: m}\n  \
+         - {type: spring, name: free, between: [{x: x, y: y}, 0], stiffness: k, length: L0}\n  \
+         - {type: spring, name: smooth, between: [{x: x, y: y}, 0], stiffness: k}\n  \
+         - {type: damper, name: drag, between: [{x: x, y: y}, 0], coefficient: c}\n",
+    );
+    let o = sulky(&["check", &file]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("the ends of `free` (`{x: x, y: y}` and `0`) meet at the initial state"),
+        "{err}"
+    );
+    assert!(err.contains("the ends of `drag`"), "{err}");
+    assert!(!err.contains("the ends of `smooth`"), "{err}");
+    // Simulating from there says which expression has no value, not a silent NaN.
+    let o = sulky(&["simulate", &file, "--t-end", "1"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("division by zero"), "{}", stderr(&o));
+}

@@ -144,6 +144,7 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                 model.source.render(&d)
             )),
             Ok(mut eq) => {
+                diagnostics.extend(sulky_mech::planar_diagnostics(model));
                 // From here on `check` needs only the coordinates, names and units: the
                 // expanded components (half the memory of a million-coordinate chain) go.
                 model.components = Vec::new();

@@ -33,6 +33,7 @@ pub use assemble::{
 };
 pub use budget::{MEMORY_BUDGET, bytes_text};
 pub use compare::{CompareError, Comparison, Difference, Measure, Variable, compare};
+pub use component::planar::planar_diagnostics;
 pub use contributions::{ComponentMatrices, ComponentsError, component_matrices};
 pub use derive::{derivations_on_this_thread, derive};
 pub use equations::{Equations, Formulation};

@@ -384,6 +384,18 @@ fn joint(cx: &mut Ctx, syms: &Symbols, node: &Yaml, path: &str, body: &str) -> O
                     literal(0.0, node.span.start, &join(path, "axis")),
                 ],
             };
+            let zero = axis.iter().all(|a| {
+                is_zero_literal(a) || crate::components::constant(cx, syms, a) == Some(0.0)
+            });
+            if zero {
+                cx.error(
+                    axis[0].file_span(),
+                    &join(path, "axis"),
+                    format!("the axis of the slider of body `{body}` is zero: it has no direction"),
+                    "write the direction of travel in the parent's frame, such as `[1, 0]` (it is normalised)",
+                );
+                return None;
+            }
             Some(Joint::Slider { at, axis, distance })
         }
         "fixed" => {
@@ -583,13 +595,19 @@ pub(crate) fn point(cx: &mut Ctx, node: &Yaml, path: &str, bodies: &[Body]) -> O
             }
             None => Frame::Ground,
         };
-        let x = cx.expr(fields.get("x")?, &join(path, "x"));
-        let y = cx.expr(fields.get("y")?, &join(path, "y"));
-        let text = source_text(cx.src, node.span);
+        let (x, y) = (
+            cx.expr(fields.get("x")?, &join(path, "x"))?,
+            cx.expr(fields.get("y")?, &join(path, "y"))?,
+        );
+        let body = match frame {
+            Frame::Body(b) => format!("body: {}, ", bodies[b].name),
+            Frame::Ground => String::new(),
+        };
+        let text = format!("{{{body}x: {}, y: {}}}", x.text.trim(), y.text.trim());
         return Some(ReadPoint::Plane(PlanarPoint {
             frame,
-            x: x?,
-            y: y?,
+            x,
+            y,
             text,
             span: node.span,
             path: path.to_string(),
@@ -681,15 +699,6 @@ pub(crate) fn frame_named(
     };
     cx.error(span, path, format!("there is no body `{name}`"), &help);
     None
-}
-
-/// The text of a node as written in the file, on one line.
-fn source_text(src: &str, span: Span) -> String {
-    src.get(span.start..span.end)
-        .unwrap_or_default()
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 /// Checks the names and dimensions (lengths) of a point's coordinates once a component's

@@ -314,3 +314,80 @@ pub(crate) fn gravity_term(
     let minus = low.pool.num(-1.0);
     low.pool.mul([minus, m, g, along])
 }
+
+/// Warnings about springs and dampers in the plane whose ends meet at the initial state (t = 0,
+/// the coordinates at their initial values): a damper, a spring with a free length or a
+/// potential acts along the line between its ends, which has no direction there, and its
+/// equations divide by its length. Nothing is said about a spring without a free length
+/// (½·k·|P − Q|² is smooth) or one acting `along` a fixed direction.
+pub fn planar_diagnostics(model: &sulky_model::Model) -> Vec<sulky_expr::Diagnostic> {
+    use sulky_expr::Leaf;
+    use sulky_model::ComponentKind;
+    let mut low = Lowering::new(model);
+    let mut out = Vec::new();
+    let inputs: Vec<(String, Expr)> = model
+        .inputs
+        .iter()
+        .map(|i| (i.name.clone(), low.input(i)))
+        .collect();
+    for c in &model.components {
+        let between = match &c.kind {
+            ComponentKind::PlanarSpring {
+                between,
+                along: None,
+                length,
+                potential,
+                ..
+            } if length.is_some() || potential.is_some() => between,
+            ComponentKind::PlanarDamper {
+                between,
+                along: None,
+                ..
+            } => between,
+            _ => continue,
+        };
+        let (_, squared) = low.separation(between);
+        let pool = &low.pool;
+        let start = |leaf: Leaf| -> Option<f64> {
+            match leaf {
+                Leaf::Time => Some(0.0),
+                Leaf::Sym(name, order) => {
+                    let name = pool.name_str(name);
+                    if let Some(i) = model.coordinate_index(name) {
+                        let q = &model.coordinates[i];
+                        return Some(if order == 0 { q.initial } else { q.rate });
+                    }
+                    model.parameter(name).map(|p| p.value)
+                }
+            }
+        };
+        let input_at_start = |leaf: Leaf| -> Option<f64> {
+            if let Leaf::Sym(name, 0) = leaf
+                && let Some((_, e)) = inputs.iter().find(|(n, _)| n == pool.name_str(name))
+            {
+                return pool.eval(*e, &start).ok();
+            }
+            start(leaf)
+        };
+        let Ok(d2) = pool.eval(squared, &input_at_start) else {
+            continue; // an expression that cannot be evaluated is reported where it is used
+        };
+        if d2 == 0.0 {
+            let [a, b] = &**between;
+            out.push(
+                sulky_expr::Diagnostic::warning(
+                    format!(
+                        "the ends of `{}` (`{}` and `{}`) meet at the initial state: it acts along the line between them, which has no direction there, and its equations divide by its length (zero)",
+                        c.name, a.text, b.text
+                    ),
+                    c.span,
+                )
+                .with_label("this component")
+                .with_help(
+                    "start the model with the ends apart, give a spring no free length (½·k·|P − Q|² is smooth where the ends meet), or make it act `along` a fixed direction",
+                ),
+            );
+        }
+    }
+    out
+}

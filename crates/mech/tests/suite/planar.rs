@@ -174,3 +174,60 @@ fn springs_in_the_plane_pull_along_the_line_between_their_ends() {
     close(k[0][0], 200.0, 1e-14);
     close(k[1][1], 200.0, 1e-14);
 }
+
+#[test]
+fn the_planar_bounce_pitch_model_linearises_to_the_lumped_one() {
+    // A body heaving (z) and pitching (theta) on a front and a rear spring-damper, k1·a = k2·b
+    // so that it rests level under gravity. In the plane the springs act vertically between
+    // body points and the ground, stretch z + a·sin θ; the lumped model writes z + a·θ. At the
+    // equilibrium (θ = 0, z = −m·g/(k1 + k2)) their linearisations agree: M, C and K.
+    let head = "sulky: 1\nparameters:\n  m: 300 [kg]\n  I: 420 [kg*m^2]\n  a: 1.2 [m]\n  b: 1.5 [m]\n  \
+        k1: 25000 [N/m]\n  k2: 20000 [N/m]\n  c1: 1500 [N*s/m]\n  c2: 1800 [N*s/m]\n  g: 9.80665 [m/s^2]\n\
+        coordinates: {z: {unit: m}, theta: {unit: rad}}\n";
+    let planar = format!(
+        "{head}bodies:\n  body: {{joint: {{type: hinge, coordinate: theta}}, parent: heave, mass: m, inertia: I, \
+         points: {{front: [a, 0], rear: [-b, 0]}}}}\n  \
+         heave: {{joint: {{type: slider, axis: [0, 1], coordinate: z}}, mass: 0}}\n\
+         components:\n  \
+         - {{type: spring, between: [body.front, {{x: a, y: 0}}], along: [0, 1], stiffness: k1}}\n  \
+         - {{type: spring, between: [body.rear, {{x: -b, y: 0}}], along: [0, 1], stiffness: k2}}\n  \
+         - {{type: damper, between: [body.front, {{x: a, y: 0}}], along: [0, 1], coefficient: c1}}\n  \
+         - {{type: damper, between: [body.rear, {{x: -b, y: 0}}], along: [0, 1], coefficient: c2}}\n  \
+         - {{type: gravity, g: g}}\n"
+    );
+    let lumped = format!(
+        "{head}components:\n  - {{type: mass, name: body, coordinate: z, value: m}}\n  \
+         - {{type: inertia, coordinate: theta, value: I}}\n  \
+         - {{type: spring, between: [z + a*theta, 0], stiffness: k1}}\n  \
+         - {{type: spring, between: [z - b*theta, 0], stiffness: k2}}\n  \
+         - {{type: damper, between: [z + a*theta, 0], coefficient: c1}}\n  \
+         - {{type: damper, between: [z - b*theta, 0], coefficient: c2}}\n  \
+         - {{type: gravity, g: g, masses: [body]}}\n"
+    );
+    let rest = -300.0 * 9.80665 / 45000.0;
+    let point = [("z", rest), ("theta", 0.0)];
+    let linear = |src: &str| {
+        let mut eq = text(src);
+        let point: Vec<(String, f64)> = point.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+        let lin = eq.linearise(&point).unwrap();
+        assert!(
+            lin.static_residual.iter().all(|r| r.abs() < 1e-9),
+            "{:?}",
+            lin.static_residual
+        );
+        [&lin.matrices.m, &lin.matrices.c, &lin.matrices.k].map(crate::rows)
+    };
+    let (p, l) = (linear(&planar), linear(&lumped));
+    for (which, (p, l)) in ["M", "C", "K"].iter().zip(p.iter().zip(&l)) {
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(
+                    (p[i][j] - l[i][j]).abs() <= 1e-12 * l[i][j].abs().max(1.0),
+                    "{which}[{i}][{j}]: planar {} lumped {}",
+                    p[i][j],
+                    l[i][j]
+                );
+            }
+        }
+    }
+}

@@ -141,6 +141,14 @@ fn values_of_the_wrong_size_or_sign_are_refused() {
         "the mass of body `rod` cannot be negative",
     );
     says(
+        &mutated(
+            "type: slider, coordinate: x",
+            "type: slider, axis: [0, 0], coordinate: x",
+        ),
+        16,
+        "the axis of the slider of body `cart` is zero: it has no direction",
+    );
+    says(
         &mutated("com: [0, -l]", "com: [0, \"2 [kg]\"]"),
         13,
         "a coordinate of a point must be length (m), found mass",
