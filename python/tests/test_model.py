@@ -353,6 +353,20 @@ components:
     assert eq["stiff"] and eq["free"] == []
 
 
+def test_a_planar_tree_rests_on_a_tyre_holding_its_weight(root):
+    # The linked quarter-car: a chassis on a vertical slider, an arm hinged to it carrying the
+    # wheel. The slider pushes only sideways, so at rest the tyre (kt·(hub height − r)) holds
+    # the whole weight: kt·(zs + la·sin(phi)) = −(ms + ma + mu)·g, and the arm rests level.
+    m = sulky.Model.load(root / "models" / "examples" / "quarter-car-link.yaml")
+    assert m.coordinates == ["zs", "phi"]
+    q = m.equilibrium()["positions"]
+    kt, la, weight = 180000.0, 0.45, 348 * 9.80665
+    assert kt * (q["zs"] + la * np.sin(q["phi"])) == pytest.approx(-weight, rel=1e-9)
+    assert abs(q["phi"]) < 1e-3
+    modes = m.modes()
+    assert modes.stable and len(modes.freq_hz) == 2
+
+
 # --- hostile input: every refusal an exception, never a crash --------------------------------
 
 

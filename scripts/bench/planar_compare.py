@@ -3,7 +3,7 @@
 
 Two models, each built on both sides independently:
 
-* an N-link planar pendulum (`--links`, default 5, 10, 20, 50): N uniform rods (1 kg, 0.5 m,
+* an N-link planar pendulum (`--links`, default 5, 10, 20): N uniform rods (1 kg, 0.5 m,
   central inertia m*l^2/12) on hinges, each hinged to the previous rod's tip, relative angles
   q1..qN, gravity; linearised about the hanging equilibrium q = 0;
 * models/sulky-planar.yaml: the side view of the sulky (four bodies, a rolling wheel, springs
@@ -20,8 +20,8 @@ that does not finish is reported as such). SymPy's cache is cleared first.
 Before the times are trusted, the two sides' linearisations are compared: the eigenvalues of
 SymPy's A against sulky's, to 1e-6 relative.
 
-    python3 scripts/bench/planar_compare.py                      # about a minute or two
-    python3 scripts/bench/planar_compare.py --links 5 10 --repeat 3
+    python3 scripts/bench/planar_compare.py                      # about 5 minutes (SymPy's time limits)
+    python3 scripts/bench/planar_compare.py --links 50 --repeat 1 --timeout 30   # sulky: 3 minutes
 """
 
 import argparse
@@ -200,9 +200,9 @@ def agree(a, b):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--links", type=int, nargs="+", default=[5, 10, 20, 50])
-    ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--timeout", type=float, default=300)
+    ap.add_argument("--links", type=int, nargs="+", default=[5, 10, 20])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--timeout", type=float, default=120)
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "sulky"], cwd=ROOT, check=True)
     start, _ = sulky_best("--version", args.repeat)

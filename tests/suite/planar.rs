@@ -122,3 +122,23 @@ fn check_warns_when_the_ends_of_a_spring_along_its_line_meet_at_the_start() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("division by zero"), "{}", stderr(&o));
 }
+
+#[test]
+fn check_judges_a_nonlinear_tree_at_its_equilibrium_where_k_is_symmetric() {
+    // Linearised at the initial state (th1 = 1, th2 = 0.5, not at rest) the accelerations'
+    // terms make K asymmetric, which check used to report as a sign of hand-written
+    // equations; at the equilibrium, where `modes` looks too, an energy model's K is symmetric.
+    for model in [
+        "models/examples/double-pendulum-tree.yaml",
+        "models/examples/cart-pendulum.yaml",
+    ] {
+        let o = sulky(&["check", model]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            !stderr(&o).contains("not symmetric"),
+            "{model}: {}",
+            stderr(&o)
+        );
+        assert!(stdout(&o).contains("0 warnings"), "{model}: {}", stdout(&o));
+    }
+}

@@ -150,10 +150,14 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
                 model.components = Vec::new();
                 diagnostics.extend(sulky_mech::unused_inputs(model, &eq));
                 let a = eq.assemble();
-                let numeric = eq
-                    .numeric(&a)
-                    .ok()
-                    .or_else(|| eq.linearise(&[]).ok().map(|l| l.matrices));
+                // A nonlinear model is judged where `modes` linearises it: at its static
+                // equilibrium (an energy model's K is symmetric there; away from it the
+                // accelerations' terms make it asymmetric), else at its initial state.
+                let numeric = eq.numeric(&a).ok().or_else(|| {
+                    eq.linearise_at(&OperatingPoint::Default)
+                        .ok()
+                        .map(|l| l.matrices)
+                });
                 if let Some(n) = numeric {
                     structure = n.structure_warnings(&eq.coordinates);
                     let found = sulky_mech::structure_diagnostics(model, &n);
