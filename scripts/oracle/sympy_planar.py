@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """SymPy's mechanics as an outside reference for sulky's planar bodies and joints.
 
-Builds three kinematic trees independently of sulky with `sympy.physics.mechanics`
+Builds four kinematic trees independently of sulky with `sympy.physics.mechanics`
 (reference frames turned by the joint angles, points located from them, `RigidBody` with its
 central inertia, `Particle`, a Lagrangian and `LagrangesMethod`, damper forces and torques in
 `forcelist`):
@@ -15,7 +15,10 @@ central inertia, `Particle`, a Lagrangian and `LagrangesMethod`, damper forces a
 * quarter-car-link     (models/examples/quarter-car-link.yaml): a chassis on a vertical slider,
                        a suspension arm hinged to it carrying the wheel, a coil-over between
                        the chassis and the arm (free length, damper along it), a vertical tyre
-                       spring over the road r(t).
+                       spring over the road r(t);
+* sulky-planar         (models/sulky-planar.yaml): the sulky from the side, the axle rolling and
+                       bouncing on its tyres, the frame pitching, tugs and back band to the
+                       harness the horse lifts, the seat on its spring with the driver.
 
 At 100 seeded random states per system (as scripts/oracle/sympy_lagrange.py: q and q' uniform
 in [-2, 2], t in [0, 2]; the coil-over's ends never meet at any arm angle) it evaluates M(q) and f(q, q', t) (M q'' = f) with 30 digits and writes
@@ -137,6 +140,51 @@ def quarter_car_link():
             "coordinates": ["zs", "phi"], "inputs": ["r"], "method": lm, "q": [zs, phi]}
 
 
+def sulky_planar():
+    """models/sulky-planar.yaml: the thesis's numbers in SI (as sulky converts them) and the
+    assumed ones, the harness lifted by -X*sin(w*t)."""
+    lb, ft, inch, lbf = R("0.45359237"), R("0.3048"), R("0.0254"), R("4.4482216152605")
+    m_frame, i_wheels, r_wheel = R("52.5") * lb, R("2.966") * lb * ft**2, 14 * inch
+    k_h, c_h = 2 * 4200 * lbf / ft, 2 * 1200 * lbf / ft
+    X, w, g = R("0.409") * ft, R("23.72"), R("9.80665")
+    m_wheels, kt, ct, i_frame = R(6), R(150000), R(150), R("9.6")
+    fx, fy, ls, beta = R("0.6"), R("0.1"), R("2.2"), R("0.21")
+    sx, sy, m_seat, k_seat, c_seat = R("-0.15"), R("0.45"), R(3), R(20000), R(800)
+    m_driver, dh = R(70), R("0.35")
+    x, y, th, zs = dynamicsymbols("x y theta zs")
+    n, o = base.frame()
+    axle = base.at(o, "A", x * n.x + y * n.y, n)
+    f = turned(n, "F", th)
+    centre = base.at(axle, "G", fx * f.x + fy * f.y, n)
+    harness = base.at(axle, "H", ls * sp.cos(beta) * f.x + ls * sp.sin(beta) * f.y, n)
+    mount = base.at(axle, "M", sx * f.x + sy * f.y, n)
+    seat = base.at(mount, "S", zs * f.y, n)
+    driver = base.at(seat, "D", dh * f.y, n)
+    lift = -X * sp.sin(w * t)
+    hx, hy = ls * sp.cos(beta), ls * sp.sin(beta) + lift
+    frame = RigidBody("frame", centre, f, m_frame, (inertia(f, 0, 0, i_frame), centre))
+    parts = [Particle("axle", axle, m_wheels), frame, Particle("seat", seat, m_seat),
+             Particle("driver", driver, m_driver)]
+    height = lambda p: p.pos_from(o).dot(n.y)  # noqa: E731
+    hp = harness.pos_from(o)
+    parts[0].potential_energy = (m_wheels * g * height(axle) + kt * height(axle) ** 2 / 2
+                                 + k_h * (hp.dot(n.x) - hx) ** 2 / 2
+                                 + k_h * (hp.dot(n.y) - hy) ** 2 / 2 + k_seat * zs**2 / 2)
+    frame.potential_energy = m_frame * g * height(centre)
+    parts[2].potential_energy = m_seat * g * height(seat)
+    parts[3].potential_energy = m_driver * g * height(driver)
+    # The wheels roll without slip: their spin adds I*(x'/R)^2/2.
+    lagrangian = Lagrangian(n, *parts) + i_wheels * (x.diff(t) / r_wheel) ** 2 / 2
+    hv = harness.vel(n)
+    forces = [(axle, -ct * y.diff(t) * n.y),
+              (harness, -c_h * hv.dot(n.x) * n.x - c_h * (hv.dot(n.y) - lift.diff(t)) * n.y),
+              (seat, -c_seat * zs.diff(t) * f.y), (mount, c_seat * zs.diff(t) * f.y)]
+    lm = LagrangesMethod(lagrangian, [x, y, th, zs], forcelist=forces, frame=n)
+    return {"name": "sulky-planar", "model": "sulky-planar.yaml",
+            "coordinates": ["x", "y", "theta", "zs"], "inputs": ["lift"], "method": lm,
+            "q": [x, y, th, zs]}
+
+
 def document():
     rng = random.Random(SEED)
     out = ["{",
@@ -146,7 +194,7 @@ def document():
            f'"digits":{base.DIGITS},',
            '"convention":"M(q) q\'\' = f(q, q\', t): LagrangesMethod.mass_matrix and .forcing",',
            '"systems":[']
-    systems = [cart_pendulum_tree(), double_pendulum_tree(), quarter_car_link()]
+    systems = [cart_pendulum_tree(), double_pendulum_tree(), quarter_car_link(), sulky_planar()]
     for i, spec in enumerate(systems):
         names = lambda xs: "[" + ",".join(f'"{x}"' for x in xs) + "]"  # noqa: E731
         out.append(f'{{"name":"{spec["name"]}","model":"{spec["model"]}",'
@@ -162,7 +210,7 @@ def document():
 
 def main():
     return reference_file.run(__doc__.splitlines()[0], OUT, document,
-                              f"{3 * base.STATES} states of 3 planar systems", f"SymPy {sp.__version__}")
+                              f"{4 * base.STATES} states of 4 planar systems", f"SymPy {sp.__version__}")
 
 
 if __name__ == "__main__":

@@ -305,19 +305,20 @@ fn relative(got: f64, want: f64, scale: f64) -> f64 {
 
 #[test]
 fn equations_agree_with_sympy_mechanics() {
-    agree_with(DATA);
+    agree_with(DATA, 3);
 }
 
 #[test]
 fn planar_trees_agree_with_sympy_mechanics() {
-    agree_with(PLANAR);
+    agree_with(PLANAR, 4);
 }
 
-/// Every state of every system of a golden file: sulky's M and f against SymPy's.
-fn agree_with(data: &str) {
+/// Every state of each of the `count` systems of a golden file: sulky's M and f against
+/// SymPy's.
+fn agree_with(data: &str, count: usize) {
     let doc = parse_json(data);
     let systems = doc.get("systems").arr();
-    assert_eq!(systems.len(), 3);
+    assert_eq!(systems.len(), count);
     let mut failures = Vec::new();
     let mut report = Vec::new();
     let mut checked = 0;
@@ -419,7 +420,7 @@ fn agree_with(data: &str) {
         ));
     }
     println!("{}", report.join("\n"));
-    assert_eq!(checked, 300, "states checked");
+    assert_eq!(checked, 100 * count, "states checked");
     assert!(
         failures.is_empty(),
         "{} disagreements with SymPy (first 20):\n{}",
