@@ -87,7 +87,10 @@ def chain_sympy(n):
 
 
 def sulky_planar_sympy(point):
-    """models/sulky-planar.yaml in SymPy, its parameters in SI (as sulky reads them)."""
+    """models/sulky-planar.yaml in SymPy, its parameters in SI (as sulky reads them), with the
+    harness at rest. scripts/oracle/sympy_planar.py builds the same model with the lift
+    -X*sin(w*t); here it is 0, because sulky linearises with the inputs and their rates at 0,
+    and no t makes both the lift and its rate vanish."""
     lb, ft, inch, lbf = 0.45359237, 0.3048, 0.0254, 4.4482216152605
     m_frame, i_wheels, r_wheel = 52.5 * lb, 2.966 * lb * ft**2, 14 * inch
     k_h, c_h = 2 * 4200 * lbf / ft, 2 * 1200 * lbf / ft

@@ -387,21 +387,7 @@ impl Equations {
             ) => {
                 let (a, b) = (low.expr(&between[0]), low.expr(&between[1]));
                 let stretch = low.pool.sub(a, b);
-                let e = match (stiffness, potential) {
-                    (_, Some(p)) => {
-                        let v = low.expr(p);
-                        let s = low.pool.sym_leaf("stretch", 0);
-                        let dv = low.pool.diff(v, s);
-                        let symbol = low.pool.sym("stretch", 0);
-                        let map: HashMap<_, _> = [(symbol, stretch)].into_iter().collect();
-                        low.pool.substitute(dv, &map)
-                    }
-                    (Some(k), None) => {
-                        let k = low.expr(k);
-                        low.pool.mul([k, stretch])
-                    }
-                    (None, None) => low.pool.num(0.0),
-                };
+                let e = spring_force(&mut low, stretch, stiffness.as_ref(), potential.as_ref());
                 Ok((e, energy_per(dim_of(&between[0]))))
             }
             (
@@ -435,21 +421,7 @@ impl Equations {
             ) => {
                 // The tension along the line between the ends, dV/d(stretch).
                 let stretch = low.planar_stretch(between, along.as_ref(), length.as_ref());
-                let e = match (stiffness, potential) {
-                    (_, Some(p)) => {
-                        let v = low.expr(p);
-                        let s = low.pool.sym_leaf("stretch", 0);
-                        let dv = low.pool.diff(v, s);
-                        let symbol = low.pool.sym("stretch", 0);
-                        let map: HashMap<_, _> = [(symbol, stretch)].into_iter().collect();
-                        low.pool.substitute(dv, &map)
-                    }
-                    (Some(k), None) => {
-                        let k = low.expr(k);
-                        low.pool.mul([k, stretch])
-                    }
-                    (None, None) => low.pool.num(0.0),
-                };
+                let e = spring_force(&mut low, stretch, stiffness.as_ref(), potential.as_ref());
                 Ok((e, Some(Dim::FORCE)))
             }
             (
@@ -538,6 +510,30 @@ impl Equations {
             e = self.pool.substitute(e, &map);
         }
         Err(QuantityError::InputCycle)
+    }
+}
+
+/// A spring's force at a stretch: dV/d(stretch) of its potential, or k·stretch.
+fn spring_force(
+    low: &mut Lowering,
+    stretch: Expr,
+    stiffness: Option<&sulky_model::Expression>,
+    potential: Option<&sulky_model::Expression>,
+) -> Expr {
+    match (stiffness, potential) {
+        (_, Some(p)) => {
+            let v = low.expr(p);
+            let s = low.pool.sym_leaf("stretch", 0);
+            let dv = low.pool.diff(v, s);
+            let symbol = low.pool.sym("stretch", 0);
+            let map: HashMap<_, _> = [(symbol, stretch)].into_iter().collect();
+            low.pool.substitute(dv, &map)
+        }
+        (Some(k), None) => {
+            let k = low.expr(k);
+            low.pool.mul([k, stretch])
+        }
+        (None, None) => low.pool.num(0.0),
     }
 }
 
