@@ -142,3 +142,47 @@ fn check_judges_a_nonlinear_tree_at_its_equilibrium_where_k_is_symmetric() {
         assert!(stdout(&o).contains("0 warnings"), "{model}: {}", stdout(&o));
     }
 }
+
+#[test]
+fn simulate_ends_steps_on_contact_and_says_so_unless_told_to_step_across() {
+    let model = "models/examples/bouncing-mass.yaml";
+    let o = sulky(&["simulate", model, "--t-end", "1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("note: dopri5 ended 2 steps on a switch of the equations (2 at x = 0)"),
+        "{}",
+        stderr(&o)
+    );
+    // Touch-down at sqrt(2h/g) is an output row, on the floor.
+    let t1 = (2.0f64 / 9.81).sqrt();
+    let rows: Vec<Vec<f64>> = stdout(&o)
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(
+        rows.iter()
+            .any(|r| (r[0] - t1).abs() < 1e-9 && r[1].abs() < 1e-9),
+        "no row at {t1}"
+    );
+    let o = sulky(&["simulate", model, "--t-end", "1", "--step-across-switches"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("switch"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_friction_that_would_stick_stops_the_run_with_the_fix() {
+    let model = crate::common::model_file(
+        "sticking",
+        "friction.yaml",
+        "sulky: 1\nname: friction\nunits: none\nparameters:\n  k: 100\n  F: 5\ncoordinates:\n  x:\n    initial: 0.2\ncomponents:\n  - {type: mass, coordinate: x, value: 1}\n  - {type: spring, between: [x, 0], stiffness: k}\n  - {type: force, at: x, value: \"-F*sign(x')\"}\n",
+    );
+    let o = sulky(&["simulate", &model, "--t-end", "1", "--method", "dopri5"]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("error: the equations switch back and forth at x' = 0 from t = 0.62831853"),
+        "{e}"
+    );
+    assert!(e.contains("tanh(v/v0)") && e.contains("incomplete"), "{e}");
+}

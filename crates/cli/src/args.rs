@@ -106,6 +106,10 @@ pub struct SolverArgs {
     /// Give up after this many steps.
     #[arg(long, default_value_t = 10_000_000, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_steps: u64,
+    /// Step across the switches of the equations (where abs, sign, min or max changes
+    /// formula) instead of ending a step on each: to see what locating them buys.
+    #[arg(long)]
+    pub step_across_switches: bool,
 }
 
 impl Default for SolverArgs {
@@ -121,6 +125,7 @@ impl Default for SolverArgs {
             alpha: -0.1,
             rho_inf: 0.8,
             max_steps: 10_000_000,
+            step_across_switches: false,
         }
     }
 }

@@ -14,6 +14,9 @@ use crate::model_cmd::{load, print_warnings};
 pub(crate) fn solve(eq: &mut Equations, start: &[(String, f64)]) -> Result<Equilibrium, Failure> {
     eq.equilibrium(start).map_err(|e| {
         let help = match &e {
+            sulky_mech::EquilibriumError::Unbalanced {
+                switch: Some(_), ..
+            } => "  = help: start the search past the switch with --at COORDINATE=VALUE (for a one-sided support, a position where it is engaged)",
             sulky_mech::EquilibriumError::Unbalanced { .. } => {
                 "  = help: add a spring or a support against that motion, or remove the constant force; a simulation from any state accelerates along it"
             }

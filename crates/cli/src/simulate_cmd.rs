@@ -46,6 +46,7 @@ pub(crate) fn settings(
         alpha: args.alpha,
         rho_inf: args.rho_inf,
         max_steps: args.max_steps,
+        locate_switches: !args.step_across_switches,
     };
     settings.validate().map_err(|e| {
         use sulky_ode::Setting;

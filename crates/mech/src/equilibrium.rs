@@ -41,7 +41,11 @@ pub struct Equilibrium {
 pub enum EquilibriumError {
     /// A constant force acts along a direction nothing holds.
     #[error(
-        "the model has no static equilibrium: nothing holds {motion} against a static force of {force} along it, so it accelerates from any position"
+        "{}",
+        match switch {
+            None => format!("the model has no static equilibrium: nothing holds {motion} against a static force of {force} along it, so it accelerates from any position"),
+            Some(switch) => format!("no static equilibrium found from the starting point: there nothing holds {motion} against a static force of {force} along it; but the equations change formula at {switch}, and past that switch something may hold it: start the search there"),
+        }
     )]
     Unbalanced {
         /// The free motion, such as `x` or `x1 and x2 together`.
@@ -50,6 +54,9 @@ pub enum EquilibriumError {
         force: String,
         /// The coordinates of the free motion and their shares of it.
         coordinates: Vec<(String, f64)>,
+        /// A switch of the equations (`x = 0` for a one-sided spring `min(x, 0)`) in a free coordinate:
+        /// the motion is free only on this side of it, so an equilibrium may lie beyond.
+        switch: Option<String>,
     },
     /// Newton's method did not converge.
     #[error(
@@ -181,7 +188,7 @@ impl Equations {
             let minus_r: Vec<f64> = r.iter().map(|v| -v).collect();
             let solved = solve_complete_pivoting(&k, &minus_r);
             if solved.inconsistency > 1e-9 * scale {
-                return Err(self.unbalanced(&k, &r, &solved));
+                return Err(self.unbalanced(&k, &r, &solved, &leaves));
             }
             free = solved.free.clone();
             // Backtracking (Armijo on ‖r‖₂, for which the Newton step is a descent direction):
@@ -361,7 +368,13 @@ impl Equations {
     /// The free motion of K (a null vector through the first free column) and the static force
     /// along it, −vᵀr (r is the residual, the negative of the net force).
     /// Of the free motions (one per free column), the one with the largest force is named.
-    fn unbalanced(&self, k: &[Vec<f64>], r: &[f64], solved: &Solved) -> EquilibriumError {
+    fn unbalanced(
+        &self,
+        k: &[Vec<f64>],
+        r: &[f64],
+        solved: &Solved,
+        leaves: &[Leaf],
+    ) -> EquilibriumError {
         let n = r.len();
         let (v, force) = solved
             .free
@@ -392,11 +405,41 @@ impl Equations {
                 format!("{} moving together", names.join(" and "))
             }
         };
+        let switch = self.switch_in(&coordinates, leaves);
         EquilibriumError::Unbalanced {
             motion,
             force: sulky_expr::shortest(force),
             coordinates,
+            switch,
         }
+    }
+
+    /// Where the first abs, sign, min or max in the residuals whose argument contains one of
+    /// `coordinates` (whose leaves, by coordinate, are `all`) switches: `x = 0`.
+    fn switch_in(&self, coordinates: &[(String, f64)], all: &[Leaf]) -> Option<String> {
+        let leaves: Vec<Leaf> = coordinates
+            .iter()
+            .filter_map(|(c, _)| self.coordinates.iter().position(|n| n == c))
+            .map(|i| all[i])
+            .collect();
+        self.pool
+            .topological(&self.residuals)
+            .into_iter()
+            .find_map(|e| {
+                let sulky_expr::Node::Call(f, args) = self.pool.node(e) else {
+                    return None;
+                };
+                use sulky_expr::Func;
+                let switches = matches!(f, Func::Abs | Func::Sign | Func::Min | Func::Max);
+                let text = |e: &Expr| self.pool.to_text(*e);
+                (switches && self.pool.leaves(args).iter().any(|l| leaves.contains(l))).then(|| {
+                    match args.as_ref() {
+                        [a, b] => format!("{} = {}", text(a), text(b)),
+                        [a, ..] => format!("{} = 0", text(a)),
+                        [] => text(&e),
+                    }
+                })
+            })
     }
 }
 
@@ -617,6 +660,29 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn a_one_sided_spring_off_contact_points_past_its_switch() {
+        // A mass above a floor that pushes only when compressed: at x = 1 nothing holds it,
+        // but from below the floor the search finds the rest point −m·g/k.
+        let mut eq = equations(
+            "sulky: 1\nunits: none\nparameters: {m: 1, k: 10000, g: 9.81}\n\
+             coordinates: {x: {initial: 1}}\n\
+             lagrangian:\n  kinetic: 1/2*m*x'^2\n  potential: 1/2*k*min(x, 0)^2 + m*g*x\n",
+        );
+        let e = eq.equilibrium(&[]).unwrap_err();
+        let EquilibriumError::Unbalanced { switch, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!(switch.as_deref(), Some("x = 0"));
+        let text = e.to_string();
+        assert!(
+            text.contains("past that switch something may hold it"),
+            "{text}"
+        );
+        let found = eq.equilibrium(&[("x".into(), -0.5)]).unwrap();
+        assert!((found.positions[0].1 + 9.81e-4).abs() < 1e-15, "{found:?}");
     }
 
     #[test]

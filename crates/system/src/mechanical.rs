@@ -44,8 +44,10 @@ use crate::sparse::Sparse;
 use crate::system::{JacobianWork, SecondOrder, System, TimeSpan};
 
 mod reduction;
+mod switches;
 
 use reduction::{ExpandWork, Mode, SplitTerm};
+use switches::Switches;
 
 /// Dense M, C and K as faer's matrices, in this order ([`Mechanical::matrices`]).
 pub type DenseMatrices = (Mat<f64>, Mat<f64>, Mat<f64>);
@@ -136,6 +138,10 @@ pub struct Mechanical {
     initial: Vec<f64>,
     /// Where the tabulated inputs have values ([`System::time_span`]).
     time_span: Option<TimeSpan>,
+    /// The arguments of abs, sign, min and max, where the equations switch
+    /// ([`System::switches`]); and the full state [q, q'] they are evaluated at.
+    switches: Option<Switches>,
+    switch_state: Vec<f64>,
 }
 
 impl Mechanical {
@@ -226,7 +232,17 @@ impl Mechanical {
                 .any(|l| index.get(l).is_some_and(|&s| s <= t_slot))
         };
         let mass_constant = !varies(&eqs.pool, &mass_exprs);
-        let linear = mass_constant && !varies(&eqs.pool, &tangent_exprs);
+        // The tangents alone do not tell: sign(x') differentiates to 0, a constant, in a
+        // residual that is not linear. A switch on the state makes the model nonlinear.
+        let switch_roots: Vec<Expr> = eqs
+            .residuals
+            .iter()
+            .chain(&eqs.input_definitions)
+            .copied()
+            .collect();
+        let switches = Switches::compile(&mut eqs.pool, &switch_roots, &leaves, n, t_slot)?;
+        let switches_on_state = switches.as_ref().is_some_and(Switches::on_state);
+        let linear = mass_constant && !switches_on_state && !varies(&eqs.pool, &tangent_exprs);
         let affine = if linear {
             let coefficients: Vec<Expr> =
                 mass_exprs.iter().chain(&tangent_exprs).copied().collect();
@@ -346,6 +362,8 @@ impl Mechanical {
             kc: Rect::default(),
             initial,
             time_span: tabulated_span(eqs),
+            switches,
+            switch_state: vec![0.0; 2 * n],
         };
         me.prepare()?;
         Ok(me)
@@ -365,6 +383,9 @@ impl Mechanical {
         self.residual.set_fixed(parameters, &mut self.residual_ws);
         self.mass.set_fixed(parameters, &mut self.mass_ws);
         self.tangent.set_fixed(parameters, &mut self.tangent_ws);
+        if let Some(switches) = &mut self.switches {
+            switches.set_parameters(parameters);
+        }
         if let Some(affine) = &mut self.affine {
             affine.set_parameters(&self.slots);
         }
@@ -843,6 +864,22 @@ impl Mechanical {
         self.set_time(t)
     }
 
+    /// The switching functions ([`System::switches`]) at the full state [q, q'] of every
+    /// coordinate (the Newmark family's state; the first-order form's may be reduced).
+    pub fn full_switches(&mut self, t: f64, state: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        let Some(mut switches) = self.switches.take() else {
+            return Ok(());
+        };
+        let n = self.n;
+        self.slots[..2 * n].copy_from_slice(state);
+        self.slots[2 * n..3 * n].fill(0.0);
+        let result = self
+            .set_time(t)
+            .and_then(|()| switches.eval(&self.slots, self.t_slot(), g));
+        self.switches = Some(switches);
+        result
+    }
+
     fn set_time(&mut self, t: f64) -> Result<(), EvalError> {
         let (n, ni) = (self.n, self.n_inputs);
         let t_slot = 3 * n + 3 * ni;
@@ -1167,6 +1204,28 @@ fn tabulated_span(eqs: &Equations) -> Option<TimeSpan> {
 impl System for Mechanical {
     fn time_span(&self) -> Option<TimeSpan> {
         self.time_span.clone()
+    }
+
+    fn switch_count(&self) -> usize {
+        self.switches.as_ref().map_or(0, Switches::len)
+    }
+
+    fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        if self.switches.is_none() {
+            return Ok(());
+        }
+        let mut full = std::mem::take(&mut self.switch_state);
+        let result = self
+            .expand(t, y, &mut full)
+            .and_then(|()| self.full_switches(t, &full, g));
+        self.switch_state = full;
+        result
+    }
+
+    fn switch_label(&self, i: usize) -> String {
+        self.switches
+            .as_ref()
+            .map_or_else(|| format!("switching function {i}"), |s| s.label(i))
     }
 
     fn dim(&self) -> usize {

@@ -113,6 +113,25 @@ pub trait System {
         None
     }
 
+    /// How many switching functions the system has: functions g(t, y) at whose zeros f stops
+    /// being smooth (a one-sided spring engaging, a tyre leaving the road). The driver ends a
+    /// step where one changes sign, so that no step integrates across the kink. The default,
+    /// 0, is a smooth system.
+    fn switch_count(&self) -> usize {
+        0
+    }
+
+    /// g(t, y): [`System::switch_count`] values into `g`.
+    fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+        let _ = (t, y, g);
+        Ok(())
+    }
+
+    /// Switching function i in the model's words (`x - gap`), for what a solve reports.
+    fn switch_label(&self, i: usize) -> String {
+        format!("switching function {i}")
+    }
+
     /// The times the system is defined at, when they are limited (a tabulated input has
     /// values only between its first and last sample); `None`, the default, for all times.
     fn time_span(&self) -> Option<TimeSpan> {

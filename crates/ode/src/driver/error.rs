@@ -104,6 +104,21 @@ pub enum SolveError {
         /// Steps taken.
         steps: u64,
     },
+    /// The equations switched formula at nearly every step, with the steps collapsing onto
+    /// the switch: a motion that would stay on it (a Coulomb friction `sign(v)` sticking).
+    #[error(
+        "the equations switch back and forth at {switch} = 0 from t = {t}: it was crossed {steps} times in {span:e} s; the motion is trying to stay on the switch, which the equations do not allow (a Coulomb friction sign(v) at a standstill whose other forces are below its limit: sticking). Replace the switch by a smooth law with a small scale, such as tanh(v/v0) with v0 well below the motion's speeds, or end the simulation before it is reached"
+    )]
+    Chattering {
+        /// The first of those crossings.
+        t: f64,
+        /// The switching function, in the model's words.
+        switch: String,
+        /// The crossings counted.
+        steps: u32,
+        /// The time between the first and the last.
+        span: f64,
+    },
     /// Evaluating the equations failed (a function outside its domain).
     #[error("evaluating the equations at t = {t} failed: {message}")]
     Evaluation {

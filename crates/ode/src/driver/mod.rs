@@ -7,3 +7,4 @@ pub(crate) mod outputs;
 pub(crate) mod plan;
 pub(crate) mod solve;
 pub(crate) mod stats;
+pub(crate) mod switching;

@@ -101,6 +101,9 @@ pub struct Settings {
     pub rho_inf: f64,
     /// Step budget.
     pub max_steps: u64,
+    /// Whether steps end on the switches of the equations (where abs, sign, min or max
+    /// changes formula), rather than stepping across them.
+    pub locate_switches: bool,
 }
 
 impl Default for Settings {
@@ -115,6 +118,7 @@ impl Default for Settings {
             alpha: -0.1,
             rho_inf: 0.8,
             max_steps: 10_000_000,
+            locate_switches: true,
         }
     }
 }
@@ -441,6 +445,7 @@ fn solve_mechanical(
         max_dt: None,
         output,
         max_steps: s.max_steps,
+        locate_switches: s.locate_switches,
     };
     // The Newmark family integrates the full second-order form, massless coordinates included.
     let ((mut sol, mut failure), reduced) = if second_order {
@@ -520,6 +525,23 @@ impl System for FullState<'_> {
 
     fn time_span(&self) -> Option<sulky_system::TimeSpan> {
         self.0.time_span()
+    }
+
+    fn switch_count(&self) -> usize {
+        self.0.switch_count()
+    }
+
+    fn switches(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        g: &mut [f64],
+    ) -> Result<(), sulky_system::EvalError> {
+        self.0.full_switches(t, y, g)
+    }
+
+    fn switch_label(&self, i: usize) -> String {
+        self.0.switch_label(i)
     }
 }
 

@@ -4,6 +4,7 @@
 
 use crate::error::SolveError;
 use crate::stats::Stats;
+use crate::switching::{Switching, Verdict};
 use sulky_system::System;
 
 /// Where output is written.
@@ -36,6 +37,9 @@ pub struct Options {
     pub output: Output,
     /// Step budget.
     pub max_steps: u64,
+    /// Whether steps end where a switching function of the system changes sign
+    /// ([`System::switches`]; see `switching`), rather than stepping across the kink.
+    pub locate_switches: bool,
 }
 
 impl Default for Options {
@@ -49,6 +53,7 @@ impl Default for Options {
             max_dt: None,
             output: Output::Steps,
             max_steps: 10_000_000,
+            locate_switches: true,
         }
     }
 }
@@ -89,6 +94,15 @@ pub trait Stepper {
     /// What the method did that the user should know (how an input was represented).
     fn notes(&self) -> Vec<String> {
         Vec::new()
+    }
+
+    /// Takes back the last accepted step: the time, the state and what the method carries
+    /// from step to step return to where that step began, so that the driver can integrate
+    /// it again to an earlier end (a switch, `switching`). The step counts as rejected.
+    /// Until the next step, [`Stepper::t_prev`] and [`Stepper::interpolate`] mean nothing.
+    /// False, changing nothing, for a method that cannot (the default).
+    fn rewind(&mut self) -> bool {
+        false
     }
 }
 
@@ -190,15 +204,37 @@ fn solve_into(
             span,
         });
     }
-    let n = sys.dim();
     method.start(sys, y0, options)?;
     // The first row is the state the method starts from: y0 made consistent where the
     // equations constrain it (massless coordinates under the Newmark family).
     push(sol, options.t0, method.y());
-    let mut buf = vec![0.0; n];
+    let mut switching = if options.locate_switches {
+        Switching::start(sys, &*method, options.t_end - options.t0)?
+    } else {
+        None
+    };
+    let outcome = steps(method, sys, options, progress, sol, switching.as_mut());
+    if let Some(sw) = &switching {
+        sol.notes.extend(sw.notes(sys, method.name()));
+    }
+    outcome
+}
+
+/// The stepping loop of [`solve_into`], from the first row on.
+fn steps(
+    method: &mut dyn Stepper,
+    sys: &mut dyn System,
+    options: &Options,
+    progress: &mut dyn FnMut(f64),
+    sol: &mut Solution,
+    mut switching: Option<&mut Switching>,
+) -> Result<(), SolveError> {
+    let mut buf = vec![0.0; sys.dim()];
     let mut next_grid = 1u64;
+    // Where the current steps must end: t_end, or a switch that a step crossed.
+    let mut stop = options.t_end;
     while method.t() < options.t_end {
-        method.step(sys, options.t_end)?;
+        method.step(sys, stop)?;
         let t = method.t();
         check_state(sys, method, t)?;
         if method.stats().steps > options.max_steps {
@@ -207,6 +243,15 @@ fn solve_into(
                 h: t - method.t_prev(),
                 steps: method.stats().steps,
             });
+        }
+        if let Some(sw) = switching.as_deref_mut()
+            && let Verdict::RetakeTo(t_switch) = sw.after_step(method, sys)?
+        {
+            stop = t_switch;
+            continue;
+        }
+        if t >= stop {
+            stop = options.t_end;
         }
         match options.output {
             Output::Steps => push(sol, t, method.y()),

@@ -654,6 +654,24 @@ impl Stepper for Dopri5 {
     fn stats(&self) -> Stats {
         self.stats
     }
+
+    /// The step's start state is still in `y_new` and the derivative there in `k[6]` (see
+    /// [`Dopri5::dense_coefficients`]): swapped back, they start the step again. The step
+    /// size proposed after it stands.
+    fn rewind(&mut self) -> bool {
+        // No step to take back: none taken yet, or this one taken back already.
+        if self.t <= self.t_prev {
+            return false;
+        }
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        self.k.swap(0, 6);
+        self.t = self.t_prev;
+        self.rcont_valid.set(false);
+        self.anchor = Anchor::NONE;
+        self.stats.steps -= 1;
+        self.stats.rejected += 1;
+        true
+    }
 }
 
 /// The error estimate's norm (`err` against y and y_new, all of one length; the padding past

@@ -70,7 +70,9 @@ impl Stepper for Rk4 {
 
     fn step(&mut self, sys: &mut dyn System, t_end: f64) -> Result<(), SolveError> {
         let t = self.t;
-        let (t_new, h) = crate::solve::next_grid_time(self.t0, self.h, self.stats.steps, t, t_end);
+        // Steps run on the grid t0 + k·h; one ended early on a switch returns to it.
+        let passed = ((t - self.t0) / self.h + 1e-9).floor().max(0.0) as u64;
+        let (t_new, h) = crate::solve::next_grid_time(self.t0, self.h, passed, t, t_end);
         let n = self.y.len();
         let ev = |e| SolveError::evaluation(t, e);
         let [k2, k3, k4] = &mut self.k;
@@ -109,6 +111,19 @@ impl Stepper for Rk4 {
 
     fn y(&self) -> &[f64] {
         &self.y
+    }
+
+    fn rewind(&mut self) -> bool {
+        // No step to take back: none taken yet, or this one taken back already.
+        if self.t <= self.t_prev {
+            return false;
+        }
+        std::mem::swap(&mut self.y, &mut self.y_prev);
+        std::mem::swap(&mut self.f, &mut self.f_prev);
+        self.t = self.t_prev;
+        self.stats.steps -= 1;
+        self.stats.rejected += 1;
+        true
     }
 
     fn interpolate(&self, t: f64, out: &mut [f64]) {

@@ -551,6 +551,21 @@ impl Stepper for Rodas4 {
         &self.y
     }
 
+    /// The step's start state is still in `y_prev`; f and the Jacobian there are evaluated
+    /// again by the next step.
+    fn rewind(&mut self) -> bool {
+        // No step to take back: none taken yet, or this one taken back already.
+        if self.t <= self.t_prev {
+            return false;
+        }
+        std::mem::swap(&mut self.y, &mut self.y_prev);
+        self.t = self.t_prev;
+        self.f0_current = false;
+        self.stats.steps -= 1;
+        self.stats.rejected += 1;
+        true
+    }
+
     fn interpolate(&self, t: f64, out: &mut [f64]) {
         let h = self.t - self.t_prev;
         if h <= 0.0 {

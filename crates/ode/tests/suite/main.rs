@@ -7,4 +7,5 @@ mod common;
 mod fixed_form;
 mod sdof;
 mod stiff;
+mod switches;
 mod thesis;
