@@ -186,3 +186,46 @@ fn a_friction_that_would_stick_stops_the_run_with_the_fix() {
     );
     assert!(e.contains("tanh(v/v0)") && e.contains("incomplete"), "{e}");
 }
+
+#[test]
+fn a_car_rolling_over_a_tabulated_road_keeps_its_energy_and_stops_at_the_road_s_end() {
+    // Undamped, the road's profile is a fixed landscape for the tyre spring: T + V is constant
+    // while the bump lifts the wheel and slows the car.
+    let model = "models/examples/road-profile.yaml";
+    let o = sulky(&[
+        "simulate",
+        model,
+        "--set",
+        "cs=0 [N*s/m]",
+        "--column",
+        "kinetic + potential",
+        "--output-step",
+        "0.01",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let energy = last_column(&stdout(&o));
+    let (lo, hi) = energy
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &e| {
+            (a.min(e), b.max(e))
+        });
+    // ½·(M + mw)·V² = 14,250 J at the start.
+    assert!((energy[0] - 14_250.0).abs() < 1e-6, "{}", energy[0]);
+    assert!(hi - lo < 1e-8 * hi, "{lo} .. {hi}");
+    // The wheel was lifted: the bump is 5 cm.
+    let rows: Vec<Vec<f64>> = stdout(&o)
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let lift = rows.iter().map(|r| r[3]).fold(0.0, f64::max);
+    assert!(lift > 0.04, "{lift}");
+    // Past the last sample (60 m) the road has no height: stopped, saying where.
+    let o = sulky(&["simulate", model, "--t-end", "10"]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("`road_table` is tabulated from 0 to 60, not at 60.0"),
+        "{}",
+        stderr(&o)
+    );
+}

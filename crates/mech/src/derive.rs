@@ -19,6 +19,10 @@ pub(crate) struct Lowering<'m> {
     varying: HashSet<String>,
     /// Where each body's frame is (`component::planar`), filled when first asked for.
     pub(crate) frames: Vec<crate::component::planar::Placement>,
+    /// The inputs that are tables of the motion (`of:`, a road profile), by symbol: u, u' and
+    /// u'' each map to the table at its argument and its time derivatives, substituted into
+    /// every expression lowered, so that the equations see them through the coordinates.
+    profiles: HashMap<Expr, Expr>,
 }
 
 impl<'m> Lowering<'m> {
@@ -34,13 +38,43 @@ impl<'m> Lowering<'m> {
             .map(|c| c.name.clone())
             .chain(model.inputs.iter().map(|i| i.name.clone()))
             .collect();
-        Lowering {
+        let mut low = Lowering {
             pool,
             model,
             problems: Vec::new(),
             varying,
             frames: Vec::new(),
+            profiles: HashMap::new(),
+        };
+        low.profiles = low.profiles();
+        low
+    }
+
+    /// The substitutions of [`Lowering::profiles`].
+    fn profiles(&mut self) -> HashMap<Expr, Expr> {
+        let mut map = HashMap::new();
+        for input in &self.model.inputs {
+            let sulky_model::InputDefinition::Table(t) = &input.definition else {
+                continue;
+            };
+            let Some(of) = &t.of else {
+                continue;
+            };
+            let argument = self.expr(of);
+            let id = self.pool.add_table(t.table.clone());
+            let mut value = self.pool.table(id, 0, argument);
+            for order in 0..3u8 {
+                let symbol = self.pool.sym(&input.name, order);
+                map.insert(symbol, value);
+                value = self.dt(value);
+            }
         }
+        map
+    }
+
+    /// Whether `input` is a table of the motion (substituted, not an input of time).
+    pub(crate) fn is_profile(input: &sulky_model::Input) -> bool {
+        matches!(&input.definition, sulky_model::InputDefinition::Table(t) if t.of.is_some())
     }
 
     /// An input's definition: its expression, or its table at `t`.
@@ -72,7 +106,8 @@ impl<'m> Lowering<'m> {
             time_varying: &varying,
         };
         match self.pool.lower(&e.ast, &scope) {
-            Ok(x) => x,
+            Ok(x) if self.profiles.is_empty() => x,
+            Ok(x) => self.pool.substitute(x, &self.profiles),
             Err(d) => {
                 self.problems.extend(d.0.into_iter().map(|d| e.locate(d)));
                 self.pool.num(0.0)
@@ -117,14 +152,20 @@ pub fn derive(model: &Model) -> Result<Equations, Diagnostics> {
         .map(|terms| low.pool.add(terms.clone()));
         (residuals, Formulation::Lagrange, Some([t, v, d]))
     };
-    let input_definitions: Vec<Expr> = model.inputs.iter().map(|i| low.input(i)).collect();
+    // Tables of the motion are in the equations already (substituted); the rest are inputs.
+    let inputs: Vec<&sulky_model::Input> = model
+        .inputs
+        .iter()
+        .filter(|i| !Lowering::is_profile(i))
+        .collect();
+    let input_definitions: Vec<Expr> = inputs.iter().map(|i| low.input(i)).collect();
     if !low.problems.is_empty() {
         return Err(Diagnostics(low.problems));
     }
     Ok(Equations {
         pool: low.pool,
         coordinates: model.coordinates.iter().map(|c| c.name.clone()).collect(),
-        inputs: model.inputs.iter().map(|i| i.name.clone()).collect(),
+        inputs: inputs.iter().map(|i| i.name.clone()).collect(),
         input_definitions,
         parameters: model
             .parameters

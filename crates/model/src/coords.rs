@@ -211,7 +211,7 @@ pub(crate) fn inputs(
         }
         let path = format!("inputs.{name}");
         if matches!(value.kind, crate::raw::Kind::Map(_)) {
-            if let Some((table, dim)) = crate::tables::tabulated(cx, value, name, &path) {
+            if let Some((table, dim)) = crate::tables::tabulated(cx, value, name, &path, syms) {
                 syms.dims.insert(name.clone(), dim);
                 out.push(Input {
                     name: name.clone(),

@@ -153,8 +153,11 @@ pub enum InputDefinition {
 /// An input read from a recording (`inputs: {x1: {table: arm.csv, column: x, unit: ft}}`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TabulatedInput {
-    /// The interpolant in SI, of time in seconds.
+    /// The interpolant in SI, of time in seconds (or of `of`, in its SI unit).
     pub table: std::sync::Arc<sulky_expr::Table>,
+    /// The argument when the table is a function of the motion rather than of time: a road
+    /// profile under a wheel, `of: xw` (an expression of coordinates and parameters).
+    pub of: Option<Expression>,
     /// The file as written in the model.
     pub file: String,
     /// The column's header.

@@ -108,6 +108,16 @@ fn table_input() -> Value {
             "time" => {
                 json!({"type": ["string", "integer"], "description": "The time column (seconds): its name or 0-based position (default `t`, `time` or `time_s`, else the first)."})
             }
+            "of" => {
+                let mut e = expression();
+                e["description"] = json!(
+                    "Makes the table a function of the motion instead of time: the argument, an expression of coordinates, parameters and t (a road profile under a wheel: `of: xw`)."
+                );
+                e
+            }
+            "argument" => {
+                json!({"type": ["string", "integer"], "description": "With `of`: the argument's column (in the SI unit of `of`), its name or 0-based position (default the first)."})
+            }
             "column" => {
                 json!({"type": ["string", "integer"], "description": "The data column: its name or 0-based position."})
             }

@@ -12,6 +12,13 @@
 //!
 //! `time:` names the time column (seconds; by default `t`, `time` or `time_s`, else the first
 //! column), `sheet:` a workbook's sheet, `interpolate:` `cubic` (the default) or `linear`.
+//!
+//! With `of: EXPR` the table is a function of the motion instead of time: a road profile
+//! `{table: road.csv, of: xw, argument: distance, column: height, unit: m}` is the height
+//! under a wheel at xw. `argument:` names the column of the argument (in the SI unit of
+//! `of`; by default the first column); EXPR may use coordinates, parameters and t but no
+//! input. Such an input is substituted into the equations where it appears (its rates by the
+//! chain rule), so it acts through the coordinates as a profile does.
 //! The file is found relative to the model file's folder (the working directory for a model
 //! given as text).
 
@@ -22,12 +29,15 @@ use sulky_expr::{Interpolation, Table};
 use sulky_units::Dim;
 
 use crate::ctx::{Ctx, join};
-use crate::model::{TabulatedInput, UnitSystem};
+use crate::model::{Expression, TabulatedInput, UnitSystem};
+use crate::names::{Allowed, Sym, Symbols};
 use crate::raw::Yaml;
 
 /// The keys of a tabulated input.
-pub(crate) const TABLE_KEYS: [&str; 8] = [
+pub(crate) const TABLE_KEYS: [&str; 10] = [
     "table",
+    "of",
+    "argument",
     "time",
     "column",
     "sheet",
@@ -52,8 +62,24 @@ pub(crate) fn tabulated(
     node: &Yaml,
     name: &str,
     path: &str,
+    syms: &Symbols,
 ) -> Option<(TabulatedInput, Dim)> {
     let fields = cx.fields(node, path, &TABLE_KEYS, &["table", "column"])?;
+    let of = match fields.get("of") {
+        None => None,
+        Some(n) => Some(argument(cx, &fields, n, path, syms)?),
+    };
+    if of.is_none()
+        && let Some(n) = fields.get("argument")
+    {
+        cx.error(
+            n.span,
+            &join(path, "argument"),
+            "`argument:` belongs to a table of the motion (`of:`)",
+            "add `of: EXPR` (the coordinate the table is a function of, such as a wheel's x), or name the time column with `time:`",
+        );
+        return None;
+    }
     let text = |cx: &mut Ctx, key: &str, what: &str| {
         let n = fields.get(key)?;
         cx.text(n, &join(path, key), what)
@@ -61,7 +87,11 @@ pub(crate) fn tabulated(
     };
     let (file, file_span) = text(cx, "table", "the path of a CSV file or a workbook")?;
     let (column, column_span) = text(cx, "column", "a column's name or 0-based position")?;
-    let time = text(cx, "time", "a column's name or 0-based position");
+    let time = if of.is_some() {
+        text(cx, "argument", "a column's name or 0-based position")
+    } else {
+        text(cx, "time", "a column's name or 0-based position")
+    };
     let sheet = text(cx, "sheet", "a sheet's name");
     let interpolation = match text(cx, "interpolate", "`cubic` or `linear`") {
         None => Interpolation::Cubic,
@@ -101,7 +131,8 @@ pub(crate) fn tabulated(
                 E::UnknownColumn { column: c, .. }
                     if time.as_ref().is_some_and(|(t, _)| t == c) =>
                 {
-                    (time.as_ref().map_or(column_span, |(_, s)| *s), "time")
+                    let key = if of.is_some() { "argument" } else { "time" };
+                    (time.as_ref().map_or(column_span, |(_, s)| *s), key)
                 }
                 E::ColumnIndex { .. } | E::UnknownColumn { .. } => (column_span, "column"),
                 _ => (file_span, "table"),
@@ -176,7 +207,7 @@ pub(crate) fn tabulated(
         }
     };
     let (start, _) = table.range();
-    if start > 0.0 {
+    if start > 0.0 && of.is_none() {
         cx.warning(
             file_span,
             &join(path, "table"),
@@ -190,6 +221,7 @@ pub(crate) fn tabulated(
     Some((
         TabulatedInput {
             table: Arc::new(table),
+            of,
             file,
             column: recording.channels[0].name.clone(),
             unit: unit_text,
@@ -198,6 +230,58 @@ pub(crate) fn tabulated(
         },
         dim,
     ))
+}
+
+/// The argument `of:` of a table of the motion: an expression of coordinates, parameters and
+/// t (no input: a profile is substituted into the equations, and inputs into it would chain),
+/// with the column holding the value itself (`unit:`), not an acceleration.
+fn argument(
+    cx: &mut Ctx,
+    fields: &crate::ctx::Fields,
+    node: &Yaml,
+    path: &str,
+    syms: &Symbols,
+) -> Option<Expression> {
+    let of_path = join(path, "of");
+    for key in ["time", "scale", "band"] {
+        if let Some(n) = fields.get(key) {
+            let help = if key == "time" {
+                "name the argument's column with `argument:`"
+            } else {
+                "give the column's unit with `unit:`: a profile is read as it is, not integrated"
+            };
+            cx.error(
+                n.span,
+                &join(path, key),
+                format!("`{key}:` does not apply to a table of the motion (`of:`)"),
+                help,
+            );
+            return None;
+        }
+    }
+    let e = cx.expr(node, &of_path)?;
+    if !cx.check_names(&e, syms, Allowed::Model, &[]) {
+        return None;
+    }
+    let mut input = None;
+    e.ast.walk(&mut |n| {
+        if let sulky_expr::AstKind::Ident { name, .. } = &n.kind
+            && matches!(syms.kinds.get(name.as_str()), Some(Sym::Input))
+            && input.is_none()
+        {
+            input = Some((name.clone(), n.span.offset(e.offset)));
+        }
+    });
+    if let Some((name, span)) = input {
+        cx.error(
+            span,
+            &of_path,
+            format!("the argument of a table of the motion cannot use the input `{name}`"),
+            "write it in coordinates, parameters and t (a wheel's x: `of: xw`)",
+        );
+        return None;
+    }
+    Some(e)
 }
 
 /// What the column holds.

@@ -162,3 +162,49 @@ fn bad_tables_are_named_where_they_are_written() {
     let r = fails(&model(&format!("{{table: '{back}', column: u, unit: mm}}")));
     on_line_8(&r, "row 5");
 }
+
+#[test]
+fn a_table_of_the_motion_reads_its_argument_column_and_checks_its_argument() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_csv(dir.path(), "road.csv", &uniform(11, 0.5), |x| 0.1 * x);
+    let m = ok(&model(&format!(
+        "{{table: '{file}', of: x, argument: time_s, column: u, unit: mm}}"
+    )));
+    let InputDefinition::Table(t) = &m.inputs[0].definition else {
+        panic!("a table");
+    };
+    assert_eq!(t.of.as_ref().map(|e| e.text.as_str()), Some("x"));
+    assert_eq!(t.table.range(), (0.0, 5.0));
+    assert!((t.table.eval(2.25, 0) - 0.000225).abs() < 1e-15);
+    // Without `argument:` the first column is the argument; no warning about t = 0.
+    let late: Vec<f64> = uniform(11, 0.5).iter().map(|x| x + 1.0).collect();
+    let file_late = write_csv(dir.path(), "late.csv", &late, |x| x);
+    let m = ok(&model(&format!(
+        "{{table: '{file_late}', of: x, column: u, unit: mm}}"
+    )));
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+
+    let at = |spec: &str| fails(&model(&spec.replace("FILE", &format!("'{file}'"))));
+    on_line_8(
+        &at("{table: FILE, argument: time_s, column: u, unit: mm}"),
+        "`argument:` belongs to a table of the motion (`of:`)",
+    );
+    on_line_8(
+        &at("{table: FILE, of: x, time: time_s, column: u, unit: mm}"),
+        "`time:` does not apply to a table of the motion",
+    );
+    on_line_8(
+        &at("{table: FILE, of: x, column: u, scale: g, band: 1..3}"),
+        "`scale:` does not apply to a table of the motion",
+    );
+    on_line_8(&at("{table: FILE, of: y, column: u, unit: mm}"), "`y`");
+    let r = at("{table: FILE, of: x, argument: place, column: u, unit: mm}");
+    on_line_8(&r, "has no column named `place`");
+    assert!(r.contains("in `inputs.u.argument`"), "{r}");
+    // An input in the argument would chain substitutions: refused, naming it.
+    let two = format!(
+        "{BASE}inputs:\n  u: {{table: '{file}', of: x + w, column: u, unit: mm}}\n  w: 0.1*t\n{SPRING}"
+    );
+    let r = fails(&two);
+    on_line_8(&r, "cannot use the input `w`");
+}

@@ -5,6 +5,7 @@ mod alloc;
 mod alpha_family;
 mod common;
 mod fixed_form;
+mod profile;
 mod sdof;
 mod stiff;
 mod switches;
