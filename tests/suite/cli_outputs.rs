@@ -517,3 +517,58 @@ fn simulate_columns_give_accelerations_forces_and_energies() {
         stderr(&o)
     );
 }
+
+#[test]
+fn simulate_writes_an_npy_of_the_csv_s_doubles_and_refuses_json_beside_it() {
+    let dir = scratch("npy");
+    let model = "models/examples/bouncing-mass.yaml";
+    let (csv, npy) = (dir.join("run.csv"), dir.join("run.npy"));
+    for out in [&csv, &npy] {
+        let o = sulky(&[
+            "simulate",
+            model,
+            "--t-end",
+            "1",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // NumPy's format 1.0: magic, version, header length, a header padded to 64, the records.
+    let bytes = std::fs::read(&npy).unwrap();
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+    let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+    assert!(
+        header.contains("[('t', '<f8'), ('x', '<f8'), ('x\\'', '<f8')]")
+            && header.contains(&format!("'shape': ({},)", rows.len())),
+        "{header}"
+    );
+    let data: Vec<f64> = bytes[10 + len..]
+        .chunks_exact(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+        .collect();
+    let expected: Vec<f64> = rows.concat();
+    assert_eq!(data.len(), expected.len());
+    assert!(
+        data.iter()
+            .zip(&expected)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    let o = sulky(&[
+        "simulate",
+        model,
+        "--format",
+        "json",
+        "-o",
+        dir.join("x.npz").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("binary format"), "{}", stderr(&o));
+}

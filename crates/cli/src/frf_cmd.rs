@@ -181,7 +181,13 @@ fn emit(r: &FrequencyResponse, args: &FrfArgs) -> Result<(), Failure> {
     };
     match &args.out {
         Some(path) => {
-            crate::output::write_atomic(path, text.as_bytes())?;
+            if crate::binary::Binary::of(path).is_some() && args.format == Format::Json {
+                return Err(Failure {
+                    code: crate::output::EXIT_USAGE,
+                    message: "error: --format json writes text, and the extension of -o names a binary format\n  = help: leave out --format (the extension chooses .npy, .npz or .mat), or write to a .json file".into(),
+                });
+            }
+            crate::binary::write_csv_or_binary(path, &text)?;
             eprintln!(
                 "wrote {} ({} frequencies, {} Hz to {} Hz)",
                 path.display(),

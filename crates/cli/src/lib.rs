@@ -75,6 +75,7 @@ macro_rules! out {
 pub(crate) use {out, outln};
 
 mod args;
+mod binary;
 mod equilibrium_cmd;
 mod expr_cmd;
 mod flags;

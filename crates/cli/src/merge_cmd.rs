@@ -8,11 +8,21 @@ use sulky_study::{Grid, Range, Shard};
 
 use crate::Failure;
 use crate::args::{Format, MergeArgs};
-use crate::sweep_cmd::{MANIFEST_FORMAT, MANIFEST_VERSION, expand, fail, manifest_path, write};
+use crate::sweep_cmd::{MANIFEST_FORMAT, MANIFEST_VERSION, expand, fail, manifest_path};
 
 pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
     if args.parts.is_empty() {
         return Err(fail("give the shard files to merge"));
+    }
+    if let Some(part) = args
+        .parts
+        .iter()
+        .find(|p| crate::binary::Binary::of(p).is_some())
+    {
+        return Err(fail(format!(
+            "{} is a binary file: merge reads the shards' CSV, whose rows it checks case by case\n  = help: run the shards with `-o NAME.csv`; the merged result may be .npy, .npz or .mat (`-o sweep.npz`)",
+            part.display()
+        )));
     }
     let manifests: Vec<PathBuf> = args.parts.iter().map(|p| manifest_path(p)).collect();
     let inputs: Vec<&Path> = args
@@ -154,7 +164,7 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
         out.push_str(line);
         out.push('\n');
     }
-    write(&args.output, &out)?;
+    crate::binary::write_csv_or_binary(&args.output, &out)?;
     match args.format {
         Format::Json => crate::outln!(
             "{}",

@@ -102,7 +102,7 @@ pub(crate) fn signal(args: &SignalArgs) -> Result<(), Failure> {
         _ => crate::out!("{}", report.to_text()),
     }
     if let Some(path) = &args.spectrum {
-        write_atomic(path, spectra_csv(&report).as_bytes())?;
+        crate::binary::write_csv_or_binary(path, &spectra_csv(&report))?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(path) = &args.spectrogram {
@@ -277,8 +277,9 @@ fn write_spectrogram(path: &Path, recording: &Recording, report: &Report) -> Res
     if path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+        || crate::binary::Binary::of(path).is_some()
     {
-        return write_atomic(path, s.to_csv().as_bytes());
+        return crate::binary::write_csv_or_binary(path, &s.to_csv());
     }
     // The heat map's z runs along x (time) within each y (frequency) row.
     let (nt, nf) = (s.times_s.len(), s.freq_hz.len());

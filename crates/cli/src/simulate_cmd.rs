@@ -241,6 +241,23 @@ pub(crate) fn csv_with(sim: &Simulation, columns: &[Column]) -> String {
     s
 }
 
+/// The trajectory as named columns for a binary format: the CSV's columns, the same doubles.
+fn table(sim: &Simulation, columns: &[Column]) -> crate::binary::Table {
+    use crate::binary::Values;
+    let w = 2 * sim.coordinates.len();
+    let mut names = sim.header();
+    let mut values = vec![Values::Numbers(sim.t.clone())];
+    values.extend((0..w).map(|i| Values::Numbers(sim.series(i))));
+    for c in columns {
+        names.push(c.name.clone());
+        values.push(Values::Numbers(c.values.clone()));
+    }
+    crate::binary::Table {
+        names,
+        columns: values,
+    }
+}
+
 fn json_text(model: &Model, sim: &Simulation, extra: &[Column], failure: Option<&str>) -> String {
     let columns: serde_json::Map<String, serde_json::Value> = sim
         .header()
@@ -308,7 +325,18 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
             }) => (*sim, Vec::new(), Some(failure)),
             Err(SimFailure { failure, .. }) => return Err(failure),
         };
+    let binary = args.output.as_deref().and_then(crate::binary::Binary::of);
+    if binary.is_some() && args.format == SimFormat::Json {
+        return Err(Failure {
+            code: crate::output::EXIT_USAGE,
+            message:
+                "error: --format json writes text, and the extension of -o names a binary format
+  = help: leave out --format (the extension chooses .npy, .npz or .mat), or write to a .json file"
+                    .into(),
+        });
+    }
     let text = match args.format {
+        _ if binary.is_some() => String::new(),
         SimFormat::Csv => csv_with(&sim, &extra),
         SimFormat::Json => {
             let why = failure
@@ -320,10 +348,16 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
     // A failed run's rows are kept, marked as partial: beside the output (which is left as it
     // was) or on stdout with a note; the exit code says it failed.
     let reached = sim.t.last().copied().unwrap_or(0.0);
+    let bytes = match binary {
+        Some(format) => table(&sim, &extra)
+            .encode(format)
+            .map_err(|e| Failure::error(format!("error: {e}")))?,
+        None => text.into_bytes(),
+    };
     let kept = match (&args.output, &failure) {
         (Some(path), Some(_)) => {
             let partial = partial_path(path);
-            crate::output::write_atomic(&partial, text.as_bytes())?;
+            crate::output::write_atomic(&partial, &bytes)?;
             format!(
                 "  = note: the {} rows up to t = {} are in {} (incomplete); {} is left as it was\n",
                 sim.t.len(),
@@ -333,11 +367,11 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
             )
         }
         (Some(path), None) => {
-            crate::output::write_atomic(path, text.as_bytes())?;
+            crate::output::write_atomic(path, &bytes)?;
             String::new()
         }
         (None, _) => {
-            crate::out!("{text}");
+            crate::out!("{}", String::from_utf8_lossy(&bytes));
             if failure.is_some() {
                 format!(
                     "  = note: the output stops at t = {} of {}: incomplete\n",

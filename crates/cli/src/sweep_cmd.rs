@@ -193,7 +193,15 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let mut files = Vec::new();
     let finishing = Instant::now();
     if let (Some(p), Some(out)) = (partial.take(), &args.output) {
-        p.finish()?;
+        let binary = match crate::binary::Binary::of(out) {
+            Some(format) => Some(
+                table(&grid, &names, &results)
+                    .encode(format)
+                    .map_err(|e| fail(format!("cannot write {}: {e}", out.display())))?,
+            ),
+            None => None,
+        };
+        p.finish(binary)?;
         files.push(out.display().to_string());
         if shard.count > 1 || args.shard.is_some() {
             let m = manifest(
@@ -467,16 +475,66 @@ impl Partial {
         Ok(())
     }
 
-    /// Syncs the data, renames it to the final name and removes the checkpoint.
-    fn finish(self) -> Result<(), Failure> {
+    /// Syncs the data, renames it to the final name (or writes `binary` there instead, the
+    /// same rows in the format that the name's extension asks for: the data and checkpoint
+    /// are CSV either way, so that `--resume` reads them) and removes the checkpoint.
+    fn finish(self, binary: Option<Vec<u8>>) -> Result<(), Failure> {
         self.file
             .sync_all()
             .map_err(|e| fail(format!("cannot write {}: {e}", self.data.display())))?;
-        std::fs::rename(&self.data, &self.out)
-            .map_err(|e| fail(format!("cannot write {}: {e}", self.out.display())))?;
+        if let Some(bytes) = binary {
+            crate::output::write_atomic(&self.out, &bytes)?;
+            let _ = std::fs::remove_file(&self.data);
+        } else {
+            std::fs::rename(&self.data, &self.out)
+                .map_err(|e| fail(format!("cannot write {}: {e}", self.out.display())))?;
+        }
         let _ = std::fs::remove_file(&self.checkpoint);
         Ok(())
     }
+}
+
+/// The sweep's rows as named columns for a binary format, as the CSV has them: `index`, the
+/// swept values, the metrics (NaN where a case failed) and `error` (empty, or why it failed,
+/// on one line).
+fn table(grid: &Grid, metrics: &[String], results: &sulky_study::Results) -> crate::binary::Table {
+    use crate::binary::Values;
+    let n = results.len();
+    let mut index = Vec::with_capacity(n);
+    let mut swept = vec![Vec::with_capacity(n); grid.names.len()];
+    let mut values = vec![Vec::with_capacity(n); metrics.len()];
+    let mut errors = Vec::with_capacity(n);
+    for (k, row) in results.iter() {
+        index.push(k as f64);
+        for (column, &v) in swept.iter_mut().zip(grid.case(k)) {
+            column.push(v);
+        }
+        match row {
+            Ok(row) => {
+                for (column, &v) in values.iter_mut().zip(row) {
+                    column.push(v);
+                }
+                errors.push(String::new());
+            }
+            Err(e) => {
+                for column in &mut values {
+                    column.push(f64::NAN);
+                }
+                errors.push(e.split_whitespace().collect::<Vec<_>>().join(" "));
+            }
+        }
+    }
+    let names = std::iter::once("index".to_string())
+        .chain(grid.names.iter().cloned())
+        .chain(metrics.iter().cloned())
+        .chain(std::iter::once("error".to_string()))
+        .collect();
+    let columns = std::iter::once(Values::Numbers(index))
+        .chain(swept.into_iter().map(Values::Numbers))
+        .chain(values.into_iter().map(Values::Numbers))
+        .chain(std::iter::once(Values::Text(errors)))
+        .collect();
+    crate::binary::Table { names, columns }
 }
 
 /// `path` with `suffix` appended to its file name.
