@@ -385,6 +385,7 @@ fn solve_mechanical(
             if mech.needs_dae_solver() {
                 Method::Rodas4
             } else if mech.is_linear()
+                && mech.switch_count() == 0
                 && mech.dim() <= EXACT_AUTO_LIMIT
                 && mech.linear_form().is_some()
             {
@@ -403,6 +404,8 @@ fn solve_mechanical(
                 "the model is linear"
             } else if method == Method::Rodas4 {
                 "the mass matrix is singular: a differential-algebraic system"
+            } else if mech.is_linear() && mech.switch_count() > 0 {
+                "the model is linear, but its forcing switches formula (abs, sign, min or max in t), which dopri5 ends its steps on and the matrix exponential cannot"
             } else if mech.is_linear() {
                 "the model is linear but too large for a dense matrix exponential"
             } else {

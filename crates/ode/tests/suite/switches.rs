@@ -266,3 +266,58 @@ fn coulomb_friction_slides_as_its_closed_form_and_sticking_is_explained() {
     .to_string();
     assert!(text.contains("tanh(v/v0)"), "{text}");
 }
+
+#[test]
+fn a_linear_model_forced_by_a_square_wave_is_not_given_to_the_matrix_exponential() {
+    // x'' + 4x = sign(sin 3t) from rest: a cosine about ±1/4 between the switches kπ/3.
+    let mut eqs = common::equations_text(
+        "sulky: 1\nname: square\nunits: none\nparameters: {k: 4, w: 3}\ncoordinates:\n  x: {initial: 0}\ncomponents:\n  - {type: mass, coordinate: x, value: 1}\n  - {type: spring, between: [x, 0], stiffness: k}\n  - {type: force, at: x, value: \"sign(sin(w*t))\"}\n",
+    );
+    let mut mech = sulky_system::Mechanical::new(&mut eqs).unwrap();
+    assert!(mech.is_linear());
+    let (mut x, mut v, mut t, mut force) = (0.0f64, 0.0f64, 0.0, 1.0);
+    let end = 10.0;
+    for k in 1.. {
+        let next = (k as f64 * std::f64::consts::PI / 3.0).min(end);
+        let (a, b, h) = (x - force / 4.0, v / 2.0, next - t);
+        x = force / 4.0 + a * (2.0 * h).cos() + b * (2.0 * h).sin();
+        v = -2.0 * a * (2.0 * h).sin() + 2.0 * b * (2.0 * h).cos();
+        (t, force) = (next, -force);
+        if next >= end {
+            break;
+        }
+    }
+    let settings = Settings {
+        t_end: end,
+        rtol: Some(1e-10),
+        atol: Some(1e-12),
+        ..Settings::default()
+    };
+    let sim = simulate(&mut mech, &settings, &mut |_| {}).unwrap();
+    assert_eq!(sim.method, "dopri5");
+    assert!(
+        sim.notes
+            .iter()
+            .any(|n| n.contains("its forcing switches formula")),
+        "{:?}",
+        sim.notes
+    );
+    let last = &sim.states[sim.states.len() - 2..];
+    assert!(
+        (last[0] - x).abs() < 1e-8 && (last[1] - v).abs() < 1e-8,
+        "{last:?} vs {x}, {v}"
+    );
+    // `exact`, asked for by name, steps across them and says so.
+    let exact = Settings {
+        method: Method::Exact,
+        ..settings
+    };
+    let sim = simulate(&mut mech, &exact, &mut |_| {}).unwrap();
+    assert!(
+        sim.notes
+            .iter()
+            .any(|n| n.starts_with("exact cannot take a step back")),
+        "{:?}",
+        sim.notes
+    );
+}
