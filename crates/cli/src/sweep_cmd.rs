@@ -143,6 +143,14 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         }
     };
     let resumed = results.len();
+    // A binary output is built from `results` at the end, so its rows go into the CSV data
+    // file only when a checkpoint is due (for `--resume` after a kill) and when the sweep
+    // fails, not block by block: a sweep done within a second writes no text at all.
+    let deferred = args
+        .output
+        .as_deref()
+        .is_some_and(|p| crate::binary::Binary::of(p).is_some());
+    let mut in_data = resumed;
     let bar = indicatif::ProgressBar::new(total as u64);
     if !std::io::stderr().is_terminal() {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -163,6 +171,18 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
                 *e = crate::flags::in_flags(e);
             }
             let written = Instant::now();
+            if deferred {
+                let outcome = match partial.as_mut() {
+                    Some(p) if p.checkpoint_due() => {
+                        let text = results.csv_rows(&grid, in_data..results.len());
+                        in_data = results.len();
+                        p.append(&text, results.len()).map_err(|f| f.message)
+                    }
+                    _ => Ok(()),
+                };
+                write_s += written.elapsed().as_secs_f64();
+                return outcome;
+            }
             let rows = block.first..block.first + block.values.len() / block.width.max(1);
             let text = results.csv_rows(&grid, rows);
             let outcome = match partial.as_mut() {
@@ -178,6 +198,14 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     );
     bar.finish_and_clear();
     if let Err(e) = run {
+        // The rows a binary output held back are kept for `--resume` as the others are.
+        if let Some(p) = partial.as_mut()
+            && in_data < results.len()
+        {
+            let text = results.csv_rows(&grid, in_data..results.len());
+            p.append(&text, results.len())?;
+            p.save_checkpoint(results.len())?;
+        }
         let kept = match &partial {
             Some(p) => format!(
                 "\n  = note: the {} cases done are kept in {}; `--resume` continues from there",
@@ -456,10 +484,15 @@ impl Partial {
         std::io::Write::write_all(&mut self.file, text.as_bytes())
             .map_err(|e| fail(format!("cannot write {}: {e}", self.data.display())))?;
         self.bytes += text.len() as u64;
-        if self.last_checkpoint.elapsed().as_secs_f64() >= 1.0 {
+        if self.checkpoint_due() {
             self.save_checkpoint(rows)?;
         }
         Ok(())
+    }
+
+    /// Whether a second has passed since the last checkpoint.
+    fn checkpoint_due(&self) -> bool {
+        self.last_checkpoint.elapsed().as_secs_f64() >= 1.0
     }
 
     /// Syncs the data and records how much of it is complete.
