@@ -455,3 +455,42 @@ fn an_output_that_is_an_input_is_refused_before_any_work() {
     }
     assert_eq!(std::fs::read(&model).unwrap(), text);
 }
+
+#[test]
+fn a_killed_sweep_to_a_binary_file_resumes_to_the_same_bytes() {
+    // Its rows reach the CSV data file only at checkpoints; what a checkpoint holds survives.
+    let dir = scratch("resume-binary");
+    let reference = dir.join("reference.npz").display().to_string();
+    assert!(slow_sweep(&reference, &[]).status().unwrap().success());
+    let out = dir.join("out.npz").display().to_string();
+    let checkpoint = format!("{out}.partial.json");
+    let mut child = slow_sweep(&out, &[]).spawn().unwrap();
+    let started = std::time::Instant::now();
+    loop {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let rows = std::fs::read_to_string(&checkpoint)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|c| c["rows"].as_u64())
+            .unwrap_or(0);
+        if rows > 0 {
+            break;
+        }
+        assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
+    }
+    let pid = child.id().to_string();
+    assert!(
+        std::process::Command::new("kill")
+            .args(["-KILL", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let _ = child.wait();
+    assert!(!Path::new(&out).exists());
+    let o = slow_sweep(&out, &["--resume"]).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("resuming after"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&reference).unwrap());
+    assert!(!Path::new(&checkpoint).exists() && !Path::new(&format!("{out}.partial")).exists());
+}
