@@ -491,6 +491,9 @@ fn a_killed_sweep_to_a_binary_file_resumes_to_the_same_bytes() {
     let o = slow_sweep(&out, &["--resume"]).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("resuming after"), "{}", stderr(&o));
-    assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&reference).unwrap());
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        std::fs::read(&reference).unwrap()
+    );
     assert!(!Path::new(&checkpoint).exists() && !Path::new(&format!("{out}.partial")).exists());
 }

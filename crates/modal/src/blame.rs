@@ -649,6 +649,46 @@ fn symmetrising_scale(d: &Dense) -> Option<Vec<f64>> {
     Some(s)
 }
 
+/// How many eigenvalues of the symmetric `a` are negative (below −10⁻⁹ of the largest in size)
+/// and the eigenvector of the most negative; `None` when none is. A zero or diagonal matrix
+/// (a model without dampers, lumped masses) is read off its diagonal; otherwise the
+/// eigenvalues are computed first and the eigenvectors only when one is negative (they cost
+/// more than the eigenvalues: the back-transformation of the tridiagonal form).
+fn negative_eigenvalues(a: &Mat<f64>) -> Option<(usize, Vec<c64>)> {
+    let n = a.nrows();
+    let diagonal = (0..n).all(|j| (0..n).all(|i| i == j || a[(i, j)] == 0.0));
+    if diagonal {
+        let d: Vec<f64> = (0..n).map(|i| a[(i, i)]).collect();
+        let top = d.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        let negative: Vec<usize> = (0..n).filter(|&i| d[i] < -1e-9 * top).collect();
+        let worst = *negative.iter().min_by(|&&i, &&j| d[i].total_cmp(&d[j]))?;
+        let shape = (0..n)
+            .map(|i| c64::new(if i == worst { 1.0 } else { 0.0 }, 0.0))
+            .collect();
+        return Some((negative.len(), shape));
+    }
+    // A Cholesky factorisation of a + ε·d·I (d the largest diagonal entry in size, at most
+    // the largest eigenvalue in size) proves that no eigenvalue lies below −ε·d, hence none
+    // below −ε·max|λ|: a third of the eigenvalues' cost, and the usual case (a stiff model).
+    let d = (0..n).fold(0.0f64, |s, i| s.max(a[(i, i)].abs()));
+    let shifted = Mat::from_fn(n, n, |i, j| a[(i, j)] + if i == j { 1e-9 * d } else { 0.0 });
+    if d > 0.0 && shifted.llt(faer::Side::Lower).is_ok() {
+        return None;
+    }
+    let values = a.self_adjoint_eigenvalues(faer::Side::Lower).ok()?;
+    let top = values.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    let count = values.iter().filter(|&&v| v < -1e-9 * top).count();
+    if count == 0 {
+        return None;
+    }
+    // In nondecreasing order: the first is the most negative.
+    let evd = a.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    Some((
+        count,
+        (0..n).map(|i| c64::new(evd.U()[(i, 0)], 0.0)).collect(),
+    ))
+}
+
 /// Asymmetry, negative eigenvalues and massless coordinates.
 fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis> {
     let names = &system.coordinates;
@@ -733,16 +773,9 @@ fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis
         }
         let a = scaled(a);
         let sym = Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-        let Ok(evd) = sym.self_adjoint_eigen(faer::Side::Lower) else {
+        let Some((count, shape)) = negative_eigenvalues(&sym) else {
             continue;
         };
-        let top = (0..n).fold(0.0f64, |s, i| s.max(evd.S()[i].abs()));
-        let negative: Vec<usize> = (0..n).filter(|&i| evd.S()[i] < -1e-9 * top).collect();
-        if negative.is_empty() {
-            continue;
-        }
-        let worst = negative[0];
-        let shape: Vec<c64> = (0..n).map(|i| c64::new(evd.U()[(i, worst)], 0.0)).collect();
         let shape = crate::modes::normalised(shape);
         let (severity, meaning) = match label {
             "K" => (
@@ -767,8 +800,8 @@ fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis
                 } else {
                     ""
                 },
-                negative.len(),
-                if negative.len() == 1 { "" } else { "s" },
+                count,
+                if count == 1 { "" } else { "s" },
                 describe(names, &shape)
             ),
             components: Vec::new(),
@@ -797,4 +830,44 @@ fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis
         });
     }
     out
+}
+
+#[cfg(test)]
+mod negative_eigenvalue_tests {
+    use super::negative_eigenvalues;
+    use faer::Mat;
+
+    fn mat(rows: &[&[f64]]) -> Mat<f64> {
+        Mat::from_fn(rows.len(), rows.len(), |i, j| rows[i][j])
+    }
+
+    #[test]
+    fn a_diagonal_matrix_is_read_off_its_diagonal() {
+        let (count, shape) = negative_eigenvalues(&mat(&[
+            &[1.0, 0.0, 0.0],
+            &[0.0, -2.0, 0.0],
+            &[0.0, 0.0, -0.5],
+        ]))
+        .unwrap();
+        assert_eq!(count, 2);
+        assert_eq!(
+            shape.iter().map(|z| z.re).collect::<Vec<_>>(),
+            [0.0, 1.0, 0.0]
+        );
+        assert!(negative_eigenvalues(&Mat::zeros(3, 3)).is_none());
+    }
+
+    #[test]
+    fn definite_and_semidefinite_matrices_have_none_and_indefinite_ones_are_found() {
+        // A fixed chain's K (definite) and a free pair's (semidefinite, eigenvalues 0 and 2).
+        assert!(negative_eigenvalues(&mat(&[&[2.0, -1.0], &[-1.0, 2.0]])).is_none());
+        assert!(negative_eigenvalues(&mat(&[&[1.0, -1.0], &[-1.0, 1.0]])).is_none());
+        // Eigenvalues −1 and 3: the negative one along (1, −1)/√2.
+        let (count, shape) = negative_eigenvalues(&mat(&[&[1.0, 2.0], &[2.0, 1.0]])).unwrap();
+        assert_eq!(count, 1);
+        assert!((shape[0].re + shape[1].re).abs() < 1e-12, "{shape:?}");
+        assert!((shape[0].re.abs() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
+        // Below the tolerance (−1e-12 against 1): none.
+        assert!(negative_eigenvalues(&mat(&[&[1.0, 0.0], &[0.0, -1e-12]])).is_none());
+    }
 }
