@@ -181,6 +181,35 @@ fn sigint_ignored() -> bool {
     mask.is_some_and(|m| m & (1 << (2 - 1)) != 0)
 }
 
+/// Starts the slow sweep into `out` and sends it `signal` once a checkpoint with rows in it
+/// exists; returns when it has ended.
+fn interrupt_after_a_checkpoint(out: &str, signal: &str) {
+    let checkpoint = format!("{out}.partial.json");
+    let mut child = slow_sweep(out, &[]).spawn().unwrap();
+    let started = std::time::Instant::now();
+    loop {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let rows = std::fs::read_to_string(&checkpoint)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|c| c["rows"].as_u64())
+            .unwrap_or(0);
+        if rows > 0 {
+            break;
+        }
+        assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
+    }
+    let pid = child.id().to_string();
+    assert!(
+        std::process::Command::new("kill")
+            .args([signal, &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let _ = child.wait();
+}
+
 #[test]
 fn an_interrupted_sweep_resumes_to_the_same_bytes() {
     let dir = scratch("resume");
@@ -195,30 +224,7 @@ fn an_interrupted_sweep_resumes_to_the_same_bytes() {
         }
         let out = dir.join(format!("out{signal}.csv")).display().to_string();
         let checkpoint = format!("{out}.partial.json");
-        let mut child = slow_sweep(&out, &[]).spawn().unwrap();
-        let started = std::time::Instant::now();
-        // Interrupted once a checkpoint with rows in it exists.
-        loop {
-            std::thread::sleep(std::time::Duration::from_millis(50));
-            let rows = std::fs::read_to_string(&checkpoint)
-                .ok()
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .and_then(|c| c["rows"].as_u64())
-                .unwrap_or(0);
-            if rows > 0 {
-                break;
-            }
-            assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
-        }
-        let pid = child.id().to_string();
-        assert!(
-            std::process::Command::new("kill")
-                .args([signal, &pid])
-                .status()
-                .unwrap()
-                .success()
-        );
-        let _ = child.wait();
+        interrupt_after_a_checkpoint(&out, signal);
         assert!(
             !Path::new(&out).exists(),
             "{signal}: no file under the final name"
@@ -464,29 +470,7 @@ fn a_killed_sweep_to_a_binary_file_resumes_to_the_same_bytes() {
     assert!(slow_sweep(&reference, &[]).status().unwrap().success());
     let out = dir.join("out.npz").display().to_string();
     let checkpoint = format!("{out}.partial.json");
-    let mut child = slow_sweep(&out, &[]).spawn().unwrap();
-    let started = std::time::Instant::now();
-    loop {
-        std::thread::sleep(std::time::Duration::from_millis(50));
-        let rows = std::fs::read_to_string(&checkpoint)
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .and_then(|c| c["rows"].as_u64())
-            .unwrap_or(0);
-        if rows > 0 {
-            break;
-        }
-        assert!(started.elapsed().as_secs() < 60, "no checkpoint appeared");
-    }
-    let pid = child.id().to_string();
-    assert!(
-        std::process::Command::new("kill")
-            .args(["-KILL", &pid])
-            .status()
-            .unwrap()
-            .success()
-    );
-    let _ = child.wait();
+    interrupt_after_a_checkpoint(&out, "-KILL");
     assert!(!Path::new(&out).exists());
     let o = slow_sweep(&out, &["--resume"]).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));

@@ -223,7 +223,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     if let (Some(p), Some(out)) = (partial.take(), &args.output) {
         let binary = match crate::binary::Binary::of(out) {
             Some(format) => Some(
-                table(&grid, &names, &results)
+                crate::binary::Table::of_sweep(&grid, &names, &results)
                     .encode(format)
                     .map_err(|e| fail(format!("cannot write {}: {e}", out.display())))?,
             ),
@@ -525,49 +525,6 @@ impl Partial {
         let _ = std::fs::remove_file(&self.checkpoint);
         Ok(())
     }
-}
-
-/// The sweep's rows as named columns for a binary format, as the CSV has them: `index`, the
-/// swept values, the metrics (NaN where a case failed) and `error` (empty, or why it failed,
-/// on one line).
-fn table(grid: &Grid, metrics: &[String], results: &sulky_study::Results) -> crate::binary::Table {
-    use crate::binary::Values;
-    let n = results.len();
-    let mut index = Vec::with_capacity(n);
-    let mut swept = vec![Vec::with_capacity(n); grid.names.len()];
-    let mut values = vec![Vec::with_capacity(n); metrics.len()];
-    let mut errors = Vec::with_capacity(n);
-    for (k, row) in results.iter() {
-        index.push(k as f64);
-        for (column, &v) in swept.iter_mut().zip(grid.case(k)) {
-            column.push(v);
-        }
-        match row {
-            Ok(row) => {
-                for (column, &v) in values.iter_mut().zip(row) {
-                    column.push(v);
-                }
-                errors.push(String::new());
-            }
-            Err(e) => {
-                for column in &mut values {
-                    column.push(f64::NAN);
-                }
-                errors.push(e.split_whitespace().collect::<Vec<_>>().join(" "));
-            }
-        }
-    }
-    let names = std::iter::once("index".to_string())
-        .chain(grid.names.iter().cloned())
-        .chain(metrics.iter().cloned())
-        .chain(std::iter::once("error".to_string()))
-        .collect();
-    let columns = std::iter::once(Values::Numbers(index))
-        .chain(swept.into_iter().map(Values::Numbers))
-        .chain(values.into_iter().map(Values::Numbers))
-        .chain(std::iter::once(Values::Text(errors)))
-        .collect();
-    crate::binary::Table { names, columns }
 }
 
 /// `path` with `suffix` appended to its file name.

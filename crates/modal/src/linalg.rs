@@ -1,7 +1,7 @@
 //! Small dense linear-algebra helpers on top of faer: norms, null spaces by SVD, orthonormal
 //! and canonical bases.
 
-use faer::{Mat, MatRef};
+use faer::{Mat, MatRef, c64};
 
 use crate::error::ModalError;
 
@@ -179,6 +179,46 @@ pub(crate) fn canonical(basis: MatRef<'_, f64>) -> Mat<f64> {
     out
 }
 
+/// How many eigenvalues of the symmetric `a` are negative (below −10⁻⁹ of the largest in size)
+/// and the eigenvector of the most negative; `None` when none is. A zero or diagonal matrix
+/// (a model without dampers, lumped masses) is read off its diagonal; otherwise the
+/// eigenvalues are computed first and the eigenvectors only when one is negative (they cost
+/// more than the eigenvalues: the back-transformation of the tridiagonal form).
+pub(crate) fn negative_eigenvalues(a: &Mat<f64>) -> Option<(usize, Vec<c64>)> {
+    let n = a.nrows();
+    let diagonal = (0..n).all(|j| (0..n).all(|i| i == j || a[(i, j)] == 0.0));
+    if diagonal {
+        let d: Vec<f64> = (0..n).map(|i| a[(i, i)]).collect();
+        let top = d.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        let negative: Vec<usize> = (0..n).filter(|&i| d[i] < -1e-9 * top).collect();
+        let worst = *negative.iter().min_by(|&&i, &&j| d[i].total_cmp(&d[j]))?;
+        let shape = (0..n)
+            .map(|i| c64::new(if i == worst { 1.0 } else { 0.0 }, 0.0))
+            .collect();
+        return Some((negative.len(), shape));
+    }
+    // A Cholesky factorisation of a + ε·d·I (d the largest diagonal entry in size, at most
+    // the largest eigenvalue in size) proves that no eigenvalue lies below −ε·d, hence none
+    // below −ε·max|λ|: a third of the eigenvalues' cost, and the usual case (a stiff model).
+    let d = (0..n).fold(0.0f64, |s, i| s.max(a[(i, i)].abs()));
+    let shifted = Mat::from_fn(n, n, |i, j| a[(i, j)] + if i == j { 1e-9 * d } else { 0.0 });
+    if d > 0.0 && shifted.llt(faer::Side::Lower).is_ok() {
+        return None;
+    }
+    let values = a.self_adjoint_eigenvalues(faer::Side::Lower).ok()?;
+    let top = values.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    let count = values.iter().filter(|&&v| v < -1e-9 * top).count();
+    if count == 0 {
+        return None;
+    }
+    // In nondecreasing order: the first is the most negative.
+    let evd = a.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    Some((
+        count,
+        (0..n).map(|i| c64::new(evd.U()[(i, 0)], 0.0)).collect(),
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -221,5 +261,45 @@ mod tests {
         for i in 0..3 {
             assert!((ay[(i, 0)] - b[(i, 0)]).abs() < 1e-12);
         }
+    }
+}
+
+#[cfg(test)]
+mod negative_eigenvalue_tests {
+    use super::negative_eigenvalues;
+    use faer::Mat;
+
+    fn mat(rows: &[&[f64]]) -> Mat<f64> {
+        Mat::from_fn(rows.len(), rows.len(), |i, j| rows[i][j])
+    }
+
+    #[test]
+    fn a_diagonal_matrix_is_read_off_its_diagonal() {
+        let (count, shape) = negative_eigenvalues(&mat(&[
+            &[1.0, 0.0, 0.0],
+            &[0.0, -2.0, 0.0],
+            &[0.0, 0.0, -0.5],
+        ]))
+        .unwrap();
+        assert_eq!(count, 2);
+        assert_eq!(
+            shape.iter().map(|z| z.re).collect::<Vec<_>>(),
+            [0.0, 1.0, 0.0]
+        );
+        assert!(negative_eigenvalues(&Mat::zeros(3, 3)).is_none());
+    }
+
+    #[test]
+    fn definite_and_semidefinite_matrices_have_none_and_indefinite_ones_are_found() {
+        // A fixed chain's K (definite) and a free pair's (semidefinite, eigenvalues 0 and 2).
+        assert!(negative_eigenvalues(&mat(&[&[2.0, -1.0], &[-1.0, 2.0]])).is_none());
+        assert!(negative_eigenvalues(&mat(&[&[1.0, -1.0], &[-1.0, 1.0]])).is_none());
+        // Eigenvalues −1 and 3: the negative one along (1, −1)/√2.
+        let (count, shape) = negative_eigenvalues(&mat(&[&[1.0, 2.0], &[2.0, 1.0]])).unwrap();
+        assert_eq!(count, 1);
+        assert!((shape[0].re + shape[1].re).abs() < 1e-12, "{shape:?}");
+        assert!((shape[0].re.abs() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
+        // Below the tolerance (−1e-12 against 1): none.
+        assert!(negative_eigenvalues(&mat(&[&[1.0, 0.0], &[0.0, -1e-12]])).is_none());
     }
 }
