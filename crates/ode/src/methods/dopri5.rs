@@ -656,7 +656,7 @@ impl Stepper for Dopri5 {
     }
 
     /// The step's start state is still in `y_new` and the derivative there in `k[6]` (see
-    /// [`Dopri5::dense_coefficients`]): swapped back, they start the step again. The step
+    /// `dense_coefficients`): swapped back, they start the step again. The step
     /// size proposed after it stands.
     fn rewind(&mut self) -> bool {
         // No step to take back: none taken yet, or this one taken back already.
