@@ -234,7 +234,20 @@ impl Switching {
     }
 }
 
-/// How close to a step's end a crossing counts as on it: a few ulp of t, or of the step.
+/// How close to a step's end a crossing counts as on it: a few ulp of t, of the step, or of
+/// 1 s. Never below the shortest step the adaptive methods take (10 ε·max(|t|, 1), their
+/// underflow test), so that a retake to a crossing just after a step's start is never a
+/// step they refuse.
 pub(crate) fn gap(t: f64, h: f64) -> f64 {
-    64.0 * f64::EPSILON * t.abs().max(h.abs())
+    64.0 * f64::EPSILON * t.abs().max(h.abs()).max(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_gap_is_above_the_adaptive_methods_shortest_step() {
+        for (t, h) in [(1e-3, 1e-6), (0.0, 1e-12), (5.0, 0.1), (1e6, 1.0)] {
+            assert!(super::gap(t, h) > 10.0 * f64::EPSILON * f64::abs(t).max(1.0));
+        }
+    }
 }
