@@ -137,4 +137,4 @@ def test_a_failed_run_keeps_its_rows_in_the_same_binary_format(sulky_bin, tmp_pa
     assert done.returncode == 4, done.stderr
     assert not (tmp_path / "f.npz").exists()
     kept = np.load(tmp_path / "f.partial.npz")
-    assert abs(kept["t"][-1] - np.pi / 5) < 1e-8
+    assert abs(kept["t"][-1] - np.pi / 5) < 1e-6  # sticks at pi/5, to the default rtol

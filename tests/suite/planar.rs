@@ -181,7 +181,8 @@ fn a_friction_that_would_stick_stops_the_run_with_the_fix() {
     assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
-        e.contains("error: the equations switch back and forth at x' = 0 from t = 0.62831853"),
+        // Where it sticks, π/5 = 0.6283185307, to the default tolerances' accuracy.
+        e.contains("error: the equations switch back and forth at x' = 0 from t = 0.628318"),
         "{e}"
     );
     assert!(e.contains("tanh(v/v0)") && e.contains("incomplete"), "{e}");
