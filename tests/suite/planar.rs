@@ -11,6 +11,14 @@ fn last_column(csv: &str) -> Vec<f64> {
         .collect()
 }
 
+/// The rows of a simulation's CSV, as numbers.
+fn rows(csv: &str) -> Vec<Vec<f64>> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
 fn energy(extra: &[&str]) -> Vec<f64> {
     let mut args = vec![
         "simulate",
@@ -155,11 +163,7 @@ fn simulate_ends_steps_on_contact_and_says_so_unless_told_to_step_across() {
     );
     // Touch-down at sqrt(2h/g) is an output row, on the floor.
     let t1 = (2.0f64 / 9.81).sqrt();
-    let rows: Vec<Vec<f64>> = stdout(&o)
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows = rows(&stdout(&o));
     assert!(
         rows.iter()
             .any(|r| (r[0] - t1).abs() < 1e-9 && r[1].abs() < 1e-9),
@@ -214,11 +218,7 @@ fn a_car_rolling_over_a_tabulated_road_keeps_its_energy_and_stops_at_the_road_s_
     assert!((energy[0] - 14_250.0).abs() < 1e-6, "{}", energy[0]);
     assert!(hi - lo < 1e-8 * hi, "{lo} .. {hi}");
     // The wheel was lifted: the bump is 5 cm.
-    let rows: Vec<Vec<f64>> = stdout(&o)
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows = rows(&stdout(&o));
     let lift = rows.iter().map(|r| r[3]).fold(0.0, f64::max);
     assert!(lift > 0.04, "{lift}");
     // Past the last sample (60 m) the road has no height: stopped, saying where.
