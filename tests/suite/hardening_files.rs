@@ -86,6 +86,28 @@ fn merge_checks_every_row_and_names_the_shard_line() {
             "where the sweep gives",
         ),
         (good.replacen(lines[9], lines[2], 1), 10, "appears twice"),
+        // Two rows exchanged: the later case where the earlier was due.
+        (
+            [&lines[..4], &[lines[5], lines[4]], &lines[6..]]
+                .concat()
+                .join("\n"),
+            5,
+            "where case 7 was due",
+        ),
+        // A row repeated after the last.
+        (format!("{good}{}", lines[3]), last + 1, "appears twice"),
+        // A row of another shard.
+        (
+            good.replacen(lines[3], &lines[3].replacen("5,", "4,", 1), 1),
+            4,
+            "does not belong to shard 1 of 2",
+        ),
+        // Not a shard at all: a line of 2 MiB without an end.
+        (
+            format!("{}\n{}", lines[0], "0".repeat(2 << 20)),
+            2,
+            "longer than 1 MiB",
+        ),
     ];
     for (text, line, why) in cases {
         let text = if why == "cut short" {
@@ -103,6 +125,17 @@ fn merge_checks_every_row_and_names_the_shard_line() {
     }
     std::fs::write(&p1, &good).unwrap();
     assert!(sulky(&["merge", "-o", &out, &p0, &p1]).status.success());
+    // A folder where a shard should be (its manifest beside it) is named, not read.
+    let folder = dir.join("folder.csv");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::copy(
+        format!("{p1}.manifest.json"),
+        dir.join("folder.csv.manifest.json"),
+    )
+    .unwrap();
+    let o = sulky(&["merge", "-o", &out, &p0, folder.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not a regular file"), "{}", stderr(&o));
 
     // A manifest that lies about the size of the sweep is caught by recomputing it, quickly
     // and without allocating for the cases it claims.

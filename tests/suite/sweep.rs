@@ -105,6 +105,61 @@ fn shards_merge_into_the_unsharded_sweep() {
     assert!(stderr(&o).contains("another sweep"), "{}", stderr(&o));
 }
 
+/// A job array's worth of shards: 16 shards of a 300,000-case sweep (their cases do not divide
+/// evenly, run with different thread counts) merge into exactly the bytes of the unsharded
+/// sweep, in memory independent of the number of cases: within 48 MiB of address space, where
+/// holding the rows (as merge once did) needs about 96 MiB.
+#[test]
+fn sixteen_shards_merge_byte_for_byte_in_bounded_memory() {
+    let dir = scratch("sixteen-shards");
+    let model = disk();
+    let run = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            model.as_str(),
+            "--vary",
+            "k=linspace(10, 2000, 101)",
+            "--vary",
+            "c=linspace(0, 2*sqrt(k*m), 2999)",
+            "--metric",
+            "amplitude(theta)",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = sulky(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let whole = dir.join("whole.csv");
+    run(&whole, &[]);
+    let mut merge = vec!["merge".to_string(), "-o".into()];
+    let merged = dir.join("merged.csv");
+    merge.push(merged.display().to_string());
+    // Given out of order: merge places them by their manifests.
+    for i in (0..16).rev() {
+        let part = dir.join(format!("part{i}.csv"));
+        let jobs = if i % 2 == 0 { "1" } else { "2" };
+        run(&part, &["--shard", &format!("{i}/16"), "--jobs", jobs]);
+        merge.push(part.display().to_string());
+    }
+    let args: Vec<&str> = merge.iter().map(String::as_str).collect();
+    let o = crate::hardening::sulky_within(48 * 1024, &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).is_empty() && String::from_utf8_lossy(&o.stdout).contains("302899 cases"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(
+        std::fs::read(&merged).unwrap() == std::fs::read(&whole).unwrap(),
+        "the merged file differs from the unsharded sweep"
+    );
+    // Every shard is open at once: fewer files allowed than shards is named, with the fix.
+    let o = crate::hardening::sulky_after("ulimit -n 12", &args);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("ulimit -n 80"), "{}", stderr(&o));
+}
+
 #[test]
 fn time_domain_metrics_and_the_heat_map() {
     let dir = scratch("peak");

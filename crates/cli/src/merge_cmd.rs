@@ -1,6 +1,7 @@
 //! `sulky merge`: the shards of a sweep joined into one file, after checking every manifest
 //! against its own model text and definition and every row against the sweep it claims.
 
+use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
@@ -8,7 +9,7 @@ use sulky_study::{Grid, Range, Shard};
 
 use crate::Failure;
 use crate::args::{Format, MergeArgs};
-use crate::sweep_cmd::{MANIFEST_FORMAT, MANIFEST_VERSION, expand, fail, manifest_path};
+use crate::sweep_cmd::{MANIFEST_FORMAT, MANIFEST_VERSION, fail, manifest_path};
 
 pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
     if args.parts.is_empty() {
@@ -65,22 +66,24 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
     // The cases are recomputed from the model and the sweep's definition, never taken from
     // the manifest: its cases_total must agree.
     let reference = &shards[0].1;
-    let grid = grid_of(&shards[0].0, reference)?;
-    let total = grid.len();
+    let (model, ranges) = definition_of(&shards[0].0, reference)?;
+    let parameters = |n: &str| model.parameter(n).map(|p| p.value);
+    let units = model.units.resolver();
+    let total = Grid::count(&ranges, &parameters, units).map_err(crate::sweep_cmd::fail_vary)?;
+    let swept: Vec<String> = ranges.iter().map(|r| r.name.clone()).collect();
     let names = strings(&reference["names"]);
     let metrics = strings(&reference["metrics"]);
-    if names != grid.names {
+    if names != swept {
         return Err(fail(format!(
-            "{}: the manifest names the swept parameters {names:?}, its definition {:?}",
+            "{}: the manifest names the swept parameters {names:?}, its definition {swept:?}",
             manifest_path(&shards[0].0).display(),
-            grid.names
         )));
     }
     let count = reference["shard"]["count"].as_u64().unwrap_or(0) as usize;
-    let header = sulky_study::table::header(&grid.names, &metrics);
-    let mut rows: Vec<Option<String>> = Vec::new();
-    rows.resize(total, None);
-    let mut seen_shards = vec![None::<&Path>; count];
+    let header = sulky_study::table::header(&swept, &metrics);
+    // Each shard in its place by index, its manifest checked; a shard missing or given twice
+    // is named before any row is read.
+    let mut slots: Vec<Option<(&Path, &Value)>> = vec![None; count];
     for (part, m) in &shards {
         let mp = manifest_path(part);
         if m["cases_total"].as_u64() != Some(total as u64) {
@@ -91,80 +94,63 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
             )));
         }
         let index = m["shard"]["index"].as_u64().unwrap_or(u64::MAX) as usize;
-        let shard = Shard { index, count };
         if index >= count {
             return Err(fail(format!(
                 "{}: shard {index} of {count} does not exist",
                 mp.display()
             )));
         }
-        if let Some(other) = seen_shards[index] {
+        if let Some((other, _)) = slots[index] {
             return Err(fail(format!(
                 "{} and {} are both shard {index} of {count}; was a shard given twice?",
                 other.display(),
                 part.display()
             )));
         }
-        seen_shards[index] = Some(part);
-        let text = crate::model_cmd::read_limited(part, crate::model_cmd::MAX_INPUT_DEFAULT)?;
-        let mut lines = text.split_inclusive('\n').enumerate();
-        match lines.next() {
-            Some((_, h)) if h.trim_end_matches(['\n', '\r']) == header => {}
-            Some((_, h)) => {
-                return Err(fail(format!(
-                    "{}:1: the header is `{}` where the sweep's is `{header}`",
-                    part.display(),
-                    h.trim_end()
-                )));
-            }
-            None => return Err(fail(format!("{} is empty", part.display()))),
-        }
-        let mut done = 0usize;
-        for (k, line) in lines {
-            let at = |e: String| fail(format!("{}:{}: {e}", part.display(), k + 1));
-            let Some(body) = line.strip_suffix('\n') else {
-                return Err(at(
-                    "the last line is cut short (no end of line): the shard was not written to the end; run it again".into(),
-                ));
-            };
-            let row = sulky_study::parse_row(body, &grid.names, &metrics)
-                .map_err(|e| at(e.to_string()))?;
-            sulky_study::check_row(&row, &grid).map_err(|e| at(e.to_string()))?;
-            if !shard.contains(row.index) {
-                return Err(at(format!(
-                    "case {} does not belong to shard {index} of {count}",
-                    row.index
-                )));
-            }
-            if rows[row.index].is_some() {
-                return Err(at(format!("case {} appears twice", row.index)));
-            }
-            rows[row.index] = Some(body.to_string());
-            done += 1;
-        }
-        let expected = shard.cases_of(total);
-        if done != expected || m["cases_done"].as_u64() != Some(done as u64) {
-            return Err(fail(format!(
-                "{} holds {done} cases where shard {index} of {count} has {expected} (its manifest says {}); run the shard again",
-                part.display(),
-                m["cases_done"]
-            )));
-        }
+        slots[index] = Some((part, m));
     }
-    let missing: Vec<usize> = (0..count).filter(|&i| seen_shards[i].is_none()).collect();
+    let missing: Vec<usize> = (0..count).filter(|&i| slots[i].is_none()).collect();
     if !missing.is_empty() {
-        let cases = total - rows.iter().filter(|r| r.is_some()).count();
+        let cases: usize = missing
+            .iter()
+            .map(|&index| Shard { index, count }.cases_of(total))
+            .sum();
         return Err(fail(format!(
             "{cases} of {total} cases are missing: shards {missing:?} of {count} were not given; run the shards that hold them"
         )));
     }
-    let mut out = header;
-    out.push('\n');
-    for line in rows.iter().flatten() {
-        out.push_str(line);
-        out.push('\n');
+    let mut readers = Vec::with_capacity(count);
+    for (index, slot) in slots.iter().enumerate() {
+        let (part, m) = slot.expect("every shard was found above");
+        readers.push(ShardReader::open(
+            part,
+            Shard { index, count },
+            total,
+            m,
+            &header,
+        )?);
     }
-    crate::binary::write_csv_or_binary(&args.output, &out)?;
+    // Case k is the next row of shard k mod count (a sweep writes its cases in order), so
+    // the shards are read side by side, one row at a time, each checked against its case as
+    // the definition's walk gives it, and the merged CSV is written as it goes: memory is a
+    // line per shard, whatever the number of cases.
+    let sweep = Sweep {
+        names: &swept,
+        metrics: &metrics,
+        total,
+    };
+    let mut out = Merged::create(&args.output, &header)?;
+    let mut k = 0usize;
+    Grid::walk(&ranges, &parameters, units, &mut |case: &[f64]| {
+        let body = readers[k % count].next_case(&sweep, case, k)?;
+        out.push(body)?;
+        k += 1;
+        Ok::<(), Failure>(())
+    })?;
+    for reader in &mut readers {
+        reader.finish(&sweep)?;
+    }
+    out.commit()?;
     match args.format {
         Format::Json => crate::outln!(
             "{}",
@@ -220,8 +206,8 @@ fn read_manifest(path: &Path) -> Result<Value, Failure> {
     Ok(m)
 }
 
-/// The sweep's cases from a manifest's model text and definition.
-fn grid_of(part: &Path, m: &Value) -> Result<Grid, Failure> {
+/// The sweep's model and ranges from a manifest's model text and definition.
+fn definition_of(part: &Path, m: &Value) -> Result<(sulky_model::Model, Vec<Range>), Failure> {
     let origin = m["model_file"].as_str().unwrap_or("<manifest>");
     let set = strings(&m["definition"]["set"]);
     let overrides = crate::model_cmd::overrides(&set)?;
@@ -240,7 +226,7 @@ fn grid_of(part: &Path, m: &Value) -> Result<Grid, Failure> {
         .map_err(crate::sweep_cmd::fail_vary)?;
     // The same reading of units as the sweep that wrote the shard (its notes were printed then).
     crate::sweep_cmd::read_units(&mut ranges, &model)?;
-    expand(&model, &ranges)
+    Ok((model, ranges))
 }
 
 /// A JSON list of strings (empty when it is not one).
@@ -252,4 +238,237 @@ fn strings(v: &Value) -> Vec<String> {
                 .collect()
         })
         .unwrap_or_default()
+}
+
+/// What every row is checked against.
+struct Sweep<'a> {
+    names: &'a [String],
+    metrics: &'a [String],
+    total: usize,
+}
+
+/// The longest line a shard may have: a row is a few dozen numbers and perhaps a failure's
+/// reason, so anything longer is not a sweep's shard (`/dev/zero` renamed, say).
+const MAX_LINE: u64 = 1 << 20;
+
+/// One shard being read row by row.
+struct ShardReader<'a> {
+    path: &'a Path,
+    reader: BufReader<std::fs::File>,
+    shard: Shard,
+    manifest: &'a Value,
+    /// The number of the last line read (1 is the header).
+    line: usize,
+    /// Cases read so far, and how many the shard must hold.
+    cases_read: usize,
+    cases_expected: usize,
+    buffer: Vec<u8>,
+}
+
+impl<'a> ShardReader<'a> {
+    /// Opens a shard and checks its header against the sweep's.
+    fn open(
+        path: &'a Path,
+        shard: Shard,
+        total: usize,
+        manifest: &'a Value,
+        header: &str,
+    ) -> Result<ShardReader<'a>, Failure> {
+        let (file, _) = sulky_model::open_regular(path).map_err(|e| {
+            // EMFILE: every shard is open at once.
+            let help = if e.message.ends_with("(os error 24)") {
+                format!(
+                    "merge reads all {} shards side by side, more than the files this process may open: raise the limit (`ulimit -n {}`) or run fewer shards",
+                    shard.count,
+                    shard.count + 64
+                )
+            } else {
+                e.help
+            };
+            Failure::error(format!("error: {}\n  = help: {help}", e.message))
+        })?;
+        let mut reader = ShardReader {
+            path,
+            reader: BufReader::with_capacity(1 << 16, file),
+            shard,
+            manifest,
+            line: 0,
+            cases_read: 0,
+            cases_expected: shard.cases_of(total),
+            buffer: Vec::new(),
+        };
+        match reader.next_line()?.map(str::to_owned) {
+            Some(h) if h.trim_end_matches('\r') == header => Ok(reader),
+            Some(h) => Err(reader.at(format!(
+                "the header is `{}` where the sweep's is `{header}`",
+                h.trim_end()
+            ))),
+            None => Err(fail(format!("{} is empty", path.display()))),
+        }
+    }
+
+    /// An error at the line last read.
+    fn at(&self, e: impl std::fmt::Display) -> Failure {
+        fail(format!("{}:{}: {e}", self.path.display(), self.line))
+    }
+
+    /// The next line without its end, or `None` at the end of the file; a line without an
+    /// end, longer than [`MAX_LINE`] or not UTF-8 is an error at that line.
+    fn next_line(&mut self) -> Result<Option<&str>, Failure> {
+        self.buffer.clear();
+        let read = (&mut self.reader)
+            .take(MAX_LINE + 1)
+            .read_until(b'\n', &mut self.buffer)
+            .map_err(|e| fail(format!("cannot read {}: {e}", self.path.display())))?;
+        if read == 0 {
+            return Ok(None);
+        }
+        self.line += 1;
+        if self.buffer.pop() != Some(b'\n') {
+            return Err(if self.buffer.len() as u64 >= MAX_LINE {
+                self.at(format!(
+                    "the line is longer than {} MiB: this is not a sweep's shard",
+                    MAX_LINE >> 20
+                ))
+            } else {
+                self.at("the last line is cut short (no end of line): the shard was not written to the end; run it again")
+            });
+        }
+        std::str::from_utf8(&self.buffer).map(Some).map_err(|e| {
+            self.at(format!(
+                "not UTF-8 text (byte {} of the line)",
+                e.valid_up_to() + 1
+            ))
+        })
+    }
+
+    /// The next row, which must be case `k` with the swept values `case`: checked field by
+    /// field against the sweep.
+    fn next_case(&mut self, sweep: &Sweep, case: &[f64], k: usize) -> Result<&str, Failure> {
+        let Some(row) = self.next_row(sweep)? else {
+            return Err(self.short());
+        };
+        if row.index != k {
+            // Every case of this shard before k has been read, in order.
+            return Err(self.at(if row.index < k {
+                format!("case {} appears twice", row.index)
+            } else {
+                format!(
+                    "case {} where case {k} was due: the sweep writes its cases in order, so case {k} is missing or out of place; run the shard again",
+                    row.index
+                )
+            }));
+        }
+        sulky_study::check_values(&row, sweep.names, case).map_err(|e| self.at(e))?;
+        self.cases_read += 1;
+        // The line's text, checked as UTF-8 when it was read.
+        std::str::from_utf8(&self.buffer).map_err(|e| self.at(e))
+    }
+
+    /// The next row, parsed, with an index that is a case of this shard; `None` at the end of
+    /// the file.
+    fn next_row(&mut self, sweep: &Sweep) -> Result<Option<sulky_study::Row>, Failure> {
+        let Some(body) = self.next_line()? else {
+            return Ok(None);
+        };
+        let row =
+            sulky_study::parse_row(body, sweep.names, sweep.metrics).map_err(|e| self.at(e))?;
+        if row.index >= sweep.total {
+            return Err(self.at(sulky_study::RowError::OutsideSweep {
+                index: row.index,
+                cases: sweep.total,
+            }));
+        }
+        if !self.shard.contains(row.index) {
+            return Err(self.at(format!(
+                "case {} does not belong to shard {} of {}",
+                row.index, self.shard.index, self.shard.count
+            )));
+        }
+        Ok(Some(row))
+    }
+
+    /// After the last case: nothing more in the file, and the manifest's count agrees.
+    fn finish(&mut self, sweep: &Sweep) -> Result<(), Failure> {
+        if let Some(row) = self.next_row(sweep)? {
+            // All of this shard's cases have been read.
+            return Err(self.at(format!("case {} appears twice", row.index)));
+        }
+        if self.manifest["cases_done"].as_u64() != Some(self.cases_read as u64) {
+            return Err(self.short());
+        }
+        Ok(())
+    }
+
+    /// The shard holds fewer cases than it should (or its manifest says another count).
+    fn short(&self) -> Failure {
+        fail(format!(
+            "{} holds {} cases where shard {} of {} has {} (its manifest says {}); run the shard again",
+            self.path.display(),
+            self.cases_read,
+            self.shard.index,
+            self.shard.count,
+            self.cases_expected,
+            self.manifest["cases_done"]
+        ))
+    }
+}
+
+/// The merged file as it is written: CSV streamed to its temporary file in blocks; a binary
+/// format gathered whole first (its header states the row count, and MAT files store column
+/// after column).
+enum Merged {
+    Csv {
+        file: crate::output::Atomic,
+        block: String,
+    },
+    Binary {
+        path: PathBuf,
+        text: String,
+    },
+}
+
+/// The size of the blocks a CSV merge writes.
+const BLOCK: usize = 1 << 20;
+
+impl Merged {
+    fn create(path: &Path, header: &str) -> Result<Merged, Failure> {
+        let mut block = String::with_capacity(BLOCK + 4096);
+        block.push_str(header);
+        block.push('\n');
+        Ok(if crate::binary::Binary::of(path).is_some() {
+            Merged::Binary {
+                path: path.to_path_buf(),
+                text: block,
+            }
+        } else {
+            Merged::Csv {
+                file: crate::output::Atomic::create(path)?,
+                block,
+            }
+        })
+    }
+
+    fn push(&mut self, row: &str) -> Result<(), Failure> {
+        let (Merged::Csv { block: text, .. } | Merged::Binary { text, .. }) = self;
+        text.push_str(row);
+        text.push('\n');
+        if let Merged::Csv { file, block } = self
+            && block.len() >= BLOCK
+        {
+            file.write_all(block.as_bytes())?;
+            block.clear();
+        }
+        Ok(())
+    }
+
+    fn commit(self) -> Result<(), Failure> {
+        match self {
+            Merged::Csv { mut file, block } => {
+                file.write_all(block.as_bytes())?;
+                file.commit()
+            }
+            Merged::Binary { path, text } => crate::binary::write_csv_or_binary(&path, &text),
+        }
+    }
 }

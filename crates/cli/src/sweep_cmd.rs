@@ -21,6 +21,12 @@ pub(crate) fn fail_vary(e: impl std::fmt::Display) -> Failure {
     fail(format!("--vary {e}"))
 }
 
+impl From<sulky_study::RangeError> for Failure {
+    fn from(e: sulky_study::RangeError) -> Failure {
+        fail_vary(e)
+    }
+}
+
 /// Each range read under the rule for values on the command line (a value of another dimension
 /// than its parameter's is a usage error, exit 2); the notes of what was assumed.
 pub(crate) fn read_units(

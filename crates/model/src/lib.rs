@@ -73,7 +73,7 @@ mod validate;
 pub use dependents::{DefinitionError, ParameterDefinitions, ParameterError};
 pub use load::{
     LIMIT_HELP, LoadError, MAX_MODEL_BYTES, ReadError, load_file, load_file_limited, load_str,
-    read_text,
+    open_regular, read_text,
 };
 pub use model::{
     Body, Component, ComponentKind, Coordinate, Equation, Expression, Frame, Input,

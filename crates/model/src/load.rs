@@ -83,11 +83,10 @@ pub struct ReadError {
     pub help: String,
 }
 
-/// The UTF-8 text of the regular file at `path`, at most `max_bytes` long: a folder, a device
-/// (`/dev/zero`, `/dev/urandom`), a pipe or a larger file is refused before it is read
-/// (and the read stops at the limit should the file grow meanwhile).
-pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, ReadError> {
-    use std::io::Read;
+/// Opens the regular file at `path` for reading: a folder, a device (`/dev/zero`,
+/// `/dev/urandom`), a pipe or a socket is refused before anything is read. Returns the file
+/// and its size.
+pub fn open_regular(path: &Path) -> Result<(std::fs::File, u64), ReadError> {
     let shown = path.display();
     let fail = |message: String, help: &str| ReadError {
         message,
@@ -112,6 +111,25 @@ pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, ReadError> {
             "give the path of a file",
         ));
     }
+    let file = std::fs::File::open(path).map_err(|e| {
+        fail(
+            format!("cannot read `{shown}`: {e}"),
+            "check the path and that the file is readable",
+        )
+    })?;
+    Ok((file, meta.len()))
+}
+
+/// The UTF-8 text of the regular file at `path`, at most `max_bytes` long: what
+/// [`open_regular`] refuses, or a larger file, is refused before it is read (and the read
+/// stops at the limit should the file grow meanwhile).
+pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, ReadError> {
+    use std::io::Read;
+    let shown = path.display();
+    let fail = |message: String, help: &str| ReadError {
+        message,
+        help: help.to_string(),
+    };
     let too_big = |size: u64| {
         fail(
             format!(
@@ -122,16 +140,11 @@ pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, ReadError> {
             LIMIT_HELP,
         )
     };
-    if meta.len() > max_bytes {
-        return Err(too_big(meta.len()));
+    let (file, size) = open_regular(path)?;
+    if size > max_bytes {
+        return Err(too_big(size));
     }
-    let file = std::fs::File::open(path).map_err(|e| {
-        fail(
-            format!("cannot read `{shown}`: {e}"),
-            "check the path and that the file is readable",
-        )
-    })?;
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    let mut bytes = Vec::with_capacity(size as usize);
     file.take(max_bytes.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(|e| {

@@ -42,13 +42,36 @@ impl Grid {
         // Counted before anything is made: refusing a sweep too large to run must not cost
         // the memory of its cases.
         let total = Grid::count(ranges, parameters, units)?;
-        let mut grid = Grid {
-            names,
-            values: Vec::with_capacity(total * ranges.len()),
-        };
+        let mut values = Vec::with_capacity(total * ranges.len());
+        Grid::walk(ranges, parameters, units, &mut |case| {
+            values.extend_from_slice(case);
+            Ok::<(), RangeError>(())
+        })?;
+        Ok(Grid { names, values })
+    }
+
+    /// Visits the cases of `ranges` in order, as [`Grid::expand`] lists them, without storing
+    /// them: `visit` receives each case's values (memory is one range's values per swept
+    /// name, whatever the number of cases). Stops at the first error, `visit`'s or a range's;
+    /// more than [`MAX_CASES`] cases is an error.
+    pub fn walk<E: From<RangeError>>(
+        ranges: &[Range],
+        parameters: &dyn Fn(&str) -> Option<f64>,
+        units: &dyn UnitResolver,
+        visit: &mut dyn FnMut(&[f64]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let names: Vec<String> = ranges.iter().map(|r| r.name.clone()).collect();
         let mut chosen = Vec::with_capacity(ranges.len());
-        grid.fill(ranges, parameters, units, &mut chosen)?;
-        Ok(grid)
+        let mut visited = 0usize;
+        Grid::walk_from(
+            ranges,
+            &names,
+            parameters,
+            units,
+            &mut chosen,
+            &mut visited,
+            visit,
+        )
     }
 
     /// The number of cases `ranges` give, at most [`MAX_CASES`] (more is an error), without
@@ -157,27 +180,29 @@ impl Grid {
         Ok(())
     }
 
-    fn fill(
-        &mut self,
+    fn walk_from<E: From<RangeError>>(
         ranges: &[Range],
+        names: &[String],
         parameters: &dyn Fn(&str) -> Option<f64>,
         units: &dyn UnitResolver,
         chosen: &mut Vec<f64>,
-    ) -> Result<(), RangeError> {
+        visited: &mut usize,
+        visit: &mut dyn FnMut(&[f64]) -> Result<(), E>,
+    ) -> Result<(), E> {
         let depth = chosen.len();
         if depth == ranges.len() {
-            if self.len() >= MAX_CASES {
+            if *visited >= MAX_CASES {
                 return Err(RangeError {
                     text: ranges[0].text.clone(),
                     message: format!(
                         "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
                     ),
-                });
+                }
+                .into());
             }
-            self.values.extend_from_slice(chosen);
-            return Ok(());
+            *visited += 1;
+            return visit(chosen);
         }
-        let names = &self.names;
         let lookup = |n: &str| {
             names[..depth]
                 .iter()
@@ -188,7 +213,7 @@ impl Grid {
         let values = ranges[depth].values(&lookup, units)?;
         for v in values {
             chosen.push(v);
-            self.fill(ranges, parameters, units, chosen)?;
+            Grid::walk_from(ranges, names, parameters, units, chosen, visited, visit)?;
             chosen.pop();
         }
         Ok(())
@@ -324,6 +349,41 @@ mod tests {
             assert!(e.message.contains("more than"), "{e}");
             assert!(Grid::expand(&ranges, &params, &NoUnits).is_err());
         }
+    }
+
+    #[test]
+    fn walking_visits_the_expanded_cases_in_order_and_stops_at_the_visitor_s_error() {
+        let ranges = [
+            Range::parse("k=[1, 4]").unwrap(),
+            Range::parse("c=linspace(0, sqrt(k), k + 1)").unwrap(),
+        ];
+        let params = |n: &str| matches!(n, "k" | "c").then_some(0.0);
+        // Case by case, written out: k = 1 gives c = 0, 1; k = 4 gives c = 0, 0.5, ..., 2.
+        let mut seen: Vec<Vec<f64>> = Vec::new();
+        Grid::walk(&ranges, &params, &NoUnits, &mut |case| {
+            seen.push(case.to_vec());
+            Ok::<(), RangeError>(())
+        })
+        .unwrap();
+        let written: Vec<Vec<f64>> = [(1.0, 0.0), (1.0, 1.0)]
+            .into_iter()
+            .chain((0..5).map(|i| (4.0, f64::from(i) * 0.5)))
+            .map(|(k, c)| vec![k, c])
+            .collect();
+        assert_eq!(seen, written);
+        let mut visits = 0;
+        let stopped = Grid::walk(&ranges, &params, &NoUnits, &mut |_| {
+            visits += 1;
+            if visits == 3 {
+                Err(RangeError {
+                    text: "stop".into(),
+                    message: "stopped".into(),
+                })
+            } else {
+                Ok(())
+            }
+        });
+        assert_eq!((visits, stopped.unwrap_err().message.as_str()), (3, "stopped"));
     }
 
     #[test]

@@ -80,4 +80,4 @@ pub use sweep::{
     BLOCK, Block, Extremes, Results, RunError, ThreadsError, csv, extremes, fingerprint, run,
     run_blocks,
 };
-pub use table::{NumberProblem, Row, RowError, check_row, csv_field, parse_row};
+pub use table::{NumberProblem, Row, RowError, check_row, check_values, csv_field, parse_row};

@@ -253,7 +253,13 @@ pub fn check_row(row: &Row, grid: &Grid) -> Result<(), RowError> {
             cases: grid.len(),
         });
     }
-    for ((name, &got), &want) in grid.names.iter().zip(&row.swept).zip(grid.case(row.index)) {
+    check_values(row, &grid.names, grid.case(row.index))
+}
+
+/// Checks that a row's swept values are `expected` (the values of its case, named by
+/// `names`) to the last bit.
+pub fn check_values(row: &Row, names: &[String], expected: &[f64]) -> Result<(), RowError> {
+    for ((name, &got), &want) in names.iter().zip(&row.swept).zip(expected) {
         if got.to_bits() != want.to_bits() {
             return Err(RowError::OtherValue {
                 index: row.index,
