@@ -25,7 +25,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
-use sulky_ode::{Method, Options, Output, Settings, Stats, simulate, solve};
+use sulky_ode::{Method, Options, Output, Settings, Stats, Stepper, simulate, solve};
 use sulky_system::Mechanical;
 
 /// `models/<path>` compiled, with parameter overrides.
@@ -138,7 +138,60 @@ fn chain(c: &mut Criterion) {
     group.finish();
 }
 
+/// The exact method's step alone, through `solve` (the driver's per-step work included) with
+/// output at every step: the disk (4 states and a sinusoid: the fixed-size step over x and
+/// sin, cos) and the SDOF on a moving base (2 states), 10,000 steps each.
+fn exact_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("exact_step");
+    group
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .sample_size(30);
+    for (case, path, dt) in [
+        ("disk-newton", "thesis/disk-newton.yaml", 1e-3),
+        ("sdof", "examples/sdof.yaml", 1e-4),
+    ] {
+        let mut mech = mechanical(path, &[]);
+        let y0 = mech.initial_state();
+        let o = Options {
+            t0: 0.0,
+            t_end: 10_000.0 * dt,
+            dt: Some(dt),
+            output: Output::Steps,
+            ..Options::default()
+        };
+        let mut exact = sulky_ode::exact::Exact::new();
+        let sol = solve(&mut exact, &mut mech, &y0, &o, &mut |_| {})
+            .unwrap_or_else(|e| panic!("{case}/exact: {e}"));
+        println!(
+            "{case}/exact: fixed-size step over {:?}",
+            exact.fixed_size()
+        );
+        report(case, "exact", sol.stats);
+        group.bench_function(case, |b| {
+            b.iter(|| {
+                let mut exact = sulky_ode::exact::Exact::new();
+                let sol = solve(&mut exact, &mut mech, black_box(&y0), &o, &mut |_| {}).unwrap();
+                black_box(sol.y.len())
+            });
+        });
+        // The steps alone, without the driver's rows: started once, then 10,000 steps from
+        // the same start in each iteration.
+        group.bench_function(format!("{case}/steps-only"), |b| {
+            b.iter(|| {
+                exact.start(&mut mech, black_box(&y0), &o).unwrap();
+                for _ in 0..10_000 {
+                    exact.step(&mut mech, o.t_end).unwrap();
+                }
+                black_box(exact.y()[0])
+            });
+        });
+    }
+    group.finish();
+}
+
 fn bench(c: &mut Criterion) {
+    exact_step(c);
     let mut disk = mechanical("thesis/disk-newton.yaml", &[]);
     simulated(
         c,

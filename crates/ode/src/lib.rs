@@ -68,8 +68,8 @@ mod driver;
 mod methods;
 
 use driver::{error, outputs, plan, solve, stats, switching};
-use methods::fixed_rhs;
 pub use methods::{alpha, dopri5, exact, expm, generalized_alpha, hht, newmark, rk4, rodas4};
+use methods::{exact_fixed, fixed_rhs};
 
 pub use error::SolveError;
 

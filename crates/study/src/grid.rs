@@ -383,7 +383,10 @@ mod tests {
                 Ok(())
             }
         });
-        assert_eq!((visits, stopped.unwrap_err().message.as_str()), (3, "stopped"));
+        assert_eq!(
+            (visits, stopped.unwrap_err().message.as_str()),
+            (3, "stopped")
+        );
     }
 
     #[test]

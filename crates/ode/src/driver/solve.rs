@@ -372,11 +372,16 @@ fn growth_note(sol: &Solution) -> Option<String> {
         return None;
     }
     let mut points = Vec::with_capacity(m / 2 + 1);
-    let mut peak: f64 = 0.0;
+    // The running maximum and its logarithm, taken again only when the maximum moves.
+    let (mut peak, mut log_peak): (f64, f64) = (0.0, f64::NEG_INFINITY);
     for k in m / 2..m {
-        peak = peak.max(norm(k));
+        let size = norm(k);
+        if size > peak {
+            peak = size;
+            log_peak = peak.ln();
+        }
         if peak > 0.0 && sol.t[k] > 0.0 {
-            points.push((sol.t[k], peak.ln()));
+            points.push((sol.t[k], log_peak));
         }
     }
     let exponential = fit(points.iter().copied())?;

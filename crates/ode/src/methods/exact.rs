@@ -22,8 +22,15 @@
 //! Dense output between steps is cubic Hermite with x' = A x + B g; with the exact basis that
 //! derivative is A x + B·P φ(t), so a step evaluates nothing of the system, and φ at a step's end
 //! is the next step's start.
+//!
+//! A small system with the exact basis (at most [`exact_fixed::MAX_AUGMENTED`] states and
+//! basis functions that force them) steps over fixed-size arrays ([`exact_fixed`]): s ← Φ s
+//! and nothing else, φ carried by Φ and set afresh from the grid time every
+//! [`exact_fixed::RESYNC`] steps, the derivative computed only when an output time falls inside
+//! a step.
 
 use crate::error::SolveError;
+use crate::exact_fixed::{self, FixedStep};
 use crate::expm::expm_checked;
 
 /// The largest relative disagreement between two computations of a step's exponential
@@ -73,6 +80,8 @@ pub struct Exact {
     g_next: Vec<f64>,
     s: Vec<f64>,
     s_next: Vec<f64>,
+    /// The fixed-size step, for a small system with the exact basis.
+    fixed: Option<Box<dyn FixedStep>>,
     stats: Stats,
 }
 
@@ -85,6 +94,12 @@ impl Exact {
     /// How the input was represented (after `start`).
     pub fn hold(&self) -> Option<&Hold> {
         self.hold.as_ref()
+    }
+
+    /// The length of the augmented state the fixed-size step carries (states and the basis
+    /// functions that force them, before padding), when the last `start` took that step.
+    pub fn fixed_size(&self) -> Option<usize> {
+        self.fixed.as_ref().map(|f| f.len())
     }
 
     /// Φ for step h.
@@ -149,6 +164,9 @@ impl Exact {
         }
         self.phi = checked.value;
         self.phi_h = h;
+        if let Some(fixed) = self.fixed.as_mut() {
+            fixed.set_phi(&self.phi);
+        }
         self.stats.factorisations += 1;
         Ok(())
     }
@@ -288,10 +306,18 @@ impl Stepper for Exact {
         self.g = vec![0.0; m];
         self.g_next = vec![0.0; m];
         self.basis = vec![0.0; self.bp.cols];
+        self.fixed = None;
         self.discretise(self.h)?;
         self.s = vec![0.0; self.phi.n()];
         self.s_next = vec![0.0; self.phi.n()];
         self.derivative(sys, self.t)?;
+        if let (Some(Hold::Exact(_)), Some(lti)) = (&self.hold, &self.lti) {
+            self.fixed = exact_fixed::new(&lti.a, &self.bp);
+            if let Some(fixed) = self.fixed.as_mut() {
+                fixed.set_phi(&self.phi);
+                fixed.set_state(&self.x, &self.basis);
+            }
+        }
         Ok(())
     }
 
@@ -302,6 +328,21 @@ impl Stepper for Exact {
         let (t_new, h) = crate::solve::next_grid_time(self.t0, self.h, self.k, t, t_end);
         if h.to_bits() != self.phi_h.to_bits() {
             self.discretise(h)?;
+        }
+        if let (Some(fixed), Some(Hold::Exact(w))) = (self.fixed.as_mut(), &self.hold) {
+            // The fixed-size form: s ← Φ s, the system not read.
+            self.k += 1;
+            // φ afresh from the grid time every RESYNC steps and at the end.
+            let fresh =
+                self.k.is_multiple_of(exact_fixed::RESYNC) || t_new.to_bits() == t_end.to_bits();
+            if fresh {
+                sulky_system::harmonic::basis(w, t_new, &mut self.basis);
+            }
+            fixed.step(fresh.then_some(self.basis.as_slice()));
+            self.t_prev = t;
+            self.t = t_new;
+            self.stats.steps += 1;
+            return Ok(());
         }
         let d = self.x.len();
         self.s[..d].copy_from_slice(&self.x);
@@ -340,13 +381,20 @@ impl Stepper for Exact {
     }
 
     fn y(&self) -> &[f64] {
-        &self.x
+        match &self.fixed {
+            Some(fixed) => fixed.x(),
+            None => &self.x,
+        }
     }
 
     fn interpolate(&self, t: f64, out: &mut [f64]) {
         if t.to_bits() == self.t.to_bits() {
             // A grid time at the step's end (the usual output): the state itself.
-            out.copy_from_slice(&self.x);
+            out.copy_from_slice(self.y());
+            return;
+        }
+        if let Some(fixed) = &self.fixed {
+            fixed.interpolate(self.t_prev, self.t, t, out);
             return;
         }
         hermite(

@@ -3,6 +3,7 @@
 pub mod alpha;
 pub mod dopri5;
 pub mod exact;
+pub(crate) mod exact_fixed;
 pub mod expm;
 pub(crate) mod fixed_rhs;
 pub mod generalized_alpha;

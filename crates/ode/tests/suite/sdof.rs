@@ -172,15 +172,18 @@ fn exact_discretisation_matches_at_any_step() {
         let err = error(&sol, &exact);
         assert!(err < 1e-12, "dt {dt}, split {split}: error {err:e}");
         assert_eq!(sol.t.last().unwrap().to_bits(), 2f64.to_bits());
-        // From the split, a step reads nothing of the system: one derivative per step (for
-        // the dense output) and one at the start; the fit samples the forcing, and checks it
-        // at every grid time.
+        // From the split, a step reads nothing of the system, and the fixed-size step (x and
+        // the two sinusoids) computes no derivative where no output falls inside a step: one
+        // evaluation, at the start. The fit samples the forcing, and checks it at every grid
+        // time (its coefficients of 1 and t are rounding, not zero, so it keeps them).
+        let kept = if split { 4 } else { 6 };
+        assert_eq!(m.fixed_size(), Some(kept), "dt {dt}, split {split}");
         let (steps, evaluations) = (sol.stats.steps, sol.stats.rhs_evaluations);
         if split {
-            assert_eq!(evaluations, steps + 1, "dt {dt}");
+            assert_eq!(evaluations, 1, "dt {dt}");
         } else {
             assert!(
-                evaluations > 2 * steps,
+                evaluations > steps,
                 "dt {dt}: {evaluations} for {steps} steps"
             );
         }
@@ -391,4 +394,79 @@ components:
         ((exact - rk4) / rk4).abs() < 1e-6,
         "exact {exact} vs rk4 {rk4}"
     );
+}
+
+/// The exact method's fixed-size step carries φ by Φ and sets it afresh every 64 steps: over
+/// 100,000 steps the state stays on the closed form to rounding.
+#[test]
+fn exact_fixed_step_keeps_to_the_closed_form_over_a_long_run() {
+    let (mut mech, eqs) = common::mechanical("examples/sdof.yaml");
+    let exact = Closed::new(&eqs);
+    let o = Options {
+        t_end: 100.0,
+        dt: Some(1e-3),
+        output: Output::Steps,
+        ..Options::default()
+    };
+    let mut m = sulky_ode::exact::Exact::new();
+    let sol = run(&mut m, &mut mech, o);
+    assert_eq!((m.fixed_size(), sol.stats.steps), (Some(4), 100_000));
+    let err = error(&sol, &exact);
+    assert!(err < 1e-11, "error {err:e}");
+}
+
+/// Between steps the fixed-size step's output is the cubic Hermite interpolant: its error
+/// against the closed form falls 16-fold per halving of the step.
+#[test]
+fn exact_fixed_step_output_between_steps_is_fourth_order() {
+    let (mut mech, eqs) = common::mechanical("examples/sdof.yaml");
+    let exact = Closed::new(&eqs);
+    let errors: Vec<f64> = [0.005, 0.0025, 0.00125]
+        .into_iter()
+        .map(|dt| {
+            let o = Options {
+                t_end: 1.0,
+                dt: Some(dt),
+                output: Output::Every(0.0123),
+                ..Options::default()
+            };
+            let mut m = sulky_ode::exact::Exact::new();
+            let sol = run(&mut m, &mut mech, o);
+            assert_eq!(m.fixed_size(), Some(4));
+            error(&sol, &exact)
+        })
+        .collect();
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!((order - 4.0).abs() < 0.3, "order {order}: {errors:?}");
+    }
+}
+
+/// A constant and a ramp in the forcing are basis functions the fixed-size step keeps (1 and
+/// t, t' = 1): x'' = −ωn²(x − v0 t) − g against x = v0 t − g/ωn² + A cos ωn t + B sin ωn t.
+#[test]
+fn exact_fixed_step_carries_a_constant_and_a_ramp() {
+    let mut eqs = common::equations_text(
+        "sulky: 1\nname: ramp\nunits: none\nparameters: {wn: 3, g: 9.81, v0: 0.2}\n\
+         coordinates:\n  x: {initial: 0.05, rate: 0}\n\
+         equations:\n  x: x'' = -wn^2*(x - v0*t) - g\n",
+    );
+    let mut mech = Mechanical::new(&mut eqs).unwrap();
+    let (wn, g, v0, x0) = (3.0f64, 9.81, 0.2, 0.05);
+    let closed = |t: f64| {
+        v0 * t - g / (wn * wn) + (x0 + g / (wn * wn)) * (wn * t).cos() - v0 / wn * (wn * t).sin()
+    };
+    let o = Options {
+        t_end: 50.0,
+        dt: Some(0.01),
+        output: Output::Steps,
+        ..Options::default()
+    };
+    let mut m = sulky_ode::exact::Exact::new();
+    let sol = run(&mut m, &mut mech, o);
+    assert_eq!(m.fixed_size(), Some(4), "x, x', 1 and t");
+    let worst = (0..sol.t.len())
+        .map(|k| (sol.state(k)[0] - closed(sol.t[k])).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-11, "{worst:e}");
 }

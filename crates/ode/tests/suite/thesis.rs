@@ -416,3 +416,36 @@ fn massless_rates_under_the_newmark_family_follow_their_constraint() {
         );
     }
 }
+
+/// The eight-DOF model (14 states and its forcing's basis: 20 values) takes the exact method's
+/// fixed-size step, and follows Dormand–Prince held to 1e-12 over 5 s.
+#[test]
+fn exact_fixed_step_on_the_eight_dof_model_agrees_with_a_tight_dopri5() {
+    use sulky_ode::{Options, Output, solve};
+    use sulky_system::System;
+    let (mut mech, _) = common::mechanical("thesis/eight-dof.yaml");
+    let y0 = mech.initial_state();
+    let options = |rtol: f64| Options {
+        t_end: 5.0,
+        dt: Some(1e-2),
+        rtol,
+        atol: 1e-14,
+        output: Output::Every(1e-2),
+        ..Options::default()
+    };
+    let mut exact = sulky_ode::exact::Exact::new();
+    let a = solve(&mut exact, &mut mech, &y0, &options(1e-6), &mut |_| {}).unwrap();
+    let size = exact.fixed_size().expect("the fixed-size step");
+    assert!(size > mech.dim() && size <= 32, "{size}");
+    let mut dopri5 = sulky_ode::dopri5::Dopri5::new();
+    let mut o = options(1e-12);
+    o.dt = None;
+    let b = solve(&mut dopri5, &mut mech, &y0, &o, &mut |_| {}).unwrap();
+    assert_eq!(a.t.len(), b.t.len());
+    let scale = b.y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst =
+        a.y.iter()
+            .zip(&b.y)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(worst < 1e-9 * scale, "{worst:e} of {scale:e}");
+}
