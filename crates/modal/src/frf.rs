@@ -12,6 +12,12 @@
 //! with no allocation. A pivot that vanishes against the size of K − ω²M + iωC before
 //! cancellation (an undamped resonance hit exactly, or a rigid-body mode at 0 Hz) is an error
 //! naming the frequency, never a NaN.
+//!
+//! Above [`SPARSE_ABOVE`] coordinates the matrix is sparse instead ([`SparseDynamic`]): the
+//! union of M's, C's and K's patterns analysed once (faer's symbolic LU), then per frequency
+//! the values written in place and a numeric LU and a solve (which allocate the numeric
+//! factor), so a chain of 100,000 beads costs memory and time in proportion to its length,
+//! not its square.
 
 use faer::c64;
 use sulky_system::linalg::complex::{ComplexLu, column_major, dynamic_scale};
@@ -151,22 +157,131 @@ pub struct Combination {
     pub direct: [f64; 3],
 }
 
-/// A reusable frequency-response evaluator for one input and one output.
-pub struct FrfSolver {
+/// The most coordinates whose dynamic stiffness is solved densely; above, sparsely.
+pub const SPARSE_ABOVE: usize = 500;
+
+/// K − ω²M + iωC in dense storage, with its LU workspace.
+struct DenseDynamic {
     /// M, C, K column-major (the solver's layout), copied once.
     m: Vec<f64>,
     c: Vec<f64>,
     k: Vec<f64>,
+    /// K − ω²M + iωC (column-major).
+    z: Vec<c64>,
+    lu: ComplexLu,
+}
+
+/// K − ω²M + iωC in compressed columns over the union of the three patterns: M's, C's and
+/// K's values aligned with its entries, and the pattern's LU analysis, done once.
+struct SparseDynamic {
+    m: Vec<f64>,
+    c: Vec<f64>,
+    k: Vec<f64>,
+    z: faer::sparse::SparseColMat<usize, c64>,
+    symbolic: faer::sparse::linalg::solvers::SymbolicLu<usize>,
+}
+
+impl SparseDynamic {
+    fn new(system: &System) -> Result<SparseDynamic, ModalError> {
+        use faer::sparse::{SparseColMat, Triplet};
+        let matrices = &system.matrices;
+        let n = system.len();
+        // Each row's entries of K, M, C merged by column: (row, column, [k, m, c]).
+        let mut entries: Vec<(usize, usize, [f64; 3])> = Vec::new();
+        let mut row: Vec<(usize, usize, f64)> = Vec::new();
+        for i in 0..n {
+            row.clear();
+            for (which, a) in [&matrices.k, &matrices.m, &matrices.c]
+                .into_iter()
+                .enumerate()
+            {
+                row.extend(a.rows[i].iter().map(|&(j, v)| (j, which, v)));
+            }
+            row.sort_unstable_by_key(|&(j, which, _)| (j, which));
+            for &(j, which, v) in &row {
+                match entries.last_mut() {
+                    Some((r, c, values)) if *r == i && *c == j => values[which] += v,
+                    _ => {
+                        let mut values = [0.0; 3];
+                        values[which] = v;
+                        entries.push((i, j, values));
+                    }
+                }
+            }
+        }
+        // The pattern, with each entry's index as its value, gives where each entry is stored.
+        let triplets: Vec<Triplet<usize, usize, c64>> = entries
+            .iter()
+            .enumerate()
+            .map(|(p, &(i, j, _))| Triplet::new(i, j, c64::new(p as f64, 0.0)))
+            .collect();
+        let z = SparseColMat::<usize, c64>::try_new_from_triplets(n, n, &triplets)
+            .map_err(|_| ModalError::TooLarge("the sparse matrix could not be built".into()))?;
+        let (mut m, mut c, mut k) = (
+            vec![0.0; entries.len()],
+            vec![0.0; entries.len()],
+            vec![0.0; entries.len()],
+        );
+        for (stored, value) in z.val().iter().enumerate() {
+            let [kv, mv, cv] = entries[value.re as usize].2;
+            (k[stored], m[stored], c[stored]) = (kv, mv, cv);
+        }
+        let symbolic = faer::sparse::linalg::solvers::SymbolicLu::try_new(z.symbolic())
+            .map_err(|e| ModalError::TooLarge(format!("the sparse LU analysis failed: {e:?}")))?;
+        Ok(SparseDynamic {
+            m,
+            c,
+            k,
+            z,
+            symbolic,
+        })
+    }
+
+    /// Solves (K − ω²M + iωC)·x = rhs in place; false when the factorisation fails (a
+    /// structurally or numerically singular matrix).
+    fn solve(&mut self, omega: f64, rhs: &mut [c64]) -> bool {
+        use faer::prelude::Solve;
+        let w2 = omega * omega;
+        for (z, ((k, m), c)) in self
+            .z
+            .val_mut()
+            .iter_mut()
+            .zip(self.k.iter().zip(&self.m).zip(&self.c))
+        {
+            *z = c64::new(k - w2 * m, omega * c);
+        }
+        let Ok(lu) = faer::sparse::linalg::solvers::Lu::try_new_with_symbolic(
+            self.symbolic.clone(),
+            self.z.as_ref(),
+        ) else {
+            return false;
+        };
+        let mut x = faer::Mat::<c64>::from_fn(rhs.len(), 1, |i, _| rhs[i]);
+        lu.solve_in_place(x.as_mut());
+        for (i, r) in rhs.iter_mut().enumerate() {
+            *r = x[(i, 0)];
+        }
+        true
+    }
+}
+
+/// The dynamic stiffness in the storage its size calls for.
+enum Dynamic {
+    Dense(Box<DenseDynamic>),
+    Sparse(Box<SparseDynamic>),
+}
+
+/// A reusable frequency-response evaluator for one input and one output.
+pub struct FrfSolver {
+    dynamic: Dynamic,
     /// ∂F/∂u, ∂F/∂u', ∂F/∂u''.
     b: [Vec<f64>; 3],
     output: usize,
     order: u8,
     /// A combined output instead of one coordinate ([`FrfSolver::with_combination`]).
     combination: Option<Combination>,
-    /// K − ω²M + iωC (column-major) and the right-hand side, then the solution.
-    z: Vec<c64>,
+    /// The right-hand side, then the solution.
     rhs: Vec<c64>,
-    lu: ComplexLu,
     names: Vec<String>,
 }
 
@@ -175,16 +290,6 @@ impl FrfSolver {
     /// `x'`, `x''` for its velocity and acceleration). Unknown names are errors that list the
     /// choices.
     pub fn new(system: &System, input: &str, output: &str) -> Result<FrfSolver, ModalError> {
-        // M, C, K as dense real matrices and the dynamic stiffness as a complex one.
-        let bytes = 40 * (system.len() as u64).pow(2);
-        if bytes > sulky_mech::MEMORY_BUDGET {
-            return Err(ModalError::TooLarge(format!(
-                "the frequency response solves (K − ω²M + iωC)·X = F densely, and for {} coordinates that needs about {}, above the {} budget; a simulation with a sparse method (newmark) gives the steady response instead",
-                system.len(),
-                sulky_mech::bytes_text(bytes),
-                sulky_mech::bytes_text(sulky_mech::MEMORY_BUDGET)
-            )));
-        }
         let inputs = system.inputs.as_ref().map_err(|why| {
             ModalError::Port(format!(
                 "the inputs cannot be used for a frequency response: {why}"
@@ -229,19 +334,27 @@ impl FrfSolver {
                 "input `{input}` does not enter the equations of motion (all its coefficients are zero), so every response to it is zero"
             )));
         }
-        let d = system.dense();
         let n = system.len();
+        let dynamic = if n > SPARSE_ABOVE {
+            Dynamic::Sparse(Box::new(SparseDynamic::new(system)?))
+        } else {
+            // M, C, K as dense real matrices and the dynamic stiffness as a complex one.
+            let d = system.dense();
+            Dynamic::Dense(Box::new(DenseDynamic {
+                m: column_major(d.m.as_ref()),
+                c: column_major(d.c.as_ref()),
+                k: column_major(d.k.as_ref()),
+                z: vec![c64::new(0.0, 0.0); n * n],
+                lu: ComplexLu::new(n),
+            }))
+        };
         Ok(FrfSolver {
-            m: column_major(d.m.as_ref()),
-            c: column_major(d.c.as_ref()),
-            k: column_major(d.k.as_ref()),
+            dynamic,
             b: columns.columns.clone(),
             output: index,
             order: order as u8,
             combination: None,
-            z: vec![c64::new(0.0, 0.0); n * n],
             rhs: vec![c64::new(0.0, 0.0); n],
-            lu: ComplexLu::new(n),
             names: system.coordinates.clone(),
         })
     }
@@ -301,21 +414,26 @@ impl FrfSolver {
     /// The response at angular frequency `omega` (rad/s): one factorisation and one solve in
     /// the preallocated workspace.
     pub fn response(&mut self, omega: f64) -> Result<c64, ModalError> {
-        let n = self.lu.n();
+        let n = self.rhs.len();
         let w2 = omega * omega;
-        for (z, ((k, m), c)) in self
-            .z
-            .iter_mut()
-            .zip(self.k.iter().zip(&self.m).zip(&self.c))
-        {
-            *z = c64::new(k - w2 * m, omega * c);
-        }
         for i in 0..n {
             self.rhs[i] = c64::new(self.b[0][i] - w2 * self.b[2][i], omega * self.b[1][i]);
         }
-        let scale = dynamic_scale(&self.m, &self.c, &self.k, omega);
-        if let Err(e) = self.lu.factor_solve(&mut self.z, &mut self.rhs, scale) {
-            return Err(self.singular(omega, e.column));
+        match &mut self.dynamic {
+            Dynamic::Dense(d) => {
+                for (z, ((k, m), c)) in d.z.iter_mut().zip(d.k.iter().zip(&d.m).zip(&d.c)) {
+                    *z = c64::new(k - w2 * m, omega * c);
+                }
+                let scale = dynamic_scale(&d.m, &d.c, &d.k, omega);
+                if let Err(e) = d.lu.factor_solve(&mut d.z, &mut self.rhs, scale) {
+                    return Err(self.singular(omega, e.column));
+                }
+            }
+            Dynamic::Sparse(s) => {
+                if !s.solve(omega, &mut self.rhs) {
+                    return Err(self.singular(omega, self.output));
+                }
+            }
         }
         let iw = c64::new(0.0, omega);
         let mut y = self.rhs[self.output];

@@ -96,11 +96,10 @@ fn large_models_give_sparse_matrices_and_refuse_dense_ones() {
     let e = model.matrices().unwrap_err();
     assert!(matches!(e, Error::TooLarge(_)), "{e:?}");
     assert!(e.to_string().contains("sparse_matrices"), "{e}");
+    // The frequency response is solved sparsely at this size: what stops it is that the chain
+    // has no input to drive it.
     let e = model.frf("u", "x[1]", &[1.0]).unwrap_err();
-    assert!(
-        e.to_string().contains("densely") && e.to_string().contains("budget"),
-        "{e}"
-    );
+    assert!(e.to_string().contains("no inputs"), "{e}");
     // A chain fixed at both ends: K = k·tridiag(−1, 2, −1), M = m·I, no damping.
     let s = model.sparse_matrices().unwrap();
     let n = 10_000;

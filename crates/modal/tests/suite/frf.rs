@@ -170,3 +170,75 @@ fn bad_ports_and_grids_are_errors_that_name_the_choices() {
         "{e}"
     );
 }
+
+/// A fixed–fixed chain of N beads (mass m, springs k, each bead damped to the ground by c, so
+/// C = cI and the modes stay uncoupled), pushed at the first bead: the response of the second
+/// is the modal sum H₂₁ = Σ_r φ_r(2) φ_r(1) / (m ω_r² − m ω² + iωc), with
+/// φ_r(i) = √(2/(N+1)) sin(i r π/(N+1)) and ω_r = 2√(k/m) sin(r π / (2(N+1))). Both storages:
+/// 400 beads dense, 3,000 sparse.
+#[test]
+fn a_chain_s_response_matches_its_modal_sum_densely_and_sparsely() {
+    let text = "sulky: 1\nname: chain-forced\nparameters:\n  N: 400\n  m: 1 [kg]\n  k: 1000 [N/m]\n  c: 0.05 [N*s/m]\n\
+        coordinates:\n  x: {count: N, unit: m}\ninputs:\n  F: 0 [N]\ncomponents:\n\
+        \x20 - {type: mass, name: bead, for: i in 1..N, coordinate: \"x[i]\", value: m}\n\
+        \x20 - {type: spring, name: link, for: i in 1..N-1, between: [\"x[i]\", \"x[i+1]\"], stiffness: k}\n\
+        \x20 - {type: damper, name: drag, for: i in 1..N, between: [\"x[i]\", 0], coefficient: c}\n\
+        \x20 - {type: spring, name: left, between: [0, \"x[1]\"], stiffness: k}\n\
+        \x20 - {type: spring, name: right, between: [\"x[N]\", 0], stiffness: k}\n\
+        \x20 - {type: force, name: push, at: \"x[1]\", value: F}\n";
+    let (m, k, c) = (1.0f64, 1000.0f64, 0.05f64);
+    for n in [400usize, 3000] {
+        assert_eq!(n > sulky_modal::SPARSE_ABOVE, n == 3000);
+        let set = [("N".to_string(), n.to_string())];
+        let model = sulky_model::load_str(text, "chain-forced.yaml", &set).unwrap();
+        let s = System::from_model(&model, &[]).unwrap();
+        let grid = Grid {
+            from_hz: 0.05,
+            to_hz: 12.0,
+            points: 40,
+            logarithmic: true,
+        };
+        let r = frequency_response(&s, "F", "x[2]", &grid).unwrap();
+        let nf = (n + 1) as f64;
+        for (f, h) in r.freq_hz.iter().zip(&r.values) {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let sum: c64 = (1..=n)
+                .map(|r| {
+                    let a = r as f64 * std::f64::consts::PI / nf;
+                    let wr = 2.0 * (k / m).sqrt() * (a / 2.0).sin();
+                    let phi = |i: f64| (2.0 / nf).sqrt() * (i * a).sin();
+                    c64::new(phi(2.0) * phi(1.0), 0.0) / c64::new(m * wr * wr - m * w * w, w * c)
+                })
+                .sum();
+            assert!(
+                (h - sum).norm() <= 1e-9 * sum.norm(),
+                "N = {n}, {f} Hz: {h} against {sum}"
+            );
+        }
+    }
+}
+
+/// A free chain (no spring to the ground) is singular at 0 Hz in either storage: an error that
+/// says why, never a NaN.
+#[test]
+fn a_rigid_body_mode_at_0_hz_is_an_error_in_either_storage() {
+    for n in [100usize, 600] {
+        let text = format!(
+            "sulky: 1\nname: free-chain\nparameters:\n  m: 1 [kg]\n  k: 1000 [N/m]\n\
+             coordinates:\n  x: {{count: {n}, unit: m}}\ninputs:\n  F: 0 [N]\ncomponents:\n\
+             \x20 - {{type: mass, name: bead, for: i in 1..{n}, coordinate: \"x[i]\", value: m}}\n\
+             \x20 - {{type: spring, name: link, for: i in 1..{n}-1, between: [\"x[i]\", \"x[i+1]\"], stiffness: k}}\n\
+             \x20 - {{type: force, name: push, at: \"x[1]\", value: F}}\n"
+        );
+        let model = sulky_model::load_str(&text, "free-chain.yaml", &[]).unwrap();
+        let s = System::from_model(&model, &[]).unwrap();
+        let grid = Grid {
+            from_hz: 0.0,
+            to_hz: 1.0,
+            points: 3,
+            logarithmic: false,
+        };
+        let e = frequency_response(&s, "F", "x[2]", &grid).unwrap_err();
+        assert!(e.to_string().contains("rigid-body mode"), "N = {n}: {e}");
+    }
+}
