@@ -7,6 +7,9 @@ time-domain metric peak(|theta|) over 10 s on a 1 ms output grid, computed in th
   multiprocessing (one process per core),
 * scipy's `solve_ivp` RK45 (rtol 1e-6, atol 1e-9, `t_eval` on the grid) on a sample of cases,
   timed per case and reported as cases per second,
+* a hand-written Rust RK4 kernel for this one problem (benches/rk4-kernel: the two states of
+  the rotation, eight cases per vector, the forcing tabulated, every thread), built with
+  `-C target-cpu=native`,
 
 and the closed-form response of the rotation (steady state plus the free vibration from rest)
 on a sample, the independent reference sulky must match to 1e-9. RK4 and RK45 are reported
@@ -16,7 +19,7 @@ The disk model (models/thesis/disk-newton.yaml, units none) gives for the rotati
     I θ'' + c R² θ' + k R² θ = c R x1' + k R x1,   x1 = −X sin(w t),   θ(0) = θ'(0) = 0.
 
 Usage: python3 scripts/bench/sweep_peak_compare.py [--cases-k 399 --cases-c 3000]
-       [--scipy-cases 10]
+       [--scipy-cases 10] [--no-numpy]
 (numpy and scipy from scripts/bench/requirements.txt; builds sulky in release mode first).
 """
 
@@ -141,12 +144,26 @@ def scipy_peaks(kk, cc):
     return np.array(out), time.perf_counter() - t0
 
 
+def kernel_peaks(nk, nc, indices):
+    """The hand-written RK4 kernel's peaks at `indices`, and its time, on every core."""
+    project = os.path.join(ROOT, "benches", "rk4-kernel")
+    env = dict(os.environ, RUSTFLAGS="-C target-cpu=native")
+    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=project, env=env, check=True)
+    binary = os.path.join(project, "target", "release", "rk4-kernel")
+    cores = os.cpu_count() or 1
+    run = subprocess.run([binary, str(nk), str(nc), str(cores)], input="\n".join(map(str, indices)),
+                         check=True, capture_output=True, text=True)
+    out = json.loads(run.stdout)
+    return np.array(out["peaks"]), out["time_s"], cores
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cases-k", type=int, default=399)
     ap.add_argument("--cases-c", type=int, default=3000)
     ap.add_argument("--scipy-cases", type=int, default=10)
     ap.add_argument("--exact-cases", type=int, default=200)
+    ap.add_argument("--no-numpy", action="store_true", help="leave out the numpy RK4 (minutes)")
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     sulky = os.path.join(ROOT, "target", "release", "sulky")
@@ -172,17 +189,19 @@ def main():
     n = len(got)
 
     cores = os.cpu_count() or 1
-    parts = [(a, b) for a, b in zip(np.array_split(kk, cores), np.array_split(cc, cores))]
-    t0 = time.perf_counter()
-    with multiprocessing.Pool(cores) as pool:
-        rk4 = np.concatenate(pool.map(rk4_peaks, parts))
-    numpy_s = time.perf_counter() - t0
-
     rng = np.random.default_rng(7)
     sample = rng.choice(n, size=min(args.exact_cases, n), replace=False)
     exact = np.array([exact_peak(kk[i], cc[i]) for i in sample])
     err_sulky = np.max(np.abs(got[sample] - exact) / exact)
-    err_rk4 = np.max(np.abs(rk4[sample] - exact) / exact)
+    kernel, kernel_s, kernel_threads = kernel_peaks(args.cases_k, args.cases_c, sample)
+    err_kernel = np.max(np.abs(kernel - exact) / exact)
+    if not args.no_numpy:
+        parts = [(a, b) for a, b in zip(np.array_split(kk, cores), np.array_split(cc, cores))]
+        t0 = time.perf_counter()
+        with multiprocessing.Pool(cores) as pool:
+            rk4 = np.concatenate(pool.map(rk4_peaks, parts))
+        numpy_s = time.perf_counter() - t0
+        err_rk4 = np.max(np.abs(rk4[sample] - exact) / exact)
     few = sample[: args.scipy_cases]
     sp, scipy_s = scipy_peaks(kk[few], cc[few])
     err_scipy = np.max(np.abs(sp - exact[: len(few)]) / exact[: len(few)])
@@ -191,13 +210,20 @@ def main():
     print(f"cases: {n} ({STEPS + 1} output points each)")
     print(f"sulky compute_s: {summary['compute_s']:.2f} s, {rate(n, summary['compute_s']):.0f} cases/s; "
           f"path: {summary['path']}")
-    print(f"numpy RK4 on {cores} processes: {numpy_s:.2f} s, {rate(n, numpy_s):.0f} cases/s")
+    print(f"hand-written Rust RK4 kernel (target-cpu=native) on {kernel_threads} threads: "
+          f"{kernel_s:.2f} s, {rate(n, kernel_s):.0f} cases/s")
+    if not args.no_numpy:
+        print(f"numpy RK4 on {cores} processes: {numpy_s:.2f} s, {rate(n, numpy_s):.0f} cases/s")
     print(f"scipy RK45, {len(few)} cases: {scipy_s:.2f} s, {rate(len(few), scipy_s):.2f} cases/s")
-    print(f"ratio numpy RK4 / sulky: {numpy_s / summary['compute_s']:.2f}")
+    print(f"ratio sulky / hand-written kernel: {summary['compute_s'] / kernel_s:.2f}")
+    if not args.no_numpy:
+        print(f"ratio numpy RK4 / sulky: {numpy_s / summary['compute_s']:.2f}")
     print(f"ratio scipy RK45 (per case) / sulky: "
           f"{(scipy_s / len(few)) / (summary['compute_s'] / n):.0f}")
     print(f"largest relative error against the closed form on {len(sample)} cases: "
-          f"sulky {err_sulky:.2e}, numpy RK4 {err_rk4:.2e}, scipy RK45 {err_scipy:.2e}")
+          f"sulky {err_sulky:.2e}, kernel RK4 {err_kernel:.2e}"
+          + ("" if args.no_numpy else f", numpy RK4 {err_rk4:.2e}")
+          + f", scipy RK45 {err_scipy:.2e}")
     if not err_sulky < 1e-9:
         sys.exit("sulky and the closed form disagree")
 

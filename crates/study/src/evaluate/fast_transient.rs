@@ -108,6 +108,8 @@ pub(crate) struct Transient {
     /// cos ω_j t_k and sin ω_j t_k, `[j][k]` (shared by the evaluator's clones).
     cos: std::sync::Arc<[Vec<f64>]>,
     sin: std::sync::Arc<[Vec<f64>]>,
+    /// The instruction set [`kernel2`] runs on (AVX2 where the machine has it).
+    arch: pulp::Arch,
 }
 
 /// The most output points tabulated (beyond: the general simulation).
@@ -163,6 +165,7 @@ impl Transient {
             parts,
             cos: table(f64::cos),
             sin: table(f64::sin),
+            arch: pulp::Arch::new(),
         })
     }
 
@@ -375,16 +378,16 @@ impl Transient {
                         (2, 1) if len == BLOCK && start >= self.first && !self.parts[o].rms => {
                             let part = &self.parts[o];
                             let mut m = [if part.abs { a.peak_abs } else { a.peak }; 4];
-                            kernel2(
-                                [block(rows(0)), block(rows(1))],
-                                [
+                            self.arch.dispatch(Kernel2 {
+                                g: [block(rows(0)), block(rows(1))],
+                                waves: [
                                     block(&self.cos[0][start..start + len]),
                                     block(&self.sin[0][start..start + len]),
                                 ],
-                                [p.constant[o], w.e[0], w.e[1], p.cos[o][0], p.sin[o][0]],
-                                part.abs,
-                                &mut m,
-                            );
+                                v: [p.constant[o], w.e[0], w.e[1], p.cos[o][0], p.sin[o][0]],
+                                abs: part.abs,
+                                m: &mut m,
+                            });
                             let best = m.into_iter().fold(f64::NEG_INFINITY, f64::max);
                             if part.abs {
                                 a.peak_abs = best;
@@ -510,6 +513,26 @@ impl Accumulator {
 fn block(v: &[f64]) -> &[f64; BLOCK] {
     // Invariant: callers pass `chunks_exact(BLOCK)` slices.
     v.try_into().expect("a whole block")
+}
+
+/// [`kernel2`]'s arguments as a pulp operation, so that it is compiled for each instruction
+/// set and run on the widest the machine has: the same operations in the same order on every
+/// one (no fused multiply-add), so the same maxima to the bit.
+struct Kernel2<'a> {
+    g: [&'a [f64; BLOCK]; 2],
+    waves: [&'a [f64; BLOCK]; 2],
+    v: [f64; 5],
+    abs: bool,
+    m: &'a mut [f64; 4],
+}
+
+impl pulp::WithSimd for Kernel2<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        kernel2(self.g, self.waves, self.v, self.abs, self.m);
+    }
 }
 
 /// One whole block with two states and one frequency, in one pass the compiler vectorises
