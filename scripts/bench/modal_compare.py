@@ -117,6 +117,18 @@ def python_side(sizes):
     return rows, points
 
 
+def lanczos_side(n=10_000, count=10):
+    """The lowest `count` modes of the fixed-fixed chain of n masses by
+    scipy.sparse.linalg.eigsh in shift-invert mode (sigma = 0, ARPACK on a sparse LU)."""
+    import scipy.sparse
+    import scipy.sparse.linalg
+
+    k = scipy.sparse.diags([-1000.0, 2000.0, -1000.0], [-1, 0, 1], shape=(n, n), format="csc")
+    m = scipy.sparse.identity(n, format="csc")
+    t, (w2, _) = best(3, lambda: scipy.sparse.linalg.eigsh(k, k=count, M=m, sigma=0.0, which="LM"))
+    return t, np.sqrt(np.sort(w2))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[100, 500, 2000])
@@ -149,6 +161,13 @@ def main():
         if abs(py[(key, 8)][1] - frf_sum) > 1e-9 * frf_sum:
             print(f"MISMATCH {key}: sulky {frf_sum}, NumPy {py[(key, 8)][1]}")
             ok = False
+    lanczos_t, lanczos_w = lanczos_side()
+    ours = np.array(sulky[("lanczos", 10_000)]["omegas"])
+    exact = 2 * math.sqrt(1000.0) * np.sin(np.arange(1, 11) * math.pi / (2 * 10_001))
+    for label, w in (("sulky", ours), ("SciPy eigsh", lanczos_w)):
+        if np.max(np.abs(w - exact) / exact) > 1e-9:
+            print(f"MISMATCH lanczos: {label} {w} against the closed form {exact}")
+            ok = False
     if not ok:
         return 1
 
@@ -158,6 +177,8 @@ def main():
         for n in args.sizes:
             s, p = sulky[(case, n)]["seconds"], py[(case, n)][0]
             print(f"{label:<24}{n:>6}{s:>14.4g}{p:>14.4g}{p / s:>14.2f}")
+    s = sulky[("lanczos", 10_000)]["seconds"]
+    print(f"{'lowest 10, eigsh(sigma=0)':<24}{10_000:>6}{s:>14.4g}{lanczos_t:>14.4g}{lanczos_t / s:>14.2f}")
     print()
     rate = sulky[("frf", 8)]["points_per_second"]
     print(f"FRF of the eight-DOF model, {points} frequencies (points per second):")

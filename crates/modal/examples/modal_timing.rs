@@ -5,7 +5,10 @@
 //!   Cholesky reduction and the symmetric eigensolver, eigenvectors included);
 //! - `eig_state`: the damped analysis of the same chain with Rayleigh damping (`analyse`: the
 //!   rank structure, eigenvalues and eigenvectors of the 2n × 2n state matrix, classes);
-//! - `frf`: a 10,000-frequency response of the eight-DOF thesis model (`FrfSolver`).
+//! - `frf`: a 10,000-frequency response of the eight-DOF thesis model (`FrfSolver`);
+//! - `lanczos`: the lowest 10 undamped modes of the 10,000-mass fixed–fixed chain
+//!   (models/examples/chain-10000.yaml, loaded outside the timing; `lowest_undamped_modes`:
+//!   shift-invert Lanczos on a sparse factorisation).
 //!
 //! ```sh
 //! cargo run --release -p sulky-modal --example modal_timing -- 100 500 2000
@@ -15,7 +18,7 @@
 
 use std::time::Instant;
 
-use sulky_modal::{FrfSolver, Settings, analyse, undamped_modes};
+use sulky_modal::{FrfSolver, Settings, System, analyse, lowest_undamped_modes, undamped_modes};
 
 #[path = "../benches/common/mod.rs"]
 mod cases;
@@ -65,6 +68,25 @@ fn main() {
             a.eigenvalues.len()
         );
     }
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/examples/chain-10000.yaml"
+    );
+    let model = sulky_model::load_file(std::path::Path::new(path), &[]).expect("the chain loads");
+    let chain = System::from_model(&model, &[]).expect("the chain's matrices");
+    let (t, modes) = best(3, || {
+        lowest_undamped_modes(&chain, 10).expect("the lowest modes")
+    });
+    let omegas: Vec<String> = modes
+        .omega_squared
+        .iter()
+        .map(|w2| format!("{}", w2.sqrt()))
+        .collect();
+    println!(
+        "{{\"case\": \"lanczos\", \"n\": {}, \"seconds\": {t}, \"omegas\": [{}]}}",
+        chain.len(),
+        omegas.join(", ")
+    );
     let system = cases::eight_dof();
     let (input, output, from, to, points) = cases::FRF;
     let omegas: Vec<f64> = (0..points)
