@@ -151,6 +151,23 @@ fn merge_checks_every_row_and_names_the_shard_line() {
         "{}",
         stderr(&o)
     );
+    // So is a shard count forged in both manifests (it is not fingerprinted): the shards
+    // given bound what merge sets aside, and the rest are named missing.
+    let other = format!("{p0}.manifest.json");
+    let honest0 = std::fs::read_to_string(&other).unwrap();
+    for (path, text) in [(&manifest, &honest), (&other, &honest0)] {
+        let mut m: serde_json::Value = serde_json::from_str(text).unwrap();
+        m["shard"]["count"] = serde_json::json!(1_000_000_000_000_000u64);
+        std::fs::write(path, m.to_string()).unwrap();
+    }
+    let o = sulky_within(256 * 1024, &["merge", "-o", &out, &p0, &p1]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("were not given") && stderr(&o).contains("more of"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::write(&other, &honest0).unwrap();
     // An edited model text or definition does not match its fingerprint.
     for (key, value) in [
         ("model_text", serde_json::json!("sulky: 1\n")),

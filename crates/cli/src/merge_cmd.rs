@@ -82,8 +82,9 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
     let count = reference["shard"]["count"].as_u64().unwrap_or(0) as usize;
     let header = sulky_study::table::header(&swept, &metrics);
     // Each shard in its place by index, its manifest checked; a shard missing or given twice
-    // is named before any row is read.
-    let mut slots: Vec<Option<(&Path, &Value)>> = vec![None; count];
+    // is named before any row is read. (Nothing is sized by the manifest's shard count, which
+    // is not fingerprinted: the shards given bound it.)
+    let mut slots: std::collections::BTreeMap<usize, (&Path, &Value)> = Default::default();
     for (part, m) in &shards {
         let mp = manifest_path(part);
         if m["cases_total"].as_u64() != Some(total as u64) {
@@ -100,28 +101,37 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
                 mp.display()
             )));
         }
-        if let Some((other, _)) = slots[index] {
+        if let Some((other, _)) = slots.insert(index, (part, m)) {
             return Err(fail(format!(
                 "{} and {} are both shard {index} of {count}; was a shard given twice?",
                 other.display(),
                 part.display()
             )));
         }
-        slots[index] = Some((part, m));
     }
-    let missing: Vec<usize> = (0..count).filter(|&i| slots[i].is_none()).collect();
-    if !missing.is_empty() {
-        let cases: usize = missing
-            .iter()
+    if slots.len() < count {
+        let given: usize = slots
+            .keys()
             .map(|&index| Shard { index, count }.cases_of(total))
             .sum();
+        let missing: Vec<usize> = (0..count)
+            .filter(|i| !slots.contains_key(i))
+            .take(16)
+            .collect();
+        let more = count - slots.len() - missing.len();
         return Err(fail(format!(
-            "{cases} of {total} cases are missing: shards {missing:?} of {count} were not given; run the shards that hold them"
+            "{} of {total} cases are missing: shards {missing:?}{} of {count} were not given; run the shards that hold them",
+            total - given,
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
         )));
     }
+    // Every shard is there, so the readers are in shard order.
     let mut readers = Vec::with_capacity(count);
-    for (index, slot) in slots.iter().enumerate() {
-        let (part, m) = slot.expect("every shard was found above");
+    for (&index, &(part, m)) in &slots {
         readers.push(ShardReader::open(
             part,
             Shard { index, count },
