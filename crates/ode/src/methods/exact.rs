@@ -23,11 +23,10 @@
 //! derivative is A x + B·P φ(t), so a step evaluates nothing of the system, and φ at a step's end
 //! is the next step's start.
 //!
-//! A small system with the exact basis (at most [`exact_fixed::MAX_AUGMENTED`] states and
-//! basis functions that force them) steps over fixed-size arrays ([`exact_fixed`]): s ← Φ s
-//! and nothing else, φ carried by Φ and set afresh from the grid time every
-//! [`exact_fixed::RESYNC`] steps, the derivative computed only when an output time falls inside
-//! a step.
+//! A small system with the exact basis (at most 32 states and basis functions that force
+//! them) steps over fixed-size arrays (`methods/exact_fixed.rs`): s ← Φ s and nothing else, φ
+//! carried by Φ and set afresh from the grid time every 64 steps, the derivative computed only
+//! when an output time falls inside a step ([`Exact::fixed_size`] says whether it did).
 
 use crate::error::SolveError;
 use crate::exact_fixed::{self, FixedStep};
