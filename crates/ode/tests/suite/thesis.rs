@@ -417,8 +417,8 @@ fn massless_rates_under_the_newmark_family_follow_their_constraint() {
     }
 }
 
-/// The eight-DOF model (14 states and its forcing's basis: 20 values) takes the exact method's
-/// fixed-size step, and follows Dormand–Prince held to 1e-12 over 5 s.
+/// The eight-DOF model (14 states and the 5 basis functions of its forcing: 19 values) takes
+/// the exact method's fixed-size step, and follows Dormand–Prince held to 1e-12 over 5 s.
 #[test]
 fn exact_fixed_step_on_the_eight_dof_model_agrees_with_a_tight_dopri5() {
     use sulky_ode::{Options, Output, solve};
