@@ -44,10 +44,18 @@ pub(crate) fn modes(args: &ModesArgs) -> Result<(), Failure> {
         count: args.count.unwrap_or(Settings::default().count),
         ..Settings::default()
     };
-    let report =
-        Report::new(&system, &settings).map_err(|e| Failure::error(format!("error: {e}")))?;
+    let report = Report::of_model(&model, &system, &settings)
+        .map_err(|e| Failure::error(format!("error: {e}")))?;
     let text = match args.format {
-        Format::Json => format!("{}\n", report.to_json(args.count)),
+        Format::Json => {
+            let mut bytes = Vec::new();
+            report
+                .write_json(args.count, &mut bytes)
+                .map_err(|e| Failure::error(format!("error: cannot write the report: {e}")))?;
+            bytes.push(b'\n');
+            String::from_utf8(bytes)
+                .map_err(|e| Failure::error(format!("error: cannot write the report: {e}")))?
+        }
         Format::Text | Format::Latex => report.to_text(args.count),
     };
     let text = crate::flags::in_modal_flags(&text);
@@ -66,5 +74,5 @@ pub(crate) fn stability(
     assembled: &sulky_mech::Assembled,
 ) -> Result<Report, String> {
     let system = System::from_equations(model, eq, assembled, &[]).map_err(|e| e.to_string())?;
-    Report::new(&system, &Settings::default()).map_err(|e| e.to_string())
+    Report::of_model(model, &system, &Settings::default()).map_err(|e| e.to_string())
 }

@@ -16,7 +16,7 @@
 
 use faer::{Mat, c64};
 use std::borrow::Cow;
-use sulky_mech::Chosen;
+use sulky_mech::{Chosen, ComponentMatrices};
 
 use crate::linalg::{asymmetry, negative_eigenvalues};
 use crate::modes::{Analysis, Class, Mode, list};
@@ -60,14 +60,16 @@ pub struct Diagnosis {
 
 /// Every finding about a system and its modes, most serious first.
 pub fn diagnose(system: &System, analysis: &Analysis) -> Vec<Diagnosis> {
-    diagnose_given(system, analysis, None)
+    diagnose_given(system, analysis, None, &system.components)
 }
 
-/// [`diagnose`] with the dense matrices when the caller has them already.
+/// [`diagnose`] with the dense matrices when the caller has them already, and the components'
+/// shares that an unstable mode's energies are split into (when empty: the matrices' links).
 pub(crate) fn diagnose_given(
     system: &System,
     analysis: &Analysis,
     dense: Option<&Dense>,
+    components: &[ComponentMatrices],
 ) -> Vec<Diagnosis> {
     let mut out = Vec::new();
     if let Origin::Linearised {
@@ -90,7 +92,6 @@ pub(crate) fn diagnose_given(
     let d = dense.map_or_else(|| Cow::Owned(system.dense()), Cow::Borrowed);
     let d = &*d;
     let scaling = symmetrising_scale(d);
-    let parts = parts(system, d, scaling.as_deref());
     // A repeated real eigenvalue is one finding: equal modes get one message naming them all.
     let unstable_modes: Vec<(usize, &Mode)> = analysis
         .modes
@@ -98,6 +99,11 @@ pub(crate) fn diagnose_given(
         .enumerate()
         .filter(|(_, m)| m.class == Class::Unstable)
         .collect();
+    let parts = if unstable_modes.is_empty() {
+        Vec::new()
+    } else {
+        parts(system, components, d, scaling.as_deref())
+    };
     let mut k = 0;
     while k < unstable_modes.len() {
         let (first, mode) = unstable_modes[k];
@@ -229,10 +235,14 @@ struct Part {
 }
 
 /// The components' shares, or links and ground stiffnesses of the (row-scaled) matrices.
-fn parts(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Part> {
-    if !system.components.is_empty() {
-        return system
-            .components
+fn parts(
+    system: &System,
+    components: &[ComponentMatrices],
+    d: &Dense,
+    scale: Option<&[f64]>,
+) -> Vec<Part> {
+    if !components.is_empty() {
+        return components
             .iter()
             .filter(|c| !c.is_empty())
             .map(|c| {

@@ -2,8 +2,9 @@
 //! response of M q'' + C q' + K q = Σ B_k u⁽ᵏ⁾.
 //!
 //! [`System::from_model`] takes a model file's M, C, K (its linearisation when it is
-//! nonlinear), the input columns and each component's share of the matrices. [`analyse`] finds
-//! every eigenvalue and puts it in one [`Class`]:
+//! nonlinear) and the input columns; each component's share of the matrices, a second
+//! derivation, is added on demand ([`System::with_components`]). [`analyse`] finds every
+//! eigenvalue and puts it in one [`Class`]:
 //!
 //! - C = 0 with symmetric K and positive definite M: the symmetric generalised problem
 //!   Kφ = ω²Mφ by Cholesky reduction ([`undamped_modes`] gives the mass-normalised shapes);
@@ -23,7 +24,8 @@
 //!
 //! [`diagnose`] explains unstable and rigid-body modes in sentences that name the spring or
 //! the matrix entries and the fix; [`Report`] prints the table and the diagnosis as text,
-//! Markdown or JSON. [`frequency_response`] evaluates (K − ω²M + iωC)⁻¹ applied to an input's
+//! Markdown or JSON ([`Report::of_model`] computes the components' shares when a mode is
+//! unstable, so that the diagnosis names the spring). [`frequency_response`] evaluates (K − ω²M + iωC)⁻¹ applied to an input's
 //! columns over a [`Grid`], with the workspace allocated once ([`FrfSolver`]).
 //!
 //! # Example

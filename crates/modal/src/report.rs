@@ -1,14 +1,19 @@
 //! The modes table and the diagnosis as text, Markdown and JSON, for `sulky modes`, `sulky
 //! check` and the report of `sulky run`.
 
+use std::borrow::Cow;
+
 use faer::c64;
-use serde_json::{Value, json};
+use serde_json::Value;
+use sulky_model::Model;
 
 use crate::blame::Diagnosis;
 use crate::error::ModalError;
-use crate::modes::{Analysis, Class, Mode, Settings};
+use crate::modes::{Analysis, Class, Settings};
 use crate::system::{Origin, System};
 use crate::words::{dominant, num};
+
+mod json;
 
 /// Above this many coordinates, only the lowest modes are shown unless asked otherwise.
 const SHOW_ALL: usize = 100;
@@ -32,12 +37,41 @@ pub struct Report {
 }
 
 impl Report {
-    /// Analyses a system and diagnoses it.
+    /// Analyses a system and diagnoses it, an unstable mode's energies split among
+    /// [`System::components`] (or, when there are none, the matrices' links).
     pub fn new(system: &System, settings: &Settings) -> Result<Report, ModalError> {
+        Report::analysed(system, settings, None)
+    }
+
+    /// [`Report::new`] for a system made from `model`: an unstable mode's energies are split
+    /// among the model's components. Their shares cost a second derivation, component by
+    /// component, so they are computed only when a mode is unstable.
+    pub fn of_model(
+        model: &Model,
+        system: &System,
+        settings: &Settings,
+    ) -> Result<Report, ModalError> {
+        Report::analysed(system, settings, Some(model))
+    }
+
+    fn analysed(
+        system: &System,
+        settings: &Settings,
+        model: Option<&Model>,
+    ) -> Result<Report, ModalError> {
         // The dense matrices built once for both (none above the dense limit).
         let dense = (system.len() <= settings.dense_limit).then(|| system.dense());
         let analysis = crate::modes::analyse_given(system, settings, dense.as_ref())?;
-        let diagnosis = crate::blame::diagnose_given(system, &analysis, dense.as_ref());
+        let shares = match model {
+            Some(model)
+                if system.components.is_empty()
+                    && analysis.of_class(Class::Unstable).next().is_some() =>
+            {
+                Cow::Owned(system.component_shares(model)?)
+            }
+            _ => Cow::Borrowed(system.components.as_slice()),
+        };
+        let diagnosis = crate::blame::diagnose_given(system, &analysis, dense.as_ref(), &shares);
         Ok(Report {
             model: system.name.clone(),
             analysis,
@@ -250,106 +284,23 @@ impl Report {
 
     /// JSON: `model`, `coordinates`, `method`, `linearised_at`, `stable`, `verdict`,
     /// `partial`, `modes_total`, `eigenvalues_total`, `modes`, `eigenvalues`, `diagnosis`,
-    /// `notes` (see docs/cli.md).
+    /// `notes` (see docs/cli.md), as a value to embed in other JSON. [`Report::write_json`]
+    /// writes the same text without building the value.
     pub fn to_json(&self, count: Option<usize>) -> Value {
-        let a = &self.analysis;
-        let shown = self.shown(count);
-        // The shape of a conjugate eigenvalue is the conjugate shape.
-        let shape_json = |m: &Mode, conjugate: bool| -> Value {
-            let map: serde_json::Map<String, Value> = a
-                .coordinates
-                .iter()
-                .zip(&m.shape)
-                .map(|(c, z)| {
-                    let im = if conjugate { -z.im } else { z.im };
-                    (c.clone(), json!({"re": z.re, "im": im}))
-                })
-                .collect();
-            Value::Object(map)
-        };
-        let modes: Vec<Value> = a
-            .modes
-            .iter()
-            .take(shown)
-            .enumerate()
-            .map(|(i, m)| {
-                json!({
-                    "mode": i + 1,
-                    "class": m.class.as_str(),
-                    "eigenvalue": m.eigenvalue.map(|l| json!({"re": l.re, "im": l.im})),
-                    "multiplicity": m.multiplicity,
-                    "natural_frequency": m.natural_frequency,
-                    "freq_hz": m.freq_hz(),
-                    "damping_ratio": m.damping_ratio,
-                    "growth_rate": m.growth_rate,
-                    "doubling_time": m.doubling_time,
-                    "jordan": m.jordan,
-                    "forced_by": m.forced_by,
-                    "constant_load": m.loaded,
-                    "coordinates": dominant(&a.coordinates, &m.shape),
-                })
-            })
-            .collect();
-        let eigenvalues: Vec<Value> = a
-            .eigenvalues
-            .iter()
-            .filter(|e| e.mode < shown)
-            .map(|e| {
-                let m = &a.modes[e.mode];
-                json!({
-                    "re": e.value.map(|l| l.re),
-                    "im": e.value.map(|l| l.im),
-                    "class": e.class.as_str(),
-                    "mode": e.mode + 1,
-                    "freq_hz": m.freq_hz(),
-                    "damping_ratio": m.damping_ratio,
-                    "growth_rate": m.growth_rate,
-                    "doubling_time": m.doubling_time,
-                    "jordan": m.jordan,
-                    "shape": shape_json(m, e.value.is_some_and(|l| l.im < 0.0)),
-                })
-            })
-            .collect();
-        let diagnosis: Vec<Value> = self
-            .diagnosis
-            .iter()
-            .map(|d| {
-                json!({
-                    "severity": d.severity.as_str(),
-                    "message": d.message,
-                    "components": d.components,
-                    "coordinates": d.coordinates,
-                })
-            })
-            .collect();
-        json!({
-            "model": self.model,
-            "coordinates": a.coordinates,
-            "method": a.method.describe(),
-            "operating_point": match &self.origin {
-                Origin::Linearised { chosen: sulky_mech::Chosen::Equilibrium, .. } => json!("equilibrium"),
-                Origin::Linearised { chosen: sulky_mech::Chosen::Given, .. } => json!("given"),
-                Origin::Linearised { chosen: sulky_mech::Chosen::NoEquilibrium(_), .. } => json!("initial"),
-                _ => Value::Null,
-            },
-            "no_equilibrium": match &self.origin {
-                Origin::Linearised { chosen: sulky_mech::Chosen::NoEquilibrium(why), .. } => json!(why),
-                _ => Value::Null,
-            },
-            "linearised_at": match &self.origin {
-                Origin::Linearised { at, accelerations, .. } => json!(at.iter().enumerate().map(|(i, (c, q, v))| json!({"coordinate": c, "value": q, "rate": v, "acceleration": accelerations.as_ref().map(|a| a[i])})).collect::<Vec<_>>()),
-                _ => Value::Null,
-            },
-            "stable": a.stable(),
-            "verdict": a.verdict().as_str(),
-            "partial": a.partial,
-            "modes_total": a.modes.len(),
-            "eigenvalues_total": a.eigenvalues.len(),
-            "modes": modes,
-            "eigenvalues": eigenvalues,
-            "diagnosis": diagnosis,
-            "notes": a.notes,
-        })
+        let order = self.name_order();
+        // Invariant: the view holds strings, numbers, booleans and string-keyed maps only.
+        serde_json::to_value(self.json_view(count, &order)).expect("a report is valid JSON")
+    }
+
+    /// [`Report::to_json`] written to `out` as it is serialised (the same bytes as its
+    /// `to_string()`), in memory independent of the number of shape entries.
+    pub fn write_json(
+        &self,
+        count: Option<usize>,
+        out: &mut impl std::io::Write,
+    ) -> std::io::Result<()> {
+        let order = self.name_order();
+        serde_json::to_writer(out, &self.json_view(count, &order)).map_err(std::io::Error::from)
     }
 }
 

@@ -10,8 +10,8 @@ use sulky_model::{Model, UnitSystem};
 
 use crate::error::{InputsError, ModalError};
 
-/// Above this many coordinates, component shares are not computed (they serve the diagnosis
-/// of dense analyses only).
+/// Above this many coordinates, [`System::with_components`] leaves the shares out (they serve
+/// the diagnosis of dense analyses only).
 const COMPONENT_LIMIT: usize = 3000;
 
 /// Where the matrices came from.
@@ -46,7 +46,10 @@ pub struct System {
     pub matrices: NumericMatrices,
     /// How each input enters (for frequency responses), or why the inputs cannot be used.
     pub inputs: Result<Vec<InputColumns>, InputsError>,
-    /// Each component's share of M, C, K (empty for `equations:` and `matrices:` models).
+    /// Each component's share of M, C, K: empty until [`System::with_components`] adds them (a
+    /// second derivation, component by component, so [`crate::Report::of_model`] asks for them
+    /// only when the diagnosis names components), and always for `equations:` and `matrices:`
+    /// models.
     pub components: Vec<ComponentMatrices>,
     /// The forcing with every input at zero (constant loads such as gravity; for a linearised
     /// model, minus the static residual), one entry per coordinate.
@@ -160,29 +163,12 @@ impl System {
             None if assembled.linear => eq.input_matrices(assembled).map_err(InputsError::from),
             None => Err(InputsError::NotConstant),
         };
-        let components = if eq.coordinates.len() <= COMPONENT_LIMIT {
-            // The components' shares at the point the whole model was linearised about.
-            let (at, accelerations): (Vec<(String, f64)>, _) = match &origin {
-                Origin::Linearised {
-                    at, accelerations, ..
-                } => (
-                    at.iter()
-                        .flat_map(|(c, q, v)| [(c.clone(), *q), (format!("{c}'"), *v)])
-                        .collect(),
-                    accelerations.as_deref(),
-                ),
-                _ => (Vec::new(), None),
-            };
-            component_matrices(model, &at, accelerations)?
-        } else {
-            Vec::new()
-        };
         let mut system = System {
             name: model.name.clone(),
             coordinates: eq.coordinates.clone(),
             matrices,
             inputs,
-            components,
+            components: Vec::new(),
             constant_load,
             origin,
             units: model.units,
@@ -191,6 +177,34 @@ impl System {
         system.check()?;
         system.drop_negligible_masses();
         Ok(system)
+    }
+
+    /// The system with [`System::component_shares`] of `model` (the model it was made from)
+    /// in [`System::components`], for a diagnosis that names components.
+    pub fn with_components(mut self, model: &Model) -> Result<System, ModalError> {
+        self.components = self.component_shares(model)?;
+        Ok(self)
+    }
+
+    /// Each component of `model` (the model the system was made from) with its share of M, C
+    /// and K at the system's operating point; they add up to the system's matrices. None above
+    /// 3,000 coordinates, and none for a system given as matrices.
+    pub fn component_shares(&self, model: &Model) -> Result<Vec<ComponentMatrices>, ModalError> {
+        if self.len() > COMPONENT_LIMIT || self.origin == Origin::Given {
+            return Ok(Vec::new());
+        }
+        let (at, accelerations): (Vec<(String, f64)>, _) = match &self.origin {
+            Origin::Linearised {
+                at, accelerations, ..
+            } => (
+                at.iter()
+                    .flat_map(|(c, q, v)| [(c.clone(), *q), (format!("{c}'"), *v)])
+                    .collect(),
+                accelerations.as_deref(),
+            ),
+            _ => (Vec::new(), None),
+        };
+        Ok(component_matrices(model, &at, accelerations)?)
     }
 
     /// A system from dense matrices (rows and columns in coordinate order), with no inputs

@@ -259,7 +259,9 @@ impl Model {
     pub fn modes_with(&self, options: &ModalOptions) -> Result<Modes> {
         let mut st = self.lock();
         let system = Model::system(&mut st, &self.file)?;
-        Ok(Modes::new(sulky_modal::Report::new(&system, options)?))
+        Ok(Modes::new(sulky_modal::Report::of_model(
+            &self.file, &system, options,
+        )?))
     }
 
     /// The static equilibrium, searched from the initial positions: where each coordinate rests

@@ -210,3 +210,38 @@ fn a_nearly_free_chain_in_the_sparse_analysis_is_not_called_rigid() {
     let got = first.natural_frequency.unwrap();
     assert!(((got - want) / want).abs() < 1e-3, "{got} vs {want}");
 }
+
+/// The JSON report of a damped 12-mass chain (coordinates x[1]..x[12], whose names do not sort
+/// as their numbers, and complex shapes with conjugates), written straight to text: the bytes
+/// of the JSON value, keys sorted, each shape's entry that of its coordinate.
+#[test]
+fn the_json_report_is_written_as_its_value_prints() {
+    let sys = chain(12, false, Some((0.5, 1e-3)));
+    let report = sulky_modal::Report::new(&sys, &Settings::default()).unwrap();
+    let value = report.to_json(None);
+    let mut written = Vec::new();
+    report.write_json(None, &mut written).unwrap();
+    assert_eq!(String::from_utf8(written).unwrap(), value.to_string());
+    let first = &value["eigenvalues"][0];
+    let shape = first["shape"].as_object().unwrap();
+    let keys: Vec<&str> = shape.keys().map(String::as_str).collect();
+    assert_eq!(&keys[..4], ["x[10]", "x[11]", "x[12]", "x[1]"]);
+    let mode = &report.analysis.modes[first["mode"].as_u64().unwrap() as usize - 1];
+    let im = first["im"].as_f64().unwrap();
+    for (i, z) in mode.shape.iter().enumerate() {
+        let entry = &shape[&format!("x[{}]", i + 1)];
+        let sign = if im < 0.0 { -1.0 } else { 1.0 };
+        assert_eq!(entry["re"].as_f64().unwrap().to_bits(), z.re.to_bits());
+        assert_eq!(
+            entry["im"].as_f64().unwrap().to_bits(),
+            (sign * z.im).to_bits()
+        );
+    }
+    assert!(
+        report
+            .analysis
+            .modes
+            .iter()
+            .all(|m| m.eigenvalue.is_some_and(|l| l.im != 0.0))
+    );
+}

@@ -19,8 +19,11 @@ fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 fn from_text(src: &str) -> System {
-    let model = sulky_model::load_str(src, "test.yaml", &[]).unwrap_or_else(|e| panic!("{e}"));
-    System::from_model(&model, &[]).unwrap()
+    System::from_model(&model_of(src), &[]).unwrap()
+}
+
+fn model_of(src: &str) -> sulky_model::Model {
+    sulky_model::load_str(src, "test.yaml", &[]).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
@@ -60,6 +63,15 @@ fn every_model_has_a_modal_analysis_and_a_report() {
         assert!(md.contains("| # | class |"));
         let json = report.to_json(None);
         assert_eq!(json["stable"].as_bool(), Some(a.stable()));
+        // Written straight to text: the same bytes as the value's (whose keys are sorted).
+        let mut written = Vec::new();
+        report.write_json(None, &mut written).unwrap();
+        assert_eq!(
+            String::from_utf8(written).unwrap(),
+            json.to_string(),
+            "{}",
+            file.display()
+        );
         assert!(
             json["eigenvalues"]
                 .as_array()
@@ -124,15 +136,37 @@ fn a_free_mass_on_a_damper_has_a_simple_zero_that_creeps() {
 #[test]
 fn a_negative_spring_is_blamed_by_name() {
     let src = "sulky: 1\nunits: none\nparameters: {m: 2, k: 50, kn: -80}\ncoordinates: {a: {}, b: {}}\ncomponents:\n  - {type: mass, name: ma, coordinate: a, value: m}\n  - {type: mass, name: mb, coordinate: b, value: m}\n  - {type: spring, name: ground, between: [a, 0], stiffness: k}\n  - {type: spring, name: bad, between: [a, b], stiffness: kn}\n  - {type: spring, name: tail, between: [b, 0], stiffness: k}\n";
-    let s = from_text(src);
-    let a = analyse(&s, &Settings::default()).unwrap();
-    assert_eq!(a.verdict(), Verdict::Unstable);
-    let d = diagnose(&s, &a);
-    let e = d
+    let model = model_of(src);
+    let s = System::from_model(&model, &[]).unwrap();
+    assert!(s.components.is_empty(), "the shares are computed on demand");
+    let report = Report::of_model(&model, &s, &Settings::default()).unwrap();
+    assert_eq!(report.analysis.verdict(), Verdict::Unstable);
+    let e = report
+        .diagnosis
         .iter()
         .find(|x| x.message.contains("is unstable"))
         .unwrap();
     assert_eq!(e.components, vec!["bad".to_string()]);
+    // The same shares attached beforehand give the same finding.
+    let with = s.clone().with_components(&model).unwrap();
+    let shares: Vec<&str> = with.components.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(shares, ["ma", "mb", "ground", "bad", "tail"]);
+    let again = diagnose(&with, &report.analysis);
+    assert_eq!(again[0].message, report.diagnosis[0].message);
+    let mut written = Vec::new();
+    report.write_json(None, &mut written).unwrap();
+    assert_eq!(written, report.to_json(None).to_string().into_bytes());
+    // Without them, the diagnosis names the link of the matrices.
+    let links = diagnose(&s, &report.analysis);
+    let l = links
+        .iter()
+        .find(|x| x.message.contains("is unstable"))
+        .unwrap();
+    assert!(
+        l.components.is_empty() && l.message.contains("between `a` and `b`"),
+        "{}",
+        l.message
+    );
     assert!(
         e.message.contains("spring `bad`") && e.message.contains("make its stiffness positive"),
         "{}",
@@ -148,7 +182,11 @@ fn a_negative_spring_is_blamed_by_name() {
 #[test]
 fn a_negative_damper_makes_a_mode_flutter_and_is_blamed() {
     let src = "sulky: 1\nunits: none\nparameters: {m: 1, k: 100, c: -0.5}\ncoordinates: {x: {}}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: spring, name: spring, between: [x, 0], stiffness: k}\n  - {type: damper, name: pump, between: [x, 0], coefficient: c}\n";
-    let s = from_text(src);
+    let model = model_of(src);
+    let s = System::from_model(&model, &[])
+        .unwrap()
+        .with_components(&model)
+        .unwrap();
     let a = analyse(&s, &Settings::default()).unwrap();
     let u: Vec<_> = a.of_class(Class::Unstable).collect();
     assert_eq!(u.len(), 1);
