@@ -105,6 +105,56 @@ fn shards_merge_into_the_unsharded_sweep() {
     assert!(stderr(&o).contains("another sweep"), "{}", stderr(&o));
 }
 
+/// Shards with failed cases merged into NumPy and MATLAB files give the bytes of the unsharded
+/// sweep written to the same format: 40,000 cases (more than one block of rows), a fifth of
+/// them failing, one shard CSV and one Parquet.
+#[test]
+fn shards_with_failures_merge_into_the_unsharded_binary_files() {
+    let dir = scratch("shards-binary");
+    let model = format!("{}/models/examples/sdof.yaml", env!("CARGO_MANIFEST_DIR"));
+    let run = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            model.as_str(),
+            "--vary",
+            "k=linspace(-50, 200, 40000)",
+            "--metric",
+            "amplitude(x)",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = sulky(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let parts = [dir.join("part0.csv"), dir.join("part1.parquet")];
+    for (i, part) in parts.iter().enumerate() {
+        run(part, &["--shard", &format!("{i}/2")]);
+    }
+    let failed = std::fs::read_to_string(&parts[0])
+        .unwrap()
+        .matches("sqrt of a negative")
+        .count();
+    assert_eq!(failed, 4000, "the cases with k < 0 fail");
+    for ext in ["npy", "npz", "mat"] {
+        let whole = dir.join(format!("whole.{ext}"));
+        run(&whole, &[]);
+        let merged = dir.join(format!("merged.{ext}"));
+        let o = sulky(&[
+            "merge",
+            "-o",
+            merged.to_str().unwrap(),
+            parts[0].to_str().unwrap(),
+            parts[1].to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            std::fs::read(&merged).unwrap() == std::fs::read(&whole).unwrap(),
+            "the merged .{ext} differs from the unsharded sweep's"
+        );
+    }
+}
+
 /// A job array's worth of shards: 16 shards of a 300,000-case sweep (their cases do not divide
 /// evenly, run with different thread counts) merge into exactly the bytes of the unsharded
 /// sweep, in memory independent of the number of cases: within 48 MiB of address space, where

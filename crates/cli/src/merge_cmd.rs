@@ -573,8 +573,11 @@ fn csv_line(out: &mut String, rows: &Table, r: usize) -> Result<(), String> {
 }
 
 /// The merged file as it is written: CSV streamed to its temporary file in blocks, Parquet a
-/// row group at a time; NumPy and MATLAB formats gathered whole first (an `.npy` header states
-/// the row count, and MAT files store column after column).
+/// row group at a time. NumPy and MATLAB formats gather the cases first, as the unsharded
+/// sweep holds them (the swept values and metrics as doubles, the failures' reasons), and are
+/// written by the same [`crate::binary::write_sweep`], so they are its bytes: an `.npy`'s
+/// header states the width of the longest reason, known only at the end, and `.npz` and
+/// `.mat` store column after column.
 enum Merged<'a> {
     Csv {
         file: crate::output::Atomic,
@@ -588,8 +591,11 @@ enum Merged<'a> {
         group: Table,
     },
     Binary {
-        path: PathBuf,
-        text: String,
+        file: crate::output::Atomic,
+        format: crate::binary::Binary,
+        grid: Grid,
+        metrics: &'a [String],
+        results: sulky_study::Results,
     },
 }
 
@@ -618,9 +624,20 @@ impl<'a> Merged<'a> {
                     group: crate::binary::sweep_table(names),
                 }
             }
-            Some(_) => Merged::Binary {
-                path: path.to_path_buf(),
-                text: block,
+            Some(format) => Merged::Binary {
+                file: crate::output::Atomic::create(path)?,
+                format,
+                grid: Grid {
+                    names: sweep.names.to_vec(),
+                    values: Vec::new(),
+                },
+                metrics: sweep.metrics,
+                results: sulky_study::Results {
+                    shard: Shard { index: 0, count: 1 },
+                    width: sweep.metrics.len(),
+                    values: Vec::new(),
+                    errors: Vec::new(),
+                },
             },
         })
     }
@@ -636,9 +653,17 @@ impl<'a> Merged<'a> {
                     block.clear();
                 }
             }
-            Merged::Binary { text: all, .. } => {
-                all.push_str(text);
-                all.push('\n');
+            Merged::Binary { grid, results, .. } => {
+                grid.values.extend_from_slice(&row.swept);
+                match &row.metrics {
+                    Ok(values) => results.values.extend_from_slice(values),
+                    Err(why) => {
+                        let r = results.len();
+                        results.errors.push((r, why.clone()));
+                        let width = results.width;
+                        results.values.extend(std::iter::repeat_n(f64::NAN, width));
+                    }
+                }
             }
             Merged::Parquet {
                 file,
@@ -709,7 +734,16 @@ impl<'a> Merged<'a> {
                 file.write_all(&tail)?;
                 file.commit()
             }
-            Merged::Binary { path, text } => crate::binary::write_csv_or_binary(&path, &text),
+            Merged::Binary {
+                mut file,
+                format,
+                grid,
+                metrics,
+                results,
+            } => {
+                crate::binary::write_sweep(&mut file, format, &grid, metrics, &results)?;
+                file.commit()
+            }
         }
     }
 }
