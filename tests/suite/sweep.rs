@@ -158,7 +158,8 @@ fn shards_with_failures_merge_into_the_unsharded_binary_files() {
 /// A job array's worth of shards: 16 shards of a 300,000-case sweep (their cases do not divide
 /// evenly, run with different thread counts) merge into exactly the bytes of the unsharded
 /// sweep, in memory independent of the number of cases: within 48 MiB of address space, where
-/// holding the rows (as merge once did) needs about 96 MiB.
+/// holding the rows (as merge once did) needs about 96 MiB. A NumPy result holds the cases'
+/// numbers only, and fits in the same bound.
 #[test]
 fn sixteen_shards_merge_byte_for_byte_in_bounded_memory() {
     let dir = scratch("sixteen-shards");
@@ -220,6 +221,20 @@ fn sixteen_shards_merge_byte_for_byte_in_bounded_memory() {
     assert!(
         std::fs::read(&merged_parquet).unwrap() == std::fs::read(&whole_parquet).unwrap(),
         "the merged Parquet file differs from the unsharded sweep's"
+    );
+    // Into .npy, the cases held as doubles (7 MB here), not as text: the same bound, and the
+    // unsharded sweep's bytes.
+    let whole_npy = dir.join("whole.npy");
+    run(&whole_npy, &[]);
+    let merged_npy = dir.join("merged.npy");
+    let mut to_npy = args.clone();
+    let path = merged_npy.display().to_string();
+    to_npy[2] = &path;
+    let o = crate::hardening::sulky_within(48 * 1024, &to_npy);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::read(&merged_npy).unwrap() == std::fs::read(&whole_npy).unwrap(),
+        "the merged .npy file differs from the unsharded sweep's"
     );
     // Every shard is open at once: fewer files allowed than shards is named, with the fix.
     let o = crate::hardening::sulky_after("ulimit -n 12", &args);
