@@ -18,7 +18,7 @@ use faer::{Mat, c64};
 use std::borrow::Cow;
 use sulky_mech::{Chosen, ComponentMatrices};
 
-use crate::linalg::{asymmetry, negative_eigenvalues};
+use crate::linalg::negative_eigenvalues;
 use crate::modes::{Analysis, Class, Mode, list};
 use crate::system::{Dense, Origin, System};
 use crate::words::{and_list, describe, dominant, num, shares, signed};
@@ -392,7 +392,7 @@ fn unstable(
     let mut components = Vec::new();
     let mut coordinates: Vec<String> = dominant(names, phi);
     if bad.is_empty() {
-        message += if asymmetry(d.k.as_ref(), 1e-9).is_some() && symmetrising_scale(d).is_none() {
+        message += if d.asymmetry(&d.k, 1e-9).is_some() && symmetrising_scale(d).is_none() {
             " No single part stores negative energy along it; K is not symmetric, and circulatory forces (the skew part of K) feed energy into the motion. Fix: check the coupling terms between the coordinates of this mode; forces derived from energies give a symmetric K."
         } else {
             " No single part stores negative energy along it: the instability comes from the coupling of several terms (gyroscopic or asymmetric damping). Fix: check the damping and coupling terms between the coordinates of this mode."
@@ -626,7 +626,7 @@ fn unit_at(shape: &[c64]) -> Option<usize> {
 fn symmetrising_scale(d: &Dense) -> Option<Vec<f64>> {
     let n = d.k.nrows();
     let mats = [&d.m, &d.c, &d.k];
-    if mats.iter().all(|a| asymmetry(a.as_ref(), 1e-12).is_none()) {
+    if mats.iter().all(|a| d.asymmetry(a, 1e-12).is_none()) {
         return None;
     }
     let mut s = vec![0.0f64; n];
@@ -713,7 +713,7 @@ fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis
                 "A kinetic energy always gives a symmetric M. Fix: check the acceleration terms",
             ),
         ] {
-            if let Some((i, j, _)) = asymmetry(a.as_ref(), 1e-9) {
+            if let Some((i, j, _)) = d.asymmetry(a, 1e-9) {
                 // Entries of opposite signs: the one that is positive beside the diagonal is
                 // not what a spring, damper or mass between the two gives (they give −k).
                 let suspect = match (a[(i, j)] > 0.0, a[(j, i)] > 0.0) {
@@ -748,12 +748,12 @@ fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis
     }
     // Negative eigenvalues of the symmetric parts (after the row scaling).
     for (label, a) in [("K", &d.k), ("M", &d.m), ("C", &d.c)] {
-        if scale.is_none() && asymmetry(a.as_ref(), 1e-9).is_some() {
+        if scale.is_none() && d.asymmetry(a, 1e-9).is_some() {
             // The symmetric part of an asymmetric matrix says little; the asymmetry is reported.
             continue;
         }
         // The matrix itself when it is exactly symmetric (the usual case; no n × n copies).
-        let sym = if scale.is_none() && asymmetry(a.as_ref(), 0.0).is_none() {
+        let sym = if scale.is_none() && d.asymmetry(a, 0.0).is_none() {
             Cow::Borrowed(a)
         } else {
             let a = scaled(a);

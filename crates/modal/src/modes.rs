@@ -272,8 +272,8 @@ pub(crate) fn analyse_given(
     let d = &*d;
     check_determined(system, d)?;
     let symmetric = system.undamped()
-        && asymmetry(d.k.as_ref(), 1e-12).is_none()
-        && asymmetry(d.m.as_ref(), 1e-12).is_none();
+        && d.asymmetry(&d.k, 1e-12).is_none()
+        && d.asymmetry(&d.m, 1e-12).is_none();
     if symmetric && let Some(found) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? {
         return symmetric_analysis(system, d, settings, &found);
     }
@@ -675,10 +675,13 @@ fn column(raw: &RawEigen, j: usize) -> Vec<c64> {
 
 /// Scaled so that the entry of largest modulus is exactly 1.
 pub(crate) fn normalised(mut v: Vec<c64>) -> Vec<c64> {
+    // |x|, exactly as `norm` gives it (hypot(re, 0) = |re|), without the hypot of a real entry.
+    let magnitude = |x: &c64| if x.im == 0.0 { x.re.abs() } else { x.norm() };
     let (mut big, mut at) = (0.0f64, 0);
     for (i, x) in v.iter().enumerate() {
-        if x.norm() > big {
-            big = x.norm();
+        let size = magnitude(x);
+        if size > big {
+            big = size;
             at = i;
         }
     }
@@ -686,7 +689,7 @@ pub(crate) fn normalised(mut v: Vec<c64>) -> Vec<c64> {
         let s = v[at];
         for x in &mut v {
             *x /= s;
-            if x.norm() < 1e-13 {
+            if magnitude(x) < 1e-13 {
                 *x = c64::new(0.0, 0.0);
             }
         }

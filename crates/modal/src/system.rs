@@ -9,6 +9,7 @@ use sulky_mech::{
 use sulky_model::{Model, UnitSystem};
 
 use crate::error::{InputsError, ModalError};
+use crate::linalg::{asymmetry, exactly_symmetric};
 
 /// Above this many coordinates, [`System::with_components`] leaves the shares out (they serve
 /// the diagnosis of dense analyses only).
@@ -62,12 +63,28 @@ pub struct System {
     pub notes: Vec<String>,
 }
 
-/// M, C, K as dense faer matrices.
+/// M, C, K as dense faer matrices, and whether each is symmetric to the bit (found once, where
+/// the analysis and the diagnosis ask a dozen times).
 #[derive(Clone, Debug)]
 pub(crate) struct Dense {
     pub m: Mat<f64>,
     pub c: Mat<f64>,
     pub k: Mat<f64>,
+    symmetric: [bool; 3],
+}
+
+impl Dense {
+    /// [`asymmetry`] of `a`, one of this M, C and K (any other matrix is scanned): `None` at
+    /// once for a matrix symmetric to the bit.
+    pub(crate) fn asymmetry(&self, a: &Mat<f64>, tol: f64) -> Option<(usize, usize, f64)> {
+        let known = [&self.m, &self.c, &self.k]
+            .iter()
+            .position(|&own| std::ptr::eq(own, a));
+        match known {
+            Some(i) if self.symmetric[i] && tol >= 0.0 => None,
+            _ => asymmetry(a.as_ref(), tol),
+        }
+    }
 }
 
 /// An empty list of moved coordinates is the default point (the equilibrium where found).
@@ -329,10 +346,22 @@ impl System {
 
     /// The dense matrices.
     pub(crate) fn dense(&self) -> Dense {
+        let one = |a: &NumericMatrix| {
+            let dense = a.dense();
+            let empty = a.rows.iter().all(Vec::is_empty);
+            let symmetric = empty || exactly_symmetric(dense.as_ref());
+            (dense, symmetric)
+        };
+        let ((m, sm), (c, sc), (k, sk)) = (
+            one(&self.matrices.m),
+            one(&self.matrices.c),
+            one(&self.matrices.k),
+        );
         Dense {
-            m: self.matrices.m.dense(),
-            c: self.matrices.c.dense(),
-            k: self.matrices.k.dense(),
+            m,
+            c,
+            k,
+            symmetric: [sm, sc, sk],
         }
     }
 
