@@ -207,35 +207,24 @@ fn sixteen_shards_merge_byte_for_byte_in_bounded_memory() {
         std::fs::read(&merged).unwrap() == std::fs::read(&whole).unwrap(),
         "the merged file differs from the unsharded sweep"
     );
-    // Merged into Parquet, a row group at a time, in the same bounded memory: the same
-    // bytes as the unsharded sweep written to Parquet (pyarrow reads both in
+    // Merged into Parquet, a row group at a time, and into .npy, the cases held as doubles
+    // (7 MB here) rather than as text: each in the same bounded memory, and the same bytes as
+    // the unsharded sweep written to that format (pyarrow reads the Parquet files in
     // python/tests/test_outputs.py).
-    let whole_parquet = dir.join("whole.parquet");
-    run(&whole_parquet, &[]);
-    let merged_parquet = dir.join("merged.parquet");
-    let mut to_parquet = args.clone();
-    let path = merged_parquet.display().to_string();
-    to_parquet[2] = &path;
-    let o = crate::hardening::sulky_within(48 * 1024, &to_parquet);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        std::fs::read(&merged_parquet).unwrap() == std::fs::read(&whole_parquet).unwrap(),
-        "the merged Parquet file differs from the unsharded sweep's"
-    );
-    // Into .npy, the cases held as doubles (7 MB here), not as text: the same bound, and the
-    // unsharded sweep's bytes.
-    let whole_npy = dir.join("whole.npy");
-    run(&whole_npy, &[]);
-    let merged_npy = dir.join("merged.npy");
-    let mut to_npy = args.clone();
-    let path = merged_npy.display().to_string();
-    to_npy[2] = &path;
-    let o = crate::hardening::sulky_within(48 * 1024, &to_npy);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        std::fs::read(&merged_npy).unwrap() == std::fs::read(&whole_npy).unwrap(),
-        "the merged .npy file differs from the unsharded sweep's"
-    );
+    for ext in ["parquet", "npy"] {
+        let whole_binary = dir.join(format!("whole.{ext}"));
+        run(&whole_binary, &[]);
+        let merged_binary = dir.join(format!("merged.{ext}"));
+        let mut to_binary = args.clone();
+        let path = merged_binary.display().to_string();
+        to_binary[2] = &path;
+        let o = crate::hardening::sulky_within(48 * 1024, &to_binary);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(
+            std::fs::read(&merged_binary).unwrap() == std::fs::read(&whole_binary).unwrap(),
+            "the merged .{ext} file differs from the unsharded sweep's"
+        );
+    }
     // Every shard is open at once: fewer files allowed than shards is named, with the fix.
     let o = crate::hardening::sulky_after("ulimit -n 12", &args);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
