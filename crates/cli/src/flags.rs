@@ -30,9 +30,10 @@ const PHRASES: [(&str, &str); 4] = [
 ];
 
 /// `text` (a modal report, a diagnosis, a modal or equilibrium error) with the settings of the
-/// analysis named as flags; names of the model are left alone.
-pub(crate) fn in_modal_flags(text: &str) -> String {
-    let mut out = text.to_string();
+/// analysis named as flags; names of the model are left alone. A `String` given by value is
+/// kept, not copied, when it names no setting (a report's JSON can be large).
+pub(crate) fn in_modal_flags(text: impl Into<String>) -> String {
+    let mut out = text.into();
     for (phrase, flag) in PHRASES {
         if out.contains(phrase) {
             out = out.replace(phrase, flag);

@@ -374,7 +374,7 @@ pub(crate) fn eom(args: &EomArgs) -> Result<(), Failure> {
                 out["static_residual"] = json!(l.static_residual);
                 out["accelerations"] = json!(l.accelerations);
             }
-            crate::outln!("{}", crate::flags::in_modal_flags(&out.to_string()));
+            crate::outln!("{}", crate::flags::in_modal_flags(out.to_string()));
         }
         Format::Latex => crate::out!("{}", eom_latex(&mut eq, &assembled)),
         Format::Text => {

@@ -58,7 +58,7 @@ pub(crate) fn modes(args: &ModesArgs) -> Result<(), Failure> {
         }
         Format::Text | Format::Latex => report.to_text(args.count),
     };
-    let text = crate::flags::in_modal_flags(&text);
+    let text = crate::flags::in_modal_flags(text);
     match &args.output {
         Some(path) => crate::output::write_atomic(path, text.as_bytes())?,
         None => crate::out!("{text}"),

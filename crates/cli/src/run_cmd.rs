@@ -209,7 +209,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
                     "notes": sim.notes,
                 });
             }
-            crate::outln!("{}", crate::flags::in_modal_flags(&out.to_string()));
+            crate::outln!("{}", crate::flags::in_modal_flags(out.to_string()));
         }
         Format::Text | Format::Latex => {
             crate::outln!("sulky run: {} ({})", model.name, model.source.path);
@@ -229,7 +229,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             match &modes {
                 Ok(r) => crate::out!(
                     "\n{}",
-                    crate::flags::in_modal_flags(&r.to_text(Some(MODE_ROWS)))
+                    crate::flags::in_modal_flags(r.to_text(Some(MODE_ROWS)))
                 ),
                 Err(e) => crate::outln!("\nno modal analysis: {e}"),
             }
