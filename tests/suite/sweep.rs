@@ -105,6 +105,16 @@ fn shards_merge_into_the_unsharded_sweep() {
     assert!(stderr(&o).contains("another sweep"), "{}", stderr(&o));
 }
 
+/// Runs the sweep `definition` of `model` into `out` with `extra` flags; it must succeed.
+fn sweep_into(model: &str, definition: &[&str], out: &std::path::Path, extra: &[&str]) {
+    let mut args = vec!["sweep", model];
+    args.extend_from_slice(definition);
+    args.extend_from_slice(&["-o", out.to_str().unwrap()]);
+    args.extend_from_slice(extra);
+    let o = sulky(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
 /// Shards with failed cases merged into NumPy and MATLAB files give the bytes of the unsharded
 /// sweep written to the same format: 40,000 cases (more than one block of rows), a fifth of
 /// them failing, one shard CSV and one Parquet.
@@ -112,21 +122,13 @@ fn shards_merge_into_the_unsharded_sweep() {
 fn shards_with_failures_merge_into_the_unsharded_binary_files() {
     let dir = scratch("shards-binary");
     let model = format!("{}/models/examples/sdof.yaml", env!("CARGO_MANIFEST_DIR"));
-    let run = |out: &std::path::Path, extra: &[&str]| {
-        let mut args = vec![
-            "sweep",
-            model.as_str(),
-            "--vary",
-            "k=linspace(-50, 200, 40000)",
-            "--metric",
-            "amplitude(x)",
-            "-o",
-            out.to_str().unwrap(),
-        ];
-        args.extend_from_slice(extra);
-        let o = sulky(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
-    };
+    let definition = [
+        "--vary",
+        "k=linspace(-50, 200, 40000)",
+        "--metric",
+        "amplitude(x)",
+    ];
+    let run = |out: &std::path::Path, extra: &[&str]| sweep_into(&model, &definition, out, extra);
     let parts = [dir.join("part0.csv"), dir.join("part1.parquet")];
     for (i, part) in parts.iter().enumerate() {
         run(part, &["--shard", &format!("{i}/2")]);
@@ -164,23 +166,15 @@ fn shards_with_failures_merge_into_the_unsharded_binary_files() {
 fn sixteen_shards_merge_byte_for_byte_in_bounded_memory() {
     let dir = scratch("sixteen-shards");
     let model = disk();
-    let run = |out: &std::path::Path, extra: &[&str]| {
-        let mut args = vec![
-            "sweep",
-            model.as_str(),
-            "--vary",
-            "k=linspace(10, 2000, 101)",
-            "--vary",
-            "c=linspace(0, 2*sqrt(k*m), 2999)",
-            "--metric",
-            "amplitude(theta)",
-            "-o",
-            out.to_str().unwrap(),
-        ];
-        args.extend_from_slice(extra);
-        let o = sulky(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
-    };
+    let definition = [
+        "--vary",
+        "k=linspace(10, 2000, 101)",
+        "--vary",
+        "c=linspace(0, 2*sqrt(k*m), 2999)",
+        "--metric",
+        "amplitude(theta)",
+    ];
+    let run = |out: &std::path::Path, extra: &[&str]| sweep_into(&model, &definition, out, extra);
     let whole = dir.join("whole.csv");
     run(&whole, &[]);
     let mut merge = vec!["merge".to_string(), "-o".into()];
