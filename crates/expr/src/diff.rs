@@ -115,6 +115,10 @@ impl Pool {
         memo: &mut FastMap<Expr, Expr>,
         budget: &Budget,
     ) -> Expr {
+        if self.is_atom(e) {
+            // A number, π, t or a symbol: its derivative costs less than the memo's lookup.
+            return self.derive_atom(e, wrt);
+        }
         if let Some(&d) = memo.get(&e) {
             return d;
         }
@@ -123,30 +127,16 @@ impl Pool {
             return self.num(0.0);
         }
         let d = match View::of(self.node(e)) {
-            View::Num | View::Pi => self.num(0.0),
-            View::Time => {
-                let hit = matches!(wrt, Wrt::Partial(Leaf::Time) | Wrt::Time(_));
-                self.num(if hit { 1.0 } else { 0.0 })
-            }
-            View::Sym(n, order) => match wrt {
-                Wrt::Partial(leaf) => {
-                    let hit = *leaf == Leaf::Sym(n, order);
-                    self.num(if hit { 1.0 } else { 0.0 })
-                }
-                Wrt::Time(varying) => {
-                    if varying(self.name_str(n)) {
-                        self.intern_sym(n, order.saturating_add(1))
-                    } else {
-                        self.num(0.0)
+            View::Atom => self.derive_atom(e, wrt),
+            View::Add(terms) => {
+                let mut d: SmallVec<[Expr; 8]> = SmallVec::new();
+                for &t in &terms {
+                    let dt = self.derive(t, wrt, memo, budget);
+                    if !self.is_num(dt, 0.0) {
+                        d.push(dt);
                     }
                 }
-            },
-            View::Add(terms) => {
-                let d: SmallVec<[Expr; 8]> = terms
-                    .iter()
-                    .map(|&t| self.derive(t, wrt, memo, budget))
-                    .collect();
-                self.add(d)
+                self.sum_of_derivatives(d)
             }
             View::Mul(factors) => {
                 // Product rule: Σ_i f_i' Π_{j≠i} f_j, skipping factors whose derivative is 0.
@@ -154,6 +144,12 @@ impl Pool {
                 for i in 0..factors.len() {
                     let di = self.derive(factors[i], wrt, memo, budget);
                     if self.is_num(di, 0.0) {
+                        continue;
+                    }
+                    if factors.len() == 2 && self.is_num(di, 1.0) {
+                        // d(f·x)/dx = f, already canonical.
+                        let other = factors[1 - i];
+                        terms.push(other);
                         continue;
                     }
                     let mut product: SmallVec<[Expr; 8]> = SmallVec::with_capacity(factors.len());
@@ -167,7 +163,7 @@ impl Pool {
                     );
                     terms.push(self.mul(product));
                 }
-                self.add(terms)
+                self.sum_of_derivatives(terms)
             }
             View::Pow(b, x) => {
                 let db = self.derive(b, wrt, memo, budget);
@@ -175,6 +171,10 @@ impl Pool {
                 if self.is_num(b, 0.0) {
                     // 0^x is 0 wherever it is defined (x > 0).
                     self.num(0.0)
+                } else if let Some(n) = self.as_num(x) {
+                    // n b^(n-1) b', the exponent folded here rather than by a sum.
+                    let p = self.powf(b, n - 1.0);
+                    self.mul([x, p, db])
                 } else if self.is_num(dx, 0.0) {
                     // x b^(x-1) b'
                     let m1 = self.num(-1.0);
@@ -222,6 +222,40 @@ impl Pool {
         };
         memo.insert(e, d);
         d
+    }
+
+    /// The sum of nonzero derivatives, each canonical: none is 0 and one is itself, without
+    /// the sum's constructor (most terms of a derivative vanish or leave one).
+    fn sum_of_derivatives(&mut self, terms: SmallVec<[Expr; 8]>) -> Expr {
+        match terms.len() {
+            0 => self.num(0.0),
+            1 => terms[0],
+            _ => self.add(terms),
+        }
+    }
+
+    /// The derivative of a node without operands.
+    fn derive_atom(&mut self, e: Expr, wrt: &Wrt) -> Expr {
+        match *self.node(e) {
+            Node::Time => {
+                let hit = matches!(wrt, Wrt::Partial(Leaf::Time) | Wrt::Time(_));
+                self.num(if hit { 1.0 } else { 0.0 })
+            }
+            Node::Sym(n, order) => match wrt {
+                Wrt::Partial(leaf) => {
+                    let hit = *leaf == Leaf::Sym(n, order);
+                    self.num(if hit { 1.0 } else { 0.0 })
+                }
+                Wrt::Time(varying) => {
+                    if varying(self.name_str(n)) {
+                        self.intern_sym(n, order.saturating_add(1))
+                    } else {
+                        self.num(0.0)
+                    }
+                }
+            },
+            _ => self.num(0.0),
+        }
     }
 
     fn intern_sym(&mut self, n: crate::pool::Name, order: u8) -> Expr {
@@ -313,10 +347,8 @@ impl Pool {
 /// A node's kind and operands, copied out of the pool (inline up to eight operands) so that
 /// differentiating does not clone the node's boxed operand list.
 enum View {
-    Num,
-    Pi,
-    Time,
-    Sym(crate::pool::Name, u8),
+    /// A number, π, the time or a symbol ([`Pool::derive_atom`]).
+    Atom,
     Add(SmallVec<[Expr; 8]>),
     Mul(SmallVec<[Expr; 8]>),
     Pow(Expr, Expr),
@@ -327,10 +359,7 @@ enum View {
 impl View {
     fn of(node: &Node) -> View {
         match node {
-            Node::Num(_) => View::Num,
-            Node::Pi => View::Pi,
-            Node::Time => View::Time,
-            Node::Sym(n, order) => View::Sym(*n, *order),
+            Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => View::Atom,
             Node::Add(c) => View::Add(SmallVec::from_slice(c)),
             Node::Mul(c) => View::Mul(SmallVec::from_slice(c)),
             Node::Pow(a, b) => View::Pow(*a, *b),

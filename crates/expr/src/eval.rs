@@ -231,6 +231,10 @@ impl Pool {
     /// once. Every operation is checked; the error names the first node without a finite value.
     pub fn eval(&self, e: Expr, lookup: &dyn Fn(Leaf) -> Option<f64>) -> Result<f64, EvalError> {
         let mut values: FastMap<Expr, f64> = FastMap::default();
+        if self.is_atom(e) {
+            // A parameter or a number, as most matrix entries are: no order to find.
+            return self.eval_node(e, &values, lookup);
+        }
         for node in self.topological(&[e]) {
             let v = self.eval_node(node, &values, lookup)?;
             values.insert(node, v);

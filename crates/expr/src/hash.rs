@@ -76,3 +76,77 @@ impl Hasher for FastHasher {
         self.hash.rotate_left(26)
     }
 }
+
+/// How many nodes a [`Visited`] scans before they move into its hash set.
+const VISITED_SMALL: usize = 32;
+
+/// The nodes one traversal has visited: a short list scanned linearly while it is small, a
+/// [`FastSet`] beyond. Most expressions a derivation walks (an energy term, a residual, a
+/// matrix entry) have a few dozen nodes, where allocating and growing a hash table costs
+/// more than the scan; a large one still costs O(1) per node.
+pub(crate) struct Visited<T> {
+    small: smallvec::SmallVec<[T; VISITED_SMALL]>,
+    large: FastSet<T>,
+}
+
+impl<T> Default for Visited<T> {
+    fn default() -> Self {
+        Visited {
+            small: smallvec::SmallVec::new(),
+            large: FastSet::default(),
+        }
+    }
+}
+
+impl<T: Copy + Eq + std::hash::Hash> Visited<T> {
+    /// Adds `x`; whether it was new.
+    pub(crate) fn insert(&mut self, x: T) -> bool {
+        if self.large.is_empty() {
+            if self.small.contains(&x) {
+                return false;
+            }
+            if self.small.len() < VISITED_SMALL {
+                self.small.push(x);
+                return true;
+            }
+            self.large.extend(self.small.drain(..));
+        }
+        self.large.insert(x)
+    }
+
+    /// Whether `x` has been added.
+    pub(crate) fn contains(&self, x: T) -> bool {
+        if self.large.is_empty() {
+            self.small.contains(&x)
+        } else {
+            self.large.contains(&x)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn visited_agrees_with_a_hash_set_before_and_after_it_grows_one() {
+        let mut visited = Visited::default();
+        let mut reference = HashSet::new();
+        // 200 insertions of 90 distinct values, repeats both before and after the switch.
+        for i in 0..200u32 {
+            let x = (i * 37) % 90;
+            assert_eq!(
+                visited.insert(x),
+                reference.insert(x),
+                "insert {x} at step {i}"
+            );
+            for y in 0..95u32 {
+                assert_eq!(
+                    visited.contains(y),
+                    reference.contains(&y),
+                    "contains {y} at step {i}"
+                );
+            }
+        }
+    }
+}

@@ -34,7 +34,7 @@ use std::sync::Arc;
 
 use smallvec::SmallVec;
 
-use crate::hash::{FastMap, FastSet};
+use crate::hash::{FastMap, Visited};
 
 use crate::func::Func;
 use crate::order::{compare, compare_terms};
@@ -574,13 +574,15 @@ impl Pool {
             }
             _ => return None,
         };
-        let Node::Add(terms) = self.node(sum).clone() else {
+        let Node::Add(terms) = self.node(sum) else {
             return None;
         };
         let lead = self.coefficient(terms[0]);
         if lead == 1.0 || lead == 0.0 || !lead.is_finite() {
+            // Most sums are monic already: nothing is copied for them.
             return None;
         }
+        let terms: SmallVec<[Expr; 8]> = SmallVec::from_slice(terms);
         let divided: Vec<Expr> = terms
             .iter()
             .map(|&t| {
@@ -690,12 +692,13 @@ impl Pool {
 
     /// Every node reachable from `roots`, children before parents, each once.
     pub fn topological(&self, roots: &[Expr]) -> Vec<Expr> {
-        // A set, not a bitmap over the pool: the cost must follow the expression's size, not
-        // the pool's, or deriving an N-coordinate model would take O(N²).
-        let mut seen: FastSet<Expr> = FastSet::default();
-        let mut out = Vec::new();
+        // A set that follows the expression's size, not a bitmap over the pool: otherwise
+        // deriving an N-coordinate model would take O(N²).
+        let mut seen = Visited::default();
+        let mut out = Vec::with_capacity(16);
         // Iterative post-order: (node, children pushed?).
-        let mut stack: Vec<(Expr, bool)> = roots.iter().rev().map(|&r| (r, false)).collect();
+        let mut stack: SmallVec<[(Expr, bool); 32]> =
+            roots.iter().rev().map(|&r| (r, false)).collect();
         while let Some((e, expanded)) = stack.pop() {
             if expanded {
                 out.push(e);
@@ -705,18 +708,9 @@ impl Pool {
                 continue;
             }
             stack.push((e, true));
-            let pair;
-            let children: &[Expr] = match self.node(e) {
-                Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => &[],
-                Node::Add(c) | Node::Mul(c) | Node::Call(_, c) => c,
-                Node::Pow(a, b) => {
-                    pair = [*a, *b];
-                    &pair
-                }
-                Node::Table(_, _, a) => std::slice::from_ref(a),
-            };
-            for &c in children.iter().rev() {
-                if !seen.contains(&c) {
+            let mut pair = [e; 2];
+            for &c in self.operands(e, &mut pair).iter().rev() {
+                if !seen.contains(c) {
                     stack.push((c, false));
                 }
             }
@@ -724,12 +718,50 @@ impl Pool {
         out
     }
 
-    /// Every leaf (symbol or time) that `e` depends on, in first-seen order.
+    /// Every leaf (symbol or time) that `roots` depend on, in first-seen order (the order
+    /// [`Pool::topological`] lists them in: a leaf is finished as soon as it is reached).
     pub fn leaves(&self, roots: &[Expr]) -> Vec<Leaf> {
-        self.topological(roots)
-            .into_iter()
-            .filter_map(|e| self.as_leaf(e))
-            .collect()
+        let mut seen = Visited::default();
+        let mut out = Vec::new();
+        let mut stack: SmallVec<[Expr; 32]> = roots.iter().rev().copied().collect();
+        while let Some(e) = stack.pop() {
+            if !seen.insert(e) {
+                continue;
+            }
+            if let Some(leaf) = self.as_leaf(e) {
+                out.push(leaf);
+                continue;
+            }
+            let mut pair = [e; 2];
+            for &c in self.operands(e, &mut pair).iter().rev() {
+                if !seen.contains(c) {
+                    stack.push(c);
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether `e` has no operands (a number, π, the time or a symbol).
+    pub(crate) fn is_atom(&self, e: Expr) -> bool {
+        matches!(
+            self.node(e),
+            Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..)
+        )
+    }
+
+    /// The operands of a node, in order, borrowed; a power's base and exponent are copied
+    /// into `pair`.
+    fn operands<'a>(&'a self, e: Expr, pair: &'a mut [Expr; 2]) -> &'a [Expr] {
+        match self.node(e) {
+            Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => &[],
+            Node::Add(c) | Node::Mul(c) | Node::Call(_, c) => c,
+            Node::Pow(a, b) => {
+                *pair = [*a, *b];
+                pair
+            }
+            Node::Table(_, _, a) => std::slice::from_ref(a),
+        }
     }
 
     /// Whether `e` depends on `leaf`.
@@ -786,6 +818,29 @@ fn folded(values: &[f64]) -> SmallVec<[f64; 2]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn leaves_are_listed_in_the_topological_order() {
+        let mut p = Pool::new();
+        let scope = crate::Scope::default();
+        // Shared subexpressions, a power, a call and more than 32 nodes.
+        let text = "sin(a*x1 + b)^2*x2' + (x3 - x1)^3*exp(t*c) + x4*(x3 - x1) + atan2(x5, x6'') + \
+                    x7*x8 + x9/x10 + (x11 + x12)*(x13 - x14) + x15^x16 + cos(x17 + x18*x19)";
+        let e = p.parse(text, &scope).unwrap();
+        let y = p.parse("x20*x1 + x3", &scope).unwrap();
+        assert!(p.topological(&[e, y]).len() > 32);
+        let reference: Vec<Leaf> = p
+            .topological(&[e, y])
+            .into_iter()
+            .filter_map(|n| p.as_leaf(n))
+            .collect();
+        assert_eq!(p.leaves(&[e, y]), reference);
+        assert_eq!(
+            reference.len(),
+            24,
+            "a, b, c, t and x1, x2', x3..x5, x6'', x7..x20"
+        );
+    }
 
     #[test]
     fn interning_shares_equal_nodes() {

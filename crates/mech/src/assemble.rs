@@ -7,8 +7,7 @@
 //! stored, so a 10,000-coordinate chain costs O(N) time and memory, not O(N²). The forcing F
 //! keeps the inputs and time symbolic. For a nonlinear residual, M(q) = ∂r/∂q'' is still given.
 
-use std::collections::HashMap;
-
+use sulky_expr::hash::FastMap;
 use sulky_expr::{Expr, Leaf};
 
 use crate::equations::Equations;
@@ -232,7 +231,7 @@ impl Equations {
     pub fn assemble(&mut self) -> Assembled {
         let n = self.coordinates.len();
         // Each coordinate leaf → (column, which matrix: 2 = M, 1 = C, 0 = K).
-        let mut index: HashMap<Leaf, (usize, u8)> = HashMap::new();
+        let mut index: FastMap<Leaf, (usize, u8)> = FastMap::default();
         for order in 0..=2u8 {
             for (j, leaf) in self.coordinate_leaves(order).into_iter().enumerate() {
                 index.insert(leaf, (j, order));

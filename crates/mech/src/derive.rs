@@ -2,6 +2,7 @@
 
 use std::collections::{HashMap, HashSet};
 
+use sulky_expr::hash::FastMap;
 use sulky_expr::{Diagnostic, Diagnostics, Expr, Leaf, NoUnits, Pool, Scope, UnitResolver};
 use sulky_model::{Expression, Model, UnitSystem};
 use sulky_units::SiUnits;
@@ -144,13 +145,17 @@ pub fn derive(model: &Model) -> Result<Equations, Diagnostics> {
     } else {
         let energies = component::energies(&mut low);
         let residuals = euler_lagrange(&mut low, &energies);
-        let [t, v, d] = [
-            &energies.kinetic,
-            &energies.potential,
-            &energies.dissipation,
-        ]
-        .map(|terms| low.pool.add(terms.clone()));
-        (residuals, Formulation::Lagrange, Some([t, v, d]))
+        let component::Energies {
+            kinetic,
+            potential,
+            dissipation,
+            ..
+        } = energies;
+        (
+            residuals,
+            Formulation::Lagrange,
+            Some([kinetic, potential, dissipation]),
+        )
     };
     // Tables of the motion are in the equations already (substituted); the rest are inputs.
     let inputs: Vec<&sulky_model::Input> = model
@@ -197,8 +202,8 @@ fn euler_lagrange(low: &mut Lowering, e: &Energies) -> Vec<Expr> {
 }
 
 /// Each coordinate's leaves `q` and `q'`, mapped to (coordinate index, order).
-pub(crate) fn coordinate_index(low: &mut Lowering) -> HashMap<Leaf, (usize, u8)> {
-    let mut index = HashMap::new();
+pub(crate) fn coordinate_index(low: &mut Lowering) -> FastMap<Leaf, (usize, u8)> {
+    let mut index = FastMap::default();
     for (i, c) in low.model.coordinates.iter().enumerate() {
         index.insert(low.pool.sym_leaf(&c.name, 0), (i, 0));
         index.insert(low.pool.sym_leaf(&c.name, 1), (i, 1));
@@ -214,7 +219,7 @@ pub(crate) fn coordinate_index(low: &mut Lowering) -> HashMap<Leaf, (usize, u8)>
 pub(crate) fn euler_lagrange_terms(
     low: &mut Lowering,
     e: &Energies,
-    index: &HashMap<Leaf, (usize, u8)>,
+    index: &FastMap<Leaf, (usize, u8)>,
 ) -> Vec<(usize, Expr)> {
     let mut out = Vec::new();
     let groups = [

@@ -38,11 +38,20 @@ pub struct Equations {
     pub residuals: Vec<Expr>,
     /// How they were obtained.
     pub formulation: Formulation,
-    /// Kinetic, potential and dissipation energy (Lagrange formulation only).
-    pub energies: Option<[Expr; 3]>,
+    /// The terms of the kinetic, potential and dissipation energies (Lagrange formulation
+    /// only). Each sum is built when asked for ([`Equations::energy_sum`]): a chain's energies
+    /// are sums of N terms, and sorting them into canonical form cost more than deriving.
+    pub energies: Option<[Vec<Expr>; 3]>,
 }
 
 impl Equations {
+    /// The kinetic (`which` = 0), potential (1) or dissipation (2) energy as one expression,
+    /// or `None` when the equations were not derived from energies.
+    pub fn energy_sum(&mut self, which: usize) -> Option<Expr> {
+        let terms = self.energies.as_ref()?.get(which)?.clone();
+        Some(self.pool.add(terms))
+    }
+
     /// The leaves `q`, `q'` or `q''` (`order` 0, 1, 2) of every coordinate, in order.
     pub fn coordinate_leaves(&mut self, order: u8) -> Vec<Leaf> {
         let pool = &mut self.pool;

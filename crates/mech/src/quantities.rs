@@ -317,16 +317,12 @@ impl Equations {
                     rest = &rest[close + 1..];
                 }
                 "kinetic" | "potential" if !preceded_by_ident && !declared => {
-                    let Some(energies) = self.energies else {
+                    let which = if word == "kinetic" { 0 } else { 1 };
+                    let Some(e) = self.energy_sum(which) else {
                         return Err(QuantityError::NoEnergies {
                             text: text.to_string(),
                             total: word.to_string(),
                         });
-                    };
-                    let e = if word == "kinetic" {
-                        energies[0]
-                    } else {
-                        energies[1]
                     };
                     out.push((placeholder.clone(), e, Some(Dim::ENERGY)));
                     result.push_str(&placeholder);

@@ -254,20 +254,28 @@ impl Ctx<'_> {
         self.error(span, path, message, &help);
     }
 
-    /// Checks the dimension of `e` against `expected` (only under `units: si`).
+    /// Checks the dimension of `e` against `expected` (only under `units: si`). `what` names
+    /// the quantity in a message and is formatted only when there is one (a `for` loop checks
+    /// each of its members).
     pub fn check_dim(
         &mut self,
         e: &Expression,
         syms: &Symbols,
         expected: sulky_units::Dim,
-        what: &str,
+        what: impl std::fmt::Display,
         extra: &dyn Fn(&str) -> Option<Dim>,
     ) {
         if self.units == UnitSystem::None || !syms.resolved(&e.ast) {
             return;
         }
         let lookup = |n: &str| syms.dim(n).or_else(|| extra(n));
-        if let Err(errs) = sulky_units::check_dimension(&e.ast, &lookup, expected, what) {
+        if matches!(sulky_units::dimension_of(&e.ast, &lookup),
+            Ok(found) if sulky_units::compatible(found, expected))
+        {
+            return;
+        }
+        let what = what.to_string();
+        if let Err(errs) = sulky_units::check_dimension(&e.ast, &lookup, expected, &what) {
             let plain = e.ast.units().is_empty() && e.ast.identifiers().is_empty();
             let traced = syms.units_behind(&e.ast);
             let traced: Vec<&str> = traced.iter().map(String::as_str).collect();

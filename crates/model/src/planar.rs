@@ -228,7 +228,7 @@ fn read_body(cx: &mut Ctx, syms: &Symbols, w: &Written, parent: Frame) -> Body {
         w.span,
     );
     if let Some(m) = mass.as_ref().filter(|m| !is_zero_literal(m)) {
-        cx.check_dim(m, syms, Dim::MASS, &what("mass"), &|_| None);
+        cx.check_dim(m, syms, Dim::MASS, what("mass"), &|_| None);
         not_negative(cx, syms, m, &what("mass"));
     }
     let inertia = scalar(
@@ -244,7 +244,7 @@ fn read_body(cx: &mut Ctx, syms: &Symbols, w: &Written, parent: Frame) -> Body {
             i,
             syms,
             Dim::MOMENT_OF_INERTIA,
-            &what("moment of inertia"),
+            what("moment of inertia"),
             &|_| None,
         );
         not_negative(cx, syms, i, &what("moment of inertia"));

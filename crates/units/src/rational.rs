@@ -60,6 +60,10 @@ impl Rational {
 
     /// `self + other`, or `None` on overflow.
     pub fn checked_add(self, other: Rational) -> Option<Rational> {
+        if self.den == 1 && other.den == 1 {
+            // Most exponents are integers: no common denominator, no 128-bit gcd.
+            return self.num.checked_add(other.num).map(Rational::integer);
+        }
         // In i128 nothing here can overflow; `reduce` checks that the result fits.
         let num = i128::from(self.num) * i128::from(other.den)
             + i128::from(other.num) * i128::from(self.den);
@@ -73,6 +77,9 @@ impl Rational {
 
     /// `self * other`, or `None` on overflow.
     pub fn checked_mul(self, other: Rational) -> Option<Rational> {
+        if self.den == 1 && other.den == 1 {
+            return self.num.checked_mul(other.num).map(Rational::integer);
+        }
         Rational::reduce(
             i128::from(self.num) * i128::from(other.num),
             i128::from(self.den) * i128::from(other.den),

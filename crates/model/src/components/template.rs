@@ -141,7 +141,11 @@ impl Template {
             ok &= good;
             good
         };
-        let what = |key: &str| format!("the {key} of {} `{name}`", entry.ty);
+        let what = |key: &'static str| What {
+            key,
+            ty: entry.ty,
+            name,
+        };
         let at = self.at.as_ref().map(|p| member_point(p, bind));
         let pair = self
             .pair
@@ -153,8 +157,8 @@ impl Template {
                 let value_ok = names(cx, &value, &[]);
                 if entry.ty == "mass" {
                     if value_ok {
-                        cx.check_dim(&value, syms, Dim::MASS, &what("mass"), &|_| None);
-                        positive(cx, syms, &value, &what("mass"));
+                        cx.check_dim(&value, syms, Dim::MASS, what("mass"), &|_| None);
+                        positive(cx, syms, &value, what("mass"));
                     }
                     match (at, get("coordinate")) {
                         (Some(ReadPoint::Plane(at)), _) => {
@@ -177,10 +181,10 @@ impl Template {
                             &value,
                             syms,
                             Dim::MOMENT_OF_INERTIA,
-                            &what("moment of inertia"),
+                            what("moment of inertia"),
                             &|_| None,
                         );
-                        positive(cx, syms, &value, &what("moment of inertia"));
+                        positive(cx, syms, &value, what("moment of inertia"));
                     }
                     let coordinate = coordinate_name(cx, syms, &at, at_ok)?;
                     ComponentKind::Inertia { coordinate, value }
@@ -224,15 +228,15 @@ impl Template {
                             {
                                 if let Some(expected) = point.and_then(|p| over(Dim::ENERGY, p, 2))
                                 {
-                                    cx.check_dim(k, syms, expected, &what("stiffness"), &|_| None);
+                                    cx.check_dim(k, syms, expected, what("stiffness"), &|_| None);
                                 }
-                                not_negative(cx, syms, k, &what("stiffness"));
+                                not_negative(cx, syms, k, what("stiffness"));
                             }
                             if let Some(v) = &potential
                                 && names(cx, v, &["stretch"])
                                 && let Some(p) = point
                             {
-                                cx.check_dim(v, syms, Dim::ENERGY, &what("potential"), &|n| {
+                                cx.check_dim(v, syms, Dim::ENERGY, what("potential"), &|n| {
                                     (n == "stretch").then_some(p)
                                 });
                             }
@@ -250,11 +254,11 @@ impl Template {
                                         &c,
                                         syms,
                                         expected,
-                                        &what("damping coefficient"),
+                                        what("damping coefficient"),
                                         &|_| None,
                                     );
                                 }
-                                not_negative(cx, syms, &c, &what("damping coefficient"));
+                                not_negative(cx, syms, &c, what("damping coefficient"));
                             }
                             ComponentKind::Damper {
                                 between: [a, b],
@@ -276,7 +280,7 @@ impl Template {
                                     n,
                                     syms,
                                     Dim::DIMENSIONLESS,
-                                    &what("direction"),
+                                    what("direction"),
                                     &|_| None,
                                 );
                             }
@@ -287,22 +291,20 @@ impl Template {
                             if let Some(k) = &stiffness
                                 && names(cx, k, &[])
                             {
-                                cx.check_dim(k, syms, Dim::STIFFNESS, &what("stiffness"), &|_| {
-                                    None
-                                });
-                                not_negative(cx, syms, k, &what("stiffness"));
+                                cx.check_dim(k, syms, Dim::STIFFNESS, what("stiffness"), &|_| None);
+                                not_negative(cx, syms, k, what("stiffness"));
                             }
                             if let Some(v) = &potential
                                 && names(cx, v, &["stretch"])
                             {
-                                cx.check_dim(v, syms, Dim::ENERGY, &what("potential"), &|n| {
+                                cx.check_dim(v, syms, Dim::ENERGY, what("potential"), &|n| {
                                     (n == "stretch").then_some(Dim::LENGTH)
                                 });
                             }
                             if let Some(l) = &length
                                 && names(cx, l, &[])
                             {
-                                cx.check_dim(l, syms, Dim::LENGTH, &what("free length"), &|_| None);
+                                cx.check_dim(l, syms, Dim::LENGTH, what("free length"), &|_| None);
                                 if let Some(v) = constant(cx, syms, l)
                                     && v < 0.0
                                 {
@@ -323,10 +325,10 @@ impl Template {
                                     &c,
                                     syms,
                                     Dim::DAMPING,
-                                    &what("damping coefficient"),
+                                    what("damping coefficient"),
                                     &|_| None,
                                 );
-                                not_negative(cx, syms, &c, &what("damping coefficient"));
+                                not_negative(cx, syms, &c, what("damping coefficient"));
                             }
                             ComponentKind::PlanarDamper {
                                 between: Box::new([a, b]),
@@ -341,18 +343,18 @@ impl Template {
                 let (c, radius, inertia) = (get("coordinate")?, get("radius")?, get("inertia")?);
                 let c_ok = names(cx, &c, &[]);
                 if names(cx, &radius, &[]) {
-                    cx.check_dim(&radius, syms, Dim::LENGTH, &what("radius"), &|_| None);
-                    positive(cx, syms, &radius, &what("radius"));
+                    cx.check_dim(&radius, syms, Dim::LENGTH, what("radius"), &|_| None);
+                    positive(cx, syms, &radius, what("radius"));
                 }
                 if names(cx, &inertia, &[]) {
                     cx.check_dim(
                         &inertia,
                         syms,
                         Dim::MOMENT_OF_INERTIA,
-                        &what("moment of inertia"),
+                        what("moment of inertia"),
                         &|_| None,
                     );
-                    positive(cx, syms, &inertia, &what("moment of inertia"));
+                    positive(cx, syms, &inertia, what("moment of inertia"));
                 }
                 // The wheel's coordinate is its centre's travel; an angle would pass a bare
                 // check, since radians are dimensionless, and make T = ½·I·(θ'/r)² wrong.
@@ -394,7 +396,7 @@ impl Template {
                     };
                     for e in &value {
                         if names(cx, e, &[]) && !is_zero_literal(e) {
-                            cx.check_dim(e, syms, Dim::FORCE, &what("value"), &|_| None);
+                            cx.check_dim(e, syms, Dim::FORCE, what("value"), &|_| None);
                         }
                     }
                     ComponentKind::PlanarForce {
@@ -420,7 +422,7 @@ impl Template {
                         && let Some(p) = cx.dim_of(&at, syms, &|_| None)
                         && let Some(expected) = over(Dim::ENERGY, p, 1)
                     {
-                        cx.check_dim(&value, syms, expected, &what("value"), &|_| None);
+                        cx.check_dim(&value, syms, expected, what("value"), &|_| None);
                     }
                     ComponentKind::Force { at, value }
                 }
@@ -440,20 +442,16 @@ impl Template {
                 if names(cx, &value, &[])
                     && let Some(expected) = over(Dim::ENERGY, Dim::ANGLE, 1)
                 {
-                    cx.check_dim(&value, syms, expected, &what("value"), &|_| None);
+                    cx.check_dim(&value, syms, expected, what("value"), &|_| None);
                 }
                 ComponentKind::Torque { body, value }
             }
             _ => {
                 let g = get("g")?;
                 if names(cx, &g, &[]) {
-                    cx.check_dim(
-                        &g,
-                        syms,
-                        Dim::ACCELERATION,
-                        &what("acceleration g"),
-                        &|_| None,
-                    );
+                    cx.check_dim(&g, syms, Dim::ACCELERATION, what("acceleration g"), &|_| {
+                        None
+                    });
                 }
                 let direction = match get("direction") {
                     Some(d) => d,
@@ -471,7 +469,7 @@ impl Template {
                 };
                 for d in std::iter::once(&direction).chain(&plane) {
                     if names(cx, d, &[]) {
-                        cx.check_dim(d, syms, Dim::DIMENSIONLESS, &what("direction"), &|_| None);
+                        cx.check_dim(d, syms, Dim::DIMENSIONLESS, what("direction"), &|_| None);
                     }
                 }
                 ComponentKind::Gravity {
@@ -507,6 +505,20 @@ fn read_pair(cx: &mut Ctx, node: &Yaml, path: &str) -> Option<[Expression; 2]> {
 }
 
 /// The member of a point for one value of the loop.
+/// "the {key} of {type} `{name}`", as a message names a member's quantity: formatted only when
+/// a message is written.
+struct What<'a> {
+    key: &'static str,
+    ty: &'a str,
+    name: &'a str,
+}
+
+impl std::fmt::Display for What<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "the {} of {} `{}`", self.key, self.ty, self.name)
+    }
+}
+
 fn member_point(p: &ReadPoint, bind: Option<(&str, i64)>) -> ReadPoint {
     match p {
         ReadPoint::Line(e) => ReadPoint::Line(member(e, bind)),
@@ -649,7 +661,7 @@ pub(crate) fn constant(cx: &mut Ctx, syms: &Symbols, e: &Expression) -> Option<f
     }
 }
 
-fn positive(cx: &mut Ctx, syms: &Symbols, e: &Expression, what: &str) {
+fn positive(cx: &mut Ctx, syms: &Symbols, e: &Expression, what: impl std::fmt::Display) {
     if let Some(v) = constant(cx, syms, e)
         && v <= 0.0
     {
@@ -662,7 +674,7 @@ fn positive(cx: &mut Ctx, syms: &Symbols, e: &Expression, what: &str) {
     }
 }
 
-fn not_negative(cx: &mut Ctx, syms: &Symbols, e: &Expression, what: &str) {
+fn not_negative(cx: &mut Ctx, syms: &Symbols, e: &Expression, what: impl std::fmt::Display) {
     if let Some(v) = constant(cx, syms, e)
         && v < 0.0
     {
