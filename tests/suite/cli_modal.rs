@@ -111,6 +111,36 @@ fn modes_linearises_a_nonlinear_model_at_the_given_point() {
         "{text}"
     );
     assert!(text.contains("stability: unstable"), "{text}");
+    // The JSON report's sentences name the analysis's settings as flags too, on stdout and
+    // in a file alike.
+    let dir = std::env::temp_dir().join(format!("sulky-test-modes-json-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("inverted.json");
+    let args = [
+        "modes",
+        "models/examples/pendulum.yaml",
+        "--at",
+        "theta=3.14159",
+        "--format",
+        "json",
+    ];
+    let o = sulky(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let messages: Vec<String> = json(&o)["diagnosis"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["message"].as_str().unwrap().to_string())
+        .collect();
+    assert!(
+        messages.iter().any(|m| m.contains("one chosen with --at")),
+        "{messages:?}"
+    );
+    assert!(messages.iter().all(|m| !m.contains("`at`")), "{messages:?}");
+    let written = sulky(&[&args[..], &["-o", file.to_str().unwrap()]].concat());
+    assert!(written.status.success(), "{}", stderr(&written));
+    assert_eq!(std::fs::read(&file).unwrap(), o.stdout);
+    std::fs::remove_dir_all(&dir).unwrap();
     // Rates are part of the operating point, named in text and JSON.
     let o = sulky(&[
         "modes",

@@ -521,8 +521,13 @@ fn a_full_disk_keeps_the_previous_output_and_leaves_no_partial_file() {
         "{}/models/thesis/disk-newton.yaml",
         env!("CARGO_MANIFEST_DIR")
     );
+    let chain = format!(
+        "{}/models/examples/chain-10000.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let path = |name: &str| dir.join(name).display().to_string();
     let (csv, png, report) = (path("out.csv"), path("bode.png"), path("report"));
+    let json = path("modes.json");
     // Good outputs first.
     let small: Vec<Vec<&str>> = vec![
         vec!["simulate", &sdof, "--t-end", "0.1", "-o", &csv],
@@ -530,12 +535,13 @@ fn a_full_disk_keeps_the_previous_output_and_leaves_no_partial_file() {
             "frf", &disk, "--input", "x1", "--output", "theta", "--points", "20", "--plot", &png,
         ],
         vec!["run", &sdof, "--t-end", "0.1", "-o", &report],
+        vec!["modes", &sdof, "--format", "json", "-o", &json],
     ];
     for args in &small {
         let o = sulky(args);
         assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     }
-    let before: Vec<Vec<u8>> = [&csv, &png]
+    let before: Vec<Vec<u8>> = [&csv, &png, &json]
         .iter()
         .map(|p| std::fs::read(p).unwrap())
         .collect();
@@ -576,6 +582,14 @@ fn a_full_disk_keeps_the_previous_output_and_leaves_no_partial_file() {
                 &report,
             ],
         ),
+        (
+            // Every mode of 300 masses: 9 MB of JSON, written as it is serialised.
+            64,
+            vec![
+                "modes", &chain, "--set", "N=300", "--count", "300", "--format", "json", "-o",
+                &json,
+            ],
+        ),
     ];
     for (kib, args) in &large {
         let o = sulky_with_small_disk(*kib, args);
@@ -586,7 +600,7 @@ fn a_full_disk_keeps_the_previous_output_and_leaves_no_partial_file() {
             stderr(&o)
         );
     }
-    let after: Vec<Vec<u8>> = [&csv, &png]
+    let after: Vec<Vec<u8>> = [&csv, &png, &json]
         .iter()
         .map(|p| std::fs::read(p).unwrap())
         .collect();

@@ -42,6 +42,26 @@ pub(crate) fn in_modal_flags(text: impl Into<String>) -> String {
     out
 }
 
+/// The report's own sentences (the diagnosis, the analysis's notes, why there is no
+/// equilibrium) with the analysis's settings named as flags, so that its JSON can be written
+/// as it is serialised rather than rewritten as one text; the model's names, which could
+/// coincide with a phrase, are left alone.
+pub(crate) fn report_in_modal_flags(report: &mut sulky_modal::Report) {
+    let rewrite = |text: &mut String| *text = in_modal_flags(std::mem::take(text));
+    report
+        .diagnosis
+        .iter_mut()
+        .for_each(|d| rewrite(&mut d.message));
+    report.analysis.notes.iter_mut().for_each(rewrite);
+    if let sulky_modal::Origin::Linearised {
+        chosen: sulky_modal::Chosen::NoEquilibrium(why),
+        ..
+    } = &mut report.origin
+    {
+        rewrite(why);
+    }
+}
+
 /// `message` with every setting named as its flag.
 pub(crate) fn in_flags(message: &str) -> String {
     let mut out = in_modal_flags(message);

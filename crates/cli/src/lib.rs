@@ -48,9 +48,17 @@ pub use args::{CheckArgs, Cli, Command, CompareArgs, EomArgs, ExprCommand, Forma
 /// Writes command output to stdout. A closed pipe (`sulky eom big.yaml | head`) ends the
 /// process quietly with success instead of a panic; any other write error is reported.
 pub(crate) fn write_stdout(text: &str) {
+    write_stdout_with(|out| out.write_all(text.as_bytes()));
+}
+
+/// Lets `write` write to stdout through a buffer (a serialiser that writes as it goes), with
+/// [`write_stdout`]'s handling of a closed pipe and of a failed write.
+pub(crate) fn write_stdout_with(
+    write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) {
     use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    if let Err(e) = write(&mut out).and_then(|()| out.flush()) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(0);
         }

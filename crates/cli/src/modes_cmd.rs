@@ -1,6 +1,8 @@
 //! `sulky modes`: eigenvalues, frequencies, damping ratios, mode shapes, stability classes and
 //! the diagnosis; and the stability verdict that `sulky check` prints.
 
+use std::io::Write;
+
 use sulky_modal::{Report, Settings, System};
 use sulky_model::Model;
 
@@ -44,21 +46,30 @@ pub(crate) fn modes(args: &ModesArgs) -> Result<(), Failure> {
         count: args.count.unwrap_or(Settings::default().count),
         ..Settings::default()
     };
-    let report = Report::of_model(&model, &system, &settings)
+    let mut report = Report::of_model(&model, &system, &settings)
         .map_err(|e| Failure::error(format!("error: {e}")))?;
-    let text = match args.format {
-        Format::Json => {
-            let mut bytes = Vec::new();
-            report
-                .write_json(args.count, &mut bytes)
-                .map_err(|e| Failure::error(format!("error: cannot write the report: {e}")))?;
-            bytes.push(b'\n');
-            String::from_utf8(bytes)
-                .map_err(|e| Failure::error(format!("error: cannot write the report: {e}")))?
+    if args.format == Format::Json {
+        // Written as it is serialised: a report of every mode of a large model is a hundred
+        // megabytes of shapes, which need not be held as text.
+        crate::flags::report_in_modal_flags(&mut report);
+        let json = |out: &mut dyn Write| {
+            report.write_json(args.count, &mut &mut *out)?;
+            out.write_all(b"\n")
+        };
+        match &args.output {
+            Some(path) => {
+                let mut file = crate::output::Atomic::create(path)?;
+                let mut buffered = std::io::BufWriter::with_capacity(1 << 16, &mut file);
+                let written = json(&mut buffered).and_then(|()| buffered.flush());
+                drop(buffered);
+                written.map_err(|e| file.failed(&e))?;
+                file.commit()?;
+            }
+            None => crate::write_stdout_with(json),
         }
-        Format::Text | Format::Latex => report.to_text(args.count),
-    };
-    let text = crate::flags::in_modal_flags(text);
+        return Ok(());
+    }
+    let text = crate::flags::in_modal_flags(report.to_text(args.count));
     match &args.output {
         Some(path) => crate::output::write_atomic(path, text.as_bytes())?,
         None => crate::out!("{text}"),

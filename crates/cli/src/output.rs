@@ -67,6 +67,11 @@ impl Atomic {
             .map_err(|e| cannot_write(&self.path, &e))
     }
 
+    /// The error of a failed write, naming the file (and the previous one, which is kept).
+    pub(crate) fn failed(&self, e: &std::io::Error) -> Failure {
+        cannot_write(&self.path, e)
+    }
+
     /// Syncs the file to disk and renames it over the final name.
     pub(crate) fn commit(mut self) -> Result<(), Failure> {
         if let Some(file) = self.file.take() {
@@ -77,6 +82,21 @@ impl Atomic {
         // Committed: nothing left to remove.
         self.temp = PathBuf::new();
         Ok(())
+    }
+}
+
+/// The file under its temporary name, for a serialiser that writes as it goes (buffer it:
+/// each call is a system call).
+impl Write for Atomic {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        match self.file.as_mut() {
+            Some(file) => file.write(bytes),
+            None => Ok(bytes.len()),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.as_mut().map_or(Ok(()), Write::flush)
     }
 }
 
