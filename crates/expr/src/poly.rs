@@ -13,8 +13,9 @@
     reason = "canonical forms compare numbers exactly: 1, -1, 1/2 and 2 are identities or special forms, not approximations"
 )]
 
-use crate::hash::FastMap;
+use smallvec::SmallVec;
 
+use crate::hash::FastMap;
 use crate::pool::{Expr, Leaf, Node, Pool};
 
 /// The coefficients of `e = constant + Σ linear[i]·v[i] + ½ Σ hessian[i][j]·v[i]·v[j]`.
@@ -90,7 +91,35 @@ impl Pool {
     pub fn at_zero(&mut self, e: Expr, vars: &[Leaf]) -> Expr {
         let zero = self.num(0.0);
         let map: FastMap<Expr, Expr> = vars.iter().map(|&v| (self.leaf(v), zero)).collect();
-        self.substitute(e, &map)
+        let Node::Add(terms) = self.node(e) else {
+            return self.substitute(e, &map);
+        };
+        // A sum's terms that are a variable, or a product with one as a factor, vanish
+        // without being rebuilt (most terms of a linear residual); the others are substituted.
+        let terms: SmallVec<[Expr; 8]> = SmallVec::from_slice(terms);
+        let mut kept: SmallVec<[Expr; 8]> = SmallVec::with_capacity(terms.len());
+        let mut changed = false;
+        for t in terms {
+            if self.vanishes(t, &map) {
+                changed = true;
+                continue;
+            }
+            let z = self.substitute(t, &map);
+            changed |= z != t;
+            kept.push(z);
+        }
+        if changed { self.add(kept) } else { e }
+    }
+
+    /// Whether `e` is 0 once the keys of `zero` are: one of them, a product with such a
+    /// factor (a product with a factor 0 is 0), or a sum of such terms.
+    fn vanishes(&self, e: Expr, zero: &FastMap<Expr, Expr>) -> bool {
+        zero.contains_key(&e)
+            || match self.node(e) {
+                Node::Mul(f) => f.iter().any(|&x| self.vanishes(x, zero)),
+                Node::Add(t) => t.iter().all(|&x| self.vanishes(x, zero)),
+                _ => false,
+            }
     }
 
     /// The coefficients of `e` as a linear form in `vars`.

@@ -174,6 +174,8 @@ pub struct Pool {
     /// Operands the sum and product constructors have flattened so far (each is hashed,
     /// merged and sorted): the cost of building, which bounded derivatives limit.
     work: u64,
+    /// The handles of the numbers 0 and 1 once interned ([`Pool::num`]).
+    zero_and_one: [Option<Expr>; 2],
 }
 
 impl Pool {
@@ -269,7 +271,21 @@ impl Pool {
 
     /// The number `v`. Callers pass finite values (the parser rejects others).
     pub fn num(&mut self, v: f64) -> Expr {
-        self.intern(Node::Num(Num::new(v)))
+        // 0 and 1 are asked for constantly (the derivative of every constant and symbol), so
+        // their handles are kept once interned.
+        let slot = if v == 0.0 {
+            0
+        } else if v == 1.0 {
+            1
+        } else {
+            return self.intern(Node::Num(Num::new(v)));
+        };
+        if let Some(e) = self.zero_and_one[slot] {
+            return e;
+        }
+        let e = self.intern(Node::Num(Num::new(v)));
+        self.zero_and_one[slot] = Some(e);
+        e
     }
 
     /// The value of `e` if it is a number.
@@ -790,6 +806,16 @@ impl Pool {
     /// `e` with its children replaced by their images in `memo` (children missing from `memo`
     /// stay as they are).
     pub(crate) fn rebuild(&mut self, e: Expr, memo: &FastMap<Expr, Expr>) -> Expr {
+        let map = |c: &Expr| *memo.get(c).unwrap_or(c);
+        let mut pair = [e; 2];
+        if self.operands(e, &mut pair).iter().all(|c| map(c) == *c) {
+            // Nothing below changed: a canonical node is its constructor's result already.
+            return e;
+        }
+        self.rebuild_always(e, memo)
+    }
+
+    fn rebuild_always(&mut self, e: Expr, memo: &FastMap<Expr, Expr>) -> Expr {
         let map = |c: &Expr| *memo.get(c).unwrap_or(c);
         match self.node(e).clone() {
             Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => e,

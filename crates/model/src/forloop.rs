@@ -140,9 +140,12 @@ pub(crate) fn substitute(ast: &Ast, var: &str, value: f64) -> Ast {
 pub(crate) fn member(e: &Expression, lp: Option<(&str, i64)>) -> Expression {
     match lp {
         None => e.clone(),
+        // Field by field: `..e.clone()` would copy the syntax tree only to drop it.
         Some((var, v)) => Expression {
+            text: e.text.clone(),
             ast: substitute(&e.ast, var, v as f64),
-            ..e.clone()
+            offset: e.offset,
+            path: e.path.clone(),
         },
     }
 }

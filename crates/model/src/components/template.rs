@@ -523,9 +523,12 @@ fn member_point(p: &ReadPoint, bind: Option<(&str, i64)>) -> ReadPoint {
     match p {
         ReadPoint::Line(e) => ReadPoint::Line(member(e, bind)),
         ReadPoint::Plane(p) => ReadPoint::Plane(PlanarPoint {
+            frame: p.frame,
             x: member(&p.x, bind),
             y: member(&p.y, bind),
-            ..p.clone()
+            text: p.text.clone(),
+            span: p.span,
+            path: p.path.clone(),
         }),
     }
 }
