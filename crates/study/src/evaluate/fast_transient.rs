@@ -21,6 +21,14 @@
 //! the block's start state is stepped (e_{b+BLOCK} = Φ^BLOCK e_b). The sines and cosines of
 //! the grid are tabulated once per sweep.
 //!
+//! A `peak` over the grid need not visit every point. In the common case (two states, one
+//! frequency) each block is first bounded from the transient's size and the range of the
+//! steady oscillation over it ([`Bounds`]), whole and then by sub-blocks of [`SUB`] points,
+//! and what cannot exceed the running maximum is passed over ([`block2`]). The answer is
+//! still the peak on the output grid, the same to the bit as over every point: a point passed
+//! over could not have changed the maximum. Once the transient has decayed, only the few
+//! points near each crest of the steady oscillation are evaluated.
+//!
 //! A case this does not cover (a singular mass matrix, an undamped resonance, a constant
 //! force on a coordinate with no restoring force, a forcing ramp) is handed back to the
 //! general simulation.
@@ -108,6 +116,10 @@ pub(crate) struct Transient {
     /// cos ω_j t_k and sin ω_j t_k, `[j][k]` (shared by the evaluator's clones).
     cos: std::sync::Arc<[Vec<f64>]>,
     sin: std::sync::Arc<[Vec<f64>]>,
+    /// The forcing frequency of the two-state, one-frequency walk, when a sub-block of
+    /// [`SUB`] points spans less than half its period so that it can be passed over by its
+    /// bounds ([`block2`]); None: every point is evaluated.
+    omega: Option<f64>,
     /// The instruction set [`kernel2`] runs on (AVX2 where the machine has it).
     arch: pulp::Arch,
 }
@@ -116,7 +128,9 @@ pub(crate) struct Transient {
 const MAX_POINTS: usize = 4_000_000;
 
 /// One case's data for the stepping loop: Φ on S, e_S(0), and per part g_S, the steady
-/// state's constant and its cosine and sine coefficients per frequency.
+/// state's constant and its cosine and sine coefficients per frequency (refilled case after
+/// case).
+#[derive(Default)]
 struct Prepared {
     s: Vec<usize>,
     phi: Dense,
@@ -165,6 +179,12 @@ impl Transient {
             parts,
             cos: table(f64::cos),
             sin: table(f64::sin),
+            omega: match frequencies {
+                // A sub-block's phase span under 3 < π: at most one turn of the steady
+                // oscillation inside it.
+                &[w] if (w * h * (SUB - 1) as f64).abs() < 3.0 => Some(w),
+                _ => None,
+            },
             arch: pulp::Arch::new(),
         })
     }
@@ -172,11 +192,12 @@ impl Transient {
     /// The parts' values for lanes `0..count` of `family`'s current evaluation.
     pub(crate) fn evaluate(&self, family: &Family, count: usize, out: &mut Vec<Outcome>) {
         let mut work = Work::default();
+        let mut p = Prepared::default();
         for lane in 0..count {
             out.push(
                 match self
-                    .prepare(family, lane)
-                    .and_then(|p| self.step(&p, &mut work))
+                    .prepare(family, lane, &mut p, &mut work.scratch)
+                    .and_then(|()| self.step(&p, &mut work))
                 {
                     Some(values) => Outcome::Values(values),
                     None => Outcome::General,
@@ -185,31 +206,57 @@ impl Transient {
         }
     }
 
-    /// Φ, e_S(0) and the steady state of one case; None for the general simulation.
-    fn prepare(&self, family: &Family, lane: usize) -> Option<Prepared> {
+    /// Φ, e_S(0) and the steady state of one case into `p` (its buffers and `w`'s reused
+    /// from case to case); None for the general simulation.
+    fn prepare(
+        &self,
+        family: &Family,
+        lane: usize,
+        p: &mut Prepared,
+        w: &mut Scratch,
+    ) -> Option<()> {
         let n = self.n;
         if family.may_ramp() && (0..n).any(|i| family.coefficient(lane, i, 1) != 0.0) {
             return None;
         }
-        let (mut m, mut c, mut k) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
-        family.matrices(lane, &mut m, &mut c, &mut k);
-        if m.iter().chain(&c).chain(&k).any(|v| !v.is_finite()) {
+        w.resize(n);
+        let Scratch {
+            m,
+            c,
+            k,
+            square,
+            lu,
+            a,
+            column,
+            scratch,
+            in_s,
+            stack,
+            xp0,
+            forcing,
+            q_static,
+            dyn_a,
+            responses,
+            complex,
+        } = w;
+        family.matrices(lane, m, c, k);
+        if m.iter().chain(&*c).chain(&*k).any(|v| !v.is_finite()) {
             return None;
         }
         // A = [[0, I], [−M⁻¹K, −M⁻¹C]].
-        let dense =
-            |v: &[f64]| Dense::from_rows(&v.chunks(n).map(<[f64]>::to_vec).collect::<Vec<_>>());
-        let mut lu = Lu::new(n);
-        lu.factor(&dense(&m)).ok()?;
-        let mut a = Dense::zeros(2 * n);
-        let mut column = vec![0.0; n];
-        let mut scratch = vec![0.0; n];
-        for (block, source) in [(0, &k), (n, &c)] {
+        let fill = |square: &mut Dense, v: &[f64]| {
+            for (i, row) in v.chunks(n).enumerate() {
+                square.row_mut(i).copy_from_slice(row);
+            }
+        };
+        fill(square, m);
+        lu.factor(square).ok()?;
+        a.fill_zero();
+        for (block, source) in [(0, &*k), (n, &*c)] {
             for j in 0..n {
                 for i in 0..n {
                     column[i] = source[i * n + j];
                 }
-                lu.solve(&mut column, &mut scratch);
+                lu.solve(column, scratch);
                 for i in 0..n {
                     a[(n + i, block + j)] = -column[i];
                 }
@@ -219,10 +266,10 @@ impl Transient {
             a[(i, n + i)] = 1.0;
         }
         // S: the states the parts read, closed under the dependencies of A.
-        let mut in_s = vec![false; 2 * n];
-        let mut stack: Vec<usize> = Vec::new();
-        for p in &self.parts {
-            for (i, &g) in p.g.iter().enumerate() {
+        in_s.fill(false);
+        stack.clear();
+        for part in &self.parts {
+            for (i, &g) in part.g.iter().enumerate() {
                 if g != 0.0 && !in_s[i] {
                     in_s[i] = true;
                     stack.push(i);
@@ -237,25 +284,26 @@ impl Transient {
                 }
             }
         }
-        let s: Vec<usize> = (0..2 * n).filter(|&i| in_s[i]).collect();
+        p.s.clear();
+        p.s.extend((0..2 * n).filter(|&i| in_s[i]));
 
         // The steady state: static deflection and one complex solve per frequency.
-        let mut xp0 = vec![0.0; 2 * n];
-        let constant: Vec<f64> = (0..n).map(|i| family.coefficient(lane, i, 0)).collect();
-        let mut q_static = vec![0.0; n];
-        if constant.iter().any(|&f| f != 0.0) {
-            let mut lu = Lu::new(n);
-            lu.factor(&dense(&k)).ok()?;
-            q_static.copy_from_slice(&constant);
-            lu.solve(&mut q_static, &mut scratch);
+        xp0.fill(0.0);
+        q_static.fill(0.0);
+        for (i, f) in forcing.iter_mut().enumerate() {
+            *f = family.coefficient(lane, i, 0);
         }
-        xp0[..n].copy_from_slice(&q_static);
+        if forcing.iter().any(|&f| f != 0.0) {
+            fill(square, k);
+            lu.factor(square).ok()?;
+            q_static.copy_from_slice(forcing);
+            lu.solve(q_static, scratch);
+        }
+        xp0[..n].copy_from_slice(q_static);
         let frequencies = family.frequencies();
-        let mut responses = Vec::with_capacity(frequencies.len());
-        let mut solver = ComplexLu::new(n);
+        responses.clear();
         for (j, &w) in frequencies.iter().enumerate() {
             // K − ω²M + iωC column-major (m, c, k are row-major).
-            let mut dyn_a = vec![c64::new(0.0, 0.0); n * n];
             for r in 0..n {
                 for s in 0..n {
                     let e = r * n + s;
@@ -263,72 +311,63 @@ impl Transient {
                 }
             }
             // a sin ωt + b cos ωt = Re[(b − i a) e^{iωt}].
-            let mut x: Vec<c64> = (0..n)
-                .map(|i| {
-                    let (sa, cb) = (
-                        family.coefficient(lane, i, 2 + 2 * j),
-                        family.coefficient(lane, i, 3 + 2 * j),
-                    );
-                    c64::new(cb, -sa)
-                })
-                .collect();
-            solver
-                .factor_solve(&mut dyn_a, &mut x, family.scale(lane, w))
-                .ok()?;
+            let at = responses.len();
+            responses.extend((0..n).map(|i| {
+                let (sa, cb) = (
+                    family.coefficient(lane, i, 2 + 2 * j),
+                    family.coefficient(lane, i, 3 + 2 * j),
+                );
+                c64::new(cb, -sa)
+            }));
+            let x = &mut responses[at..];
+            complex.factor_solve(dyn_a, x, family.scale(lane, w)).ok()?;
             for i in 0..n {
                 xp0[i] += x[i].re;
                 xp0[n + i] -= w * x[i].im;
             }
-            responses.push(x);
         }
 
         // Each part: g_S, and its steady state L0 + Σ_j α_j cos ω_j t + β_j sin ω_j t, from
         // q_p = Re X cos ωt − Im X sin ωt and q_p' = −ω Im X cos ωt − ω Re X sin ωt.
-        let mut g = Vec::new();
-        let mut part_constant = Vec::new();
-        let (mut cos, mut sin) = (Vec::new(), Vec::new());
-        for p in &self.parts {
-            g.push(s.iter().map(|&i| p.g[i]).collect::<Vec<f64>>());
-            part_constant.push(p.g0 + (0..n).map(|i| p.g[i] * q_static[i]).sum::<f64>());
-            let (mut alpha, mut beta) = (Vec::new(), Vec::new());
-            for (x, &w) in responses.iter().zip(frequencies) {
+        let parts = self.parts.len();
+        p.g.resize_with(parts, Vec::new);
+        p.cos.resize_with(parts, Vec::new);
+        p.sin.resize_with(parts, Vec::new);
+        p.constant.clear();
+        for (o, part) in self.parts.iter().enumerate() {
+            p.g[o].clear();
+            p.g[o].extend(p.s.iter().map(|&i| part.g[i]));
+            p.constant
+                .push(part.g0 + (0..n).map(|i| part.g[i] * q_static[i]).sum::<f64>());
+            let (alpha, beta) = (&mut p.cos[o], &mut p.sin[o]);
+            alpha.clear();
+            beta.clear();
+            for (x, &w) in responses.chunks(n).zip(frequencies) {
                 let (mut al, mut be) = (0.0, 0.0);
                 for i in 0..n {
                     let (re, im) = (x[i].re, x[i].im);
-                    al += p.g[i] * re - p.g[n + i] * w * im;
-                    be += -p.g[i] * im - p.g[n + i] * w * re;
+                    al += part.g[i] * re - part.g[n + i] * w * im;
+                    be += -part.g[i] * im - part.g[n + i] * w * re;
                 }
                 alpha.push(al);
                 beta.push(be);
             }
-            cos.push(alpha);
-            sin.push(beta);
         }
-        let e0: Vec<f64> = s.iter().map(|&i| self.x0[i] - xp0[i]).collect();
-        let r = s.len();
+        p.e0.clear();
+        p.e0.extend(p.s.iter().map(|&i| self.x0[i] - xp0[i]));
+        let r = p.s.len();
         let mut a_s = Dense::zeros(r);
-        for (p, &i) in s.iter().enumerate() {
-            for (q, &j) in s.iter().enumerate() {
-                a_s[(p, q)] = a[(i, j)] * self.h;
+        for (pi, &i) in p.s.iter().enumerate() {
+            for (q, &j) in p.s.iter().enumerate() {
+                a_s[(pi, q)] = a[(i, j)] * self.h;
             }
         }
-        let phi = match r {
+        p.phi = match r {
             0 => Dense::zeros(0),
             2 => exp2(&a_s),
             _ => sulky_ode::expm::expm(&a_s).ok()?,
         };
-        if phi.as_slice().iter().any(|v| !v.is_finite()) {
-            return None;
-        }
-        Some(Prepared {
-            s,
-            phi,
-            e0,
-            g,
-            constant: part_constant,
-            cos,
-            sin,
-        })
+        p.phi.as_slice().iter().all(|v| v.is_finite()).then_some(())
     }
 
     /// The output points of one case, a block of [`BLOCK`] points at a time: with the rows
@@ -359,75 +398,123 @@ impl Transient {
         let mut jump = p.phi.clone();
         let mut square = Dense::zeros(r);
         for _ in 0..BLOCK.trailing_zeros() {
+            if let &[a00, a01, a10, a11] = jump.as_slice() {
+                // Two states written out, summed as `mul_into` sums (from 0, zero factors
+                // skipped), so the same bits.
+                let dot = |x: f64, y: f64, u: f64, v: f64| {
+                    let mut sum = 0.0;
+                    if x != 0.0 {
+                        sum += x * y;
+                    }
+                    if u != 0.0 {
+                        sum += u * v;
+                    }
+                    sum
+                };
+                jump[(0, 0)] = dot(a00, a00, a01, a10);
+                jump[(0, 1)] = dot(a00, a01, a01, a11);
+                jump[(1, 0)] = dot(a10, a00, a11, a10);
+                jump[(1, 1)] = dot(a10, a01, a11, a11);
+                continue;
+            }
             jump.mul_into(&jump, &mut square);
             std::mem::swap(&mut jump, &mut square);
         }
+        let mut acc = vec![Accumulator::default(); parts];
         w.e.clear();
         w.e.extend_from_slice(&p.e0);
-        let mut acc = vec![Accumulator::default(); parts];
+        // The whole blocks inside the window, [lo, hi) counted in blocks, are walked in one
+        // fused pass per part wherever the case has two states and one frequency (the
+        // common case), and a block at a time for every other part and block.
+        let fused = |o: usize| r == 2 && self.cos.len() == 1 && !self.parts[o].rms;
+        let lo = self.first.div_ceil(BLOCK);
+        let hi = ((self.steps + 1) / BLOCK).max(lo);
+        self.blocks(p, w, &jump, &mut acc, 0..lo, |_| true);
+        if lo < hi {
+            let mid = w.e.clone();
+            let mut end = None;
+            for o in (0..parts).filter(|&o| fused(o)) {
+                let g = |s: usize| block(&w.rows[(2 * o + s) * BLOCK..][..BLOCK]);
+                let part = &self.parts[o];
+                let (steady, a) = ([p.constant[o], p.cos[o][0], p.sin[o][0]], &mut acc[o]);
+                let best = if part.abs { a.peak_abs } else { a.peak };
+                let range = lo * BLOCK..hi * BLOCK;
+                let (best, e) = self.arch.dispatch(Walk2 {
+                    g: [g(0), g(1)],
+                    waves: [&self.cos[0][range.clone()], &self.sin[0][range]],
+                    jump: [jump[(0, 0)], jump[(0, 1)], jump[(1, 0)], jump[(1, 1)]],
+                    e: [mid[0], mid[1]],
+                    steady,
+                    abs: part.abs,
+                    bounds: self
+                        .omega
+                        .map(|omega| Bounds::new([g(0), g(1)], [steady[1], steady[2]], omega)),
+                    best,
+                });
+                if part.abs {
+                    a.peak_abs = best;
+                } else {
+                    a.peak = best;
+                }
+                a.count += (hi - lo) * BLOCK;
+                end = Some(e);
+            }
+            if (0..parts).all(fused) {
+                if let Some(e) = end {
+                    w.e.copy_from_slice(&e);
+                }
+            } else {
+                self.blocks(p, w, &jump, &mut acc, lo..hi, |o| !fused(o));
+            }
+        }
+        self.blocks(p, w, &jump, &mut acc, hi..self.steps / BLOCK + 1, |_| true);
+        if w.e.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        Some(self.finish(&acc))
+    }
+
+    /// The blocks `range` (counted in blocks) for the parts `which` takes, one block at a
+    /// time from the transient's state `w.e` at the first, which is left at the state after
+    /// the last.
+    fn blocks(
+        &self,
+        p: &Prepared,
+        w: &mut Work,
+        jump: &Dense,
+        acc: &mut [Accumulator],
+        range: std::ops::Range<usize>,
+        which: impl Fn(usize) -> bool,
+    ) {
+        let r = p.s.len();
         let mut y = [0.0; BLOCK];
-        let mut start = 0;
-        while start <= self.steps {
+        for start in range.map(|b| b * BLOCK) {
             let len = BLOCK.min(self.steps + 1 - start);
             if start + len > self.first {
-                for (o, a) in acc.iter_mut().enumerate() {
+                for (o, a) in acc.iter_mut().enumerate().filter(|(o, _)| which(*o)) {
                     let y = &mut y[..len];
-                    let rows = |s: usize| &w.rows[(o * r + s) * BLOCK..][..len];
-                    match (r, self.cos.len()) {
-                        // The common case in one fused pass: two states, one frequency.
-                        (2, 1) if len == BLOCK && start >= self.first && !self.parts[o].rms => {
-                            let part = &self.parts[o];
-                            let mut m = [if part.abs { a.peak_abs } else { a.peak }; 4];
-                            self.arch.dispatch(Kernel2 {
-                                g: [block(rows(0)), block(rows(1))],
-                                waves: [
-                                    block(&self.cos[0][start..start + len]),
-                                    block(&self.sin[0][start..start + len]),
-                                ],
-                                v: [p.constant[o], w.e[0], w.e[1], p.cos[o][0], p.sin[o][0]],
-                                abs: part.abs,
-                                m: &mut m,
-                            });
-                            let best = m.into_iter().fold(f64::NEG_INFINITY, f64::max);
-                            if part.abs {
-                                a.peak_abs = best;
-                            } else {
-                                a.peak = best;
-                            }
-                            a.count += BLOCK;
-                            continue;
+                    y.fill(p.constant[o]);
+                    for s in 0..r {
+                        let e = w.e[s];
+                        let g = &w.rows[(o * r + s) * BLOCK..][..len];
+                        for (y, g) in y.iter_mut().zip(g) {
+                            *y += g * e;
                         }
-                        _ => {
-                            y.fill(p.constant[o]);
-                            for s in 0..r {
-                                let e = w.e[s];
-                                for (y, g) in y.iter_mut().zip(rows(s)) {
-                                    *y += g * e;
-                                }
-                            }
-                            for j in 0..self.cos.len() {
-                                let (al, be) = (p.cos[o][j], p.sin[o][j]);
-                                let c = &self.cos[j][start..start + len];
-                                let sn = &self.sin[j][start..start + len];
-                                for ((y, c), s) in y.iter_mut().zip(c).zip(sn) {
-                                    *y += al * c + be * s;
-                                }
-                            }
+                    }
+                    for j in 0..self.cos.len() {
+                        let (al, be) = (p.cos[o][j], p.sin[o][j]);
+                        let c = &self.cos[j][start..start + len];
+                        let sn = &self.sin[j][start..start + len];
+                        for ((y, c), s) in y.iter_mut().zip(c).zip(sn) {
+                            *y += al * c + be * s;
                         }
                     }
                     let skip = self.first.saturating_sub(start);
                     a.add_all(&y[skip..], &self.parts[o]);
                 }
             }
-            w.next.resize(r, 0.0);
-            jump.mul_vec(&w.e, &mut w.next);
-            std::mem::swap(&mut w.e, &mut w.next);
-            start += BLOCK;
+            advance(jump, &mut w.e, &mut w.next);
         }
-        if w.e.iter().any(|v| !v.is_finite()) {
-            return None;
-        }
-        Some(self.finish(&acc))
     }
 
     fn finish(&self, acc: &[Accumulator]) -> smallvec::SmallVec<[f64; 4]> {
@@ -515,55 +602,209 @@ fn block(v: &[f64]) -> &[f64; BLOCK] {
     v.try_into().expect("a whole block")
 }
 
-/// [`kernel2`]'s arguments as a pulp operation, so that it is compiled for each instruction
-/// set and run on the widest the machine has: the same operations in the same order on every
-/// one (no fused multiply-add), so the same maxima to the bit.
-struct Kernel2<'a> {
-    g: [&'a [f64; BLOCK]; 2],
-    waves: [&'a [f64; BLOCK]; 2],
-    v: [f64; 5],
-    abs: bool,
-    m: &'a mut [f64; 4],
+/// Points per sub-block of the fused walk's bounds ([`block2`]).
+const SUB: usize = 8;
+
+/// Sub-blocks per block.
+const SUBS: usize = BLOCK / SUB;
+
+/// The relative slack on every bound of [`block2`]: far above the few roundings by which a
+/// computed point can exceed the exact value its bound holds.
+const SLACK: f64 = 1e-12;
+
+/// What lets the fused walk ([`block2`]) pass over a block, or a sub-block of [`SUB`] points, without
+/// evaluating it. A point of the block starting at b is y_j = c₀ + G_j·e_b + σ(t_{b+j}), with
+/// σ = α cos ωt + β sin ωt the steady oscillation. The transient part is bounded by
+/// |G_j·e_b| ≤ ‖G_j‖ ‖e_b‖ (Cauchy–Schwarz, ‖G_j‖ at most `gamma` over the sub-block), and σ
+/// over a sub-block lies between its values at the sub-block's ends unless it turns inside
+/// (its derivative changes sign; a sub-block spans under half a period, so it turns at most
+/// once), where it reaches ±A, A = √(α² + β²) = `amplitude`.
+#[derive(Clone, Copy, Debug)]
+struct Bounds {
+    /// max ‖G_j‖₂ over the j of each sub-block.
+    gamma: [f64; SUBS],
+    /// max ‖G_j‖₂ over the block.
+    gamma_block: f64,
+    amplitude: f64,
+    omega: f64,
 }
 
-impl pulp::WithSimd for Kernel2<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) {
-        kernel2(self.g, self.waves, self.v, self.abs, self.m);
+impl Bounds {
+    /// The bounds of one part: `g` the rows G_j (two states), [α, β] its steady
+    /// oscillation's cosine and sine coefficients at frequency `omega`.
+    fn new(g: [&[f64; BLOCK]; 2], [al, be]: [f64; 2], omega: f64) -> Bounds {
+        let mut gamma = [0.0_f64; SUBS];
+        for (j, (a, b)) in g[0].iter().zip(g[1]).enumerate() {
+            gamma[j / SUB] = gamma[j / SUB].max(a * a + b * b);
+        }
+        let gamma = gamma.map(f64::sqrt);
+        Bounds {
+            gamma,
+            gamma_block: gamma.into_iter().fold(0.0, f64::max),
+            amplitude: (al * al + be * be).sqrt(),
+            omega,
+        }
     }
 }
 
-/// One whole block with two states and one frequency, in one pass the compiler vectorises
-/// (every length is the block's): y_j = c₀ + G0_j e₀ + G1_j e₁ + α cos_j + β sin_j, with
-/// `v` = [c₀, e₀, e₁, α, β], folded into four running maxima of y_j (or |y_j|). The maxima
+/// The whole blocks of one part in the two-state, one-frequency case, folded into the
+/// running maximum `best` (of y_j, or of |y_j|), with the transient stepped from `e` a block
+/// at a time (e ← Φ^BLOCK e, `jump` row-major); returns the maximum and the state after the
+/// last block. A pulp operation, so that it is compiled for each instruction set and run on
+/// the widest the machine has: the same operations in the same order on every one (no fused
+/// multiply-add), so the same maxima to the bit.
+struct Walk2<'a> {
+    g: [&'a [f64; BLOCK]; 2],
+    /// cos ωt and sin ωt over the blocks walked.
+    waves: [&'a [f64]; 2],
+    jump: [f64; 4],
+    e: [f64; 2],
+    /// The steady state's [c₀, α, β].
+    steady: [f64; 3],
+    abs: bool,
+    bounds: Option<Bounds>,
+    best: f64,
+}
+
+impl pulp::WithSimd for Walk2<'_> {
+    type Output = (f64, [f64; 2]);
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> (f64, [f64; 2]) {
+        let Walk2 {
+            g,
+            waves: [cos, sin],
+            jump: [j00, j01, j10, j11],
+            e: [mut e0, mut e1],
+            steady: [c0, al, be],
+            abs,
+            bounds,
+            mut best,
+        } = self;
+        for (c, s) in cos
+            .as_chunks::<BLOCK>()
+            .0
+            .iter()
+            .zip(sin.as_chunks::<BLOCK>().0)
+        {
+            let v = [c0, e0, e1, al, be];
+            best = match &bounds {
+                Some(b) => block2(g, [c, s], v, abs, b, best),
+                None => kernel2(g, [c, s], v, abs, best),
+            };
+            (e0, e1) = (j00 * e0 + j01 * e1, j10 * e0 + j11 * e1);
+        }
+        (best, [e0, e1])
+    }
+}
+
+/// One whole block folded into `best` as [`kernel2`] folds it, passing over what its bounds
+/// show cannot exceed `best` ([`Bounds`]): first the block whole, then each sub-block. A point
+/// passed over is one whose value could not have changed the maximum, so the result is the
+/// maximum over every point, to the bit. Once the transient has decayed only the few points
+/// near each crest of the oscillation are evaluated.
+#[inline(always)]
+fn block2(
+    g: [&[f64; BLOCK]; 2],
+    [cos, sin]: [&[f64; BLOCK]; 2],
+    v: [f64; 5],
+    abs: bool,
+    b: &Bounds,
+    best: f64,
+) -> f64 {
+    let [c0, e0, e1, al, be] = v;
+    let norm = (e0 * e0 + e1 * e1).sqrt();
+    // |y| ≤ |c₀| + A + the transient's bound over the block (a NaN or an infinity is never
+    // passed over: the comparison fails).
+    let reach = c0.abs() + b.amplitude + b.gamma_block * norm;
+    if reach + SLACK * reach <= best {
+        return best;
+    }
+    let mut best = best;
+    for i in 0..SUBS {
+        let (first, last) = (i * SUB, i * SUB + SUB - 1);
+        let at_first = al * cos[first] + be * sin[first];
+        let at_last = al * cos[last] + be * sin[last];
+        let (mut low, mut high) = (at_first.min(at_last), at_first.max(at_last));
+        // σ' = ω (β cos ωt − α sin ωt) at the sub-block's ends.
+        let rising_first = b.omega * (be * cos[first] - al * sin[first]) > 0.0;
+        let rising_last = b.omega * (be * cos[last] - al * sin[last]) > 0.0;
+        if rising_first != rising_last {
+            // σ turns inside: a crest if it rose first, a trough if it fell.
+            if rising_first {
+                high = b.amplitude;
+            } else {
+                low = -b.amplitude;
+            }
+        }
+        let transient = b.gamma[i] * norm;
+        let steady = if abs {
+            (c0 + low).abs().max((c0 + high).abs())
+        } else {
+            c0 + high
+        };
+        let slack = SLACK * (c0.abs() + b.amplitude + transient);
+        if steady + transient + slack <= best {
+            continue;
+        }
+        #[cfg(test)]
+        tests::EVALUATED.with(|n| n.set(n.get() + 1));
+        let sub = |x| sub_block(x, first);
+        best = kernel2([sub(g[0]), sub(g[1])], [sub(cos), sub(sin)], v, abs, best);
+    }
+    best
+}
+
+/// The sub-block of `x` starting at `first`.
+fn sub_block(x: &[f64; BLOCK], first: usize) -> &[f64; SUB] {
+    // Invariant: callers pass a sub-block's start, so it lies inside the block.
+    x[first..first + SUB].try_into().expect("a whole sub-block")
+}
+
+/// `L` points with two states and one frequency, in one pass the compiler vectorises:
+/// y_j = c₀ + G0_j e₀ + G1_j e₁ + α cos_j + β sin_j, with `v` = [c₀, e₀, e₁, α, β], folded
+/// into the running maximum `best` of y_j (or |y_j|) through four running maxima. The maxima
 /// use a plain comparison (one instruction); a NaN cannot arise from finite Φ, e and
 /// coefficients, and an overflow to infinity is caught on the final state.
 #[inline(always)]
-fn kernel2(
-    [g0, g1]: [&[f64; BLOCK]; 2],
-    [c, s]: [&[f64; BLOCK]; 2],
+fn kernel2<const L: usize>(
+    [g0, g1]: [&[f64; L]; 2],
+    [c, s]: [&[f64; L]; 2],
     [c0, e0, e1, al, be]: [f64; 5],
     abs: bool,
-    m: &mut [f64; 4],
-) {
+    best: f64,
+) -> f64 {
     let value = |j: usize| c0 + g0[j] * e0 + g1[j] * e1 + (al * c[j] + be * s[j]);
+    let mut m = [best; 4];
     if abs {
-        for j in (0..BLOCK).step_by(4) {
+        for j in (0..L).step_by(4) {
             for i in 0..4 {
                 let v = value(j + i).abs();
                 m[i] = if v > m[i] { v } else { m[i] };
             }
         }
     } else {
-        for j in (0..BLOCK).step_by(4) {
+        for j in (0..L).step_by(4) {
             for i in 0..4 {
                 let v = value(j + i);
                 m[i] = if v > m[i] { v } else { m[i] };
             }
         }
     }
+    m.into_iter().fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// e ← J e (`next` is scratch), written out for two states, the common case: the same sums
+/// as [`Dense::mul_vec`]'s.
+fn advance(jump: &Dense, e: &mut Vec<f64>, next: &mut Vec<f64>) {
+    if let (&[e0, e1], &[j00, j01, j10, j11]) = (&e[..], jump.as_slice()) {
+        e[0] = j00 * e0 + j01 * e1;
+        e[1] = j10 * e0 + j11 * e1;
+        return;
+    }
+    next.resize(e.len(), 0.0);
+    jump.mul_vec(e, next);
+    std::mem::swap(e, next);
 }
 
 /// Scratch for [`Transient::step`], reused across cases.
@@ -573,6 +814,66 @@ struct Work {
     row: Vec<f64>,
     next: Vec<f64>,
     e: Vec<f64>,
+    scratch: Scratch,
+}
+
+/// Scratch for [`Transient::prepare`] for n coordinates, reused across cases: M, C and K
+/// (row-major), a square matrix and its factors, A, the closure's marks and stack, the
+/// steady state and its complex solves.
+struct Scratch {
+    m: Vec<f64>,
+    c: Vec<f64>,
+    k: Vec<f64>,
+    square: Dense,
+    lu: Lu,
+    a: Dense,
+    column: Vec<f64>,
+    scratch: Vec<f64>,
+    in_s: Vec<bool>,
+    stack: Vec<usize>,
+    xp0: Vec<f64>,
+    forcing: Vec<f64>,
+    q_static: Vec<f64>,
+    dyn_a: Vec<c64>,
+    /// X_j for each frequency j, n at a time.
+    responses: Vec<c64>,
+    complex: ComplexLu,
+}
+
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch::new(0)
+    }
+}
+
+impl Scratch {
+    /// Sized for n coordinates (nothing is reallocated when it already is).
+    fn resize(&mut self, n: usize) {
+        if self.m.len() != n * n || self.xp0.len() != 2 * n {
+            *self = Scratch::new(n);
+        }
+    }
+
+    fn new(n: usize) -> Scratch {
+        Scratch {
+            m: vec![0.0; n * n],
+            c: vec![0.0; n * n],
+            k: vec![0.0; n * n],
+            square: Dense::zeros(n),
+            lu: Lu::new(n),
+            a: Dense::zeros(2 * n),
+            column: vec![0.0; n],
+            scratch: vec![0.0; n],
+            in_s: vec![false; 2 * n],
+            stack: Vec::new(),
+            xp0: vec![0.0; 2 * n],
+            forcing: vec![0.0; n],
+            q_static: vec![0.0; n],
+            dyn_a: vec![c64::new(0.0, 0.0); n * n],
+            responses: Vec::new(),
+            complex: ComplexLu::new(n),
+        }
+    }
 }
 
 /// Output points per block (a power of two).
@@ -609,8 +910,117 @@ pub(crate) fn exp2(b: &Dense) -> Dense {
 
 #[cfg(test)]
 mod tests {
-    use super::exp2;
+    use super::{BLOCK, Bounds, SUBS, block2, exp2, kernel2};
     use sulky_system::linalg::Dense;
+
+    thread_local! {
+        /// Sub-blocks [`block2`] evaluated on this thread.
+        pub(super) static EVALUATED: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
+
+    /// A uniform number in [0, 1) (splitmix64).
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
+    }
+
+    /// Passing over what the bounds exclude changes no maximum, to the bit: on random blocks
+    /// (a damped oscillation's rows g Φ^j, forcing frequencies of either sign up to the
+    /// largest the bounds take, transients from far below to far above the steady amplitude,
+    /// offsets either side of zero), for y and |y|, from running maxima below, at and above
+    /// the block's own. The bounds must also pass over most sub-blocks once the transient is
+    /// small against a maximum the steady oscillation has reached (checked where a block
+    /// spans under half a period).
+    #[test]
+    fn passing_over_bounded_points_keeps_the_maximum_to_the_bit() {
+        let mut state = 7;
+        let h = 1e-3;
+        let (mut small, mut small_evaluated) = (0, 0);
+        for trial in 0..4000 {
+            let mut u = || uniform(&mut state);
+            let largest = if trial % 4 < 2 { 420.0 } else { 20.0 };
+            let omega = (if trial % 2 == 0 { 1.0 } else { -1.0 }) * largest * u();
+            let start = (u() * 9000.0) as usize;
+            let k: Vec<usize> = (start..start + BLOCK).collect();
+            let cos: Vec<f64> = k.iter().map(|&k| (omega * (k as f64 * h)).cos()).collect();
+            let sin: Vec<f64> = k.iter().map(|&k| (omega * (k as f64 * h)).sin()).collect();
+            // Rows g Φ^j of a damped oscillator's exact step.
+            let (wn, zeta) = (1.0 + 60.0 * u(), u());
+            let phi = exp2(&Dense::from_rows(&[
+                vec![0.0, h],
+                vec![-wn * wn * h, -2.0 * zeta * wn * h],
+            ]));
+            let (mut g0, mut g1) = (vec![0.0; BLOCK], vec![0.0; BLOCK]);
+            let mut row = [1.0 - 2.0 * u(), u() - 0.5];
+            for j in 0..BLOCK {
+                (g0[j], g1[j]) = (row[0], row[1]);
+                row = [
+                    row[0] * phi[(0, 0)] + row[1] * phi[(1, 0)],
+                    row[0] * phi[(0, 1)] + row[1] * phi[(1, 1)],
+                ];
+            }
+            let (al, be) = (2.0 * u() - 1.0, 2.0 * u() - 1.0);
+            let amplitude = al.hypot(be);
+            let size = amplitude * 10f64.powf(-10.0 * u() + 1.0);
+            let v = [
+                if trial % 3 == 0 {
+                    0.0
+                } else {
+                    amplitude * (4.0 * u() - 2.0)
+                },
+                size * (2.0 * u() - 1.0),
+                size * wn * (2.0 * u() - 1.0),
+                al,
+                be,
+            ];
+            let g = [block(&g0), block(&g1)];
+            let waves = [block(&cos), block(&sin)];
+            let bounds = Bounds::new(g, [al, be], omega);
+            for abs in [false, true] {
+                let all = kernel2(g, waves, v, abs, f64::NEG_INFINITY);
+                let mut bests = vec![f64::NEG_INFINITY, all, 0.5 * all, 2.0 * all, -all];
+                for e in 1..16 {
+                    let d = 10f64.powi(-e) * all.abs();
+                    bests.extend([all - d, all + d]);
+                }
+                bests.push(f64::from_bits(all.to_bits() + 1));
+                bests.push(f64::from_bits(all.to_bits() - 1));
+                for best in bests {
+                    let want = kernel2(g, waves, v, abs, best);
+                    let before = EVALUATED.with(std::cell::Cell::get);
+                    let got = block2(g, waves, v, abs, &bounds, best);
+                    let evaluated = EVALUATED.with(std::cell::Cell::get) - before;
+                    assert_eq!(
+                        got.to_bits(),
+                        want.to_bits(),
+                        "trial {trial}, abs {abs}, best {best}: {got} vs {want}"
+                    );
+                    // A block spanning under half a period holds at most one crest.
+                    let one_crest = omega.abs() * (BLOCK as f64 * h) < 1.5;
+                    let settled = size < 1e-6 * amplitude && v[0].to_bits() == 0;
+                    if abs && best.to_bits() == all.to_bits() && settled && one_crest {
+                        small += 1;
+                        small_evaluated += evaluated;
+                    }
+                }
+            }
+        }
+        // Only the sub-blocks that hold the crest or the block's largest point (at most
+        // two adjacent ones each) remain.
+        assert!(small > 100, "{small}");
+        assert!(
+            small_evaluated <= 2 * small,
+            "{small_evaluated} sub-blocks of {} evaluated",
+            small * SUBS
+        );
+    }
+
+    fn block(v: &[f64]) -> &[f64; BLOCK] {
+        v.try_into().unwrap()
+    }
 
     /// The closed form against the Padé exponential, in each regime (complex, real and nearly
     /// repeated eigenvalues).
