@@ -11,7 +11,7 @@ use crate::blame::Diagnosis;
 use crate::error::ModalError;
 use crate::modes::{Analysis, Class, Settings};
 use crate::system::{Origin, System};
-use crate::words::{dominant, num};
+use crate::words::{dominant_first, num};
 
 mod json;
 
@@ -142,11 +142,9 @@ impl Report {
                     None => "∞".to_string(),
                     Some(l) => complex(l, m.multiplicity),
                 };
-                let mut coords = dominant(&a.coordinates, &m.shape);
-                if coords.len() > 4 {
-                    let more = coords.len() - 4;
-                    coords.truncate(4);
-                    coords.push(format!("+{more}"));
+                let (mut coords, total) = dominant_first(&a.coordinates, &m.shape, 4);
+                if total > 4 {
+                    coords.push(format!("+{}", total - 4));
                 }
                 [
                     (i + 1).to_string(),

@@ -35,12 +35,40 @@ pub fn describe(names: &[String], shape: &[c64]) -> String {
 
 /// The coordinates with at least a tenth of a shape's largest entry, largest first.
 pub fn dominant(names: &[String], shape: &[c64]) -> Vec<String> {
-    let mut idx: Vec<usize> = (0..shape.len())
-        .filter(|&i| shape[i].norm() >= 0.1)
-        .collect();
-    // Largest first; entries equal to nine digits stay in coordinate order.
-    idx.sort_by_key(|&i| std::cmp::Reverse((shape[i].norm() * 1e9).round() as i64));
-    idx.into_iter().map(|i| names[i].clone()).collect()
+    let mut ranked = ranked(shape);
+    ranked.sort_unstable();
+    ranked.into_iter().map(|(_, i)| names[i].clone()).collect()
+}
+
+/// The first `k` of [`dominant`]'s coordinates, and how many it has in all, without naming
+/// (or fully sorting) the rest.
+pub(crate) fn dominant_first(names: &[String], shape: &[c64], k: usize) -> (Vec<String>, usize) {
+    let mut ranked = ranked(shape);
+    let total = ranked.len();
+    if total > k {
+        if k > 0 {
+            ranked.select_nth_unstable(k - 1);
+        }
+        ranked.truncate(k);
+    }
+    ranked.sort_unstable();
+    (
+        ranked.into_iter().map(|(_, i)| names[i].clone()).collect(),
+        total,
+    )
+}
+
+/// The entries of at least 0.1, each with its sort key: largest first, entries equal to nine
+/// digits in coordinate order (the index breaks the tie).
+fn ranked(shape: &[c64]) -> Vec<(std::cmp::Reverse<i64>, usize)> {
+    shape
+        .iter()
+        .enumerate()
+        .filter_map(|(i, z)| {
+            let size = z.norm();
+            (size >= 0.1).then(|| (std::cmp::Reverse((size * 1e9).round() as i64), i))
+        })
+        .collect()
 }
 
 /// The coordinates that carry a mode, largest first, with the others' amplitudes relative to
@@ -105,5 +133,33 @@ pub(crate) fn signed(v: f64) -> String {
         format!("+{}", num(v))
     } else {
         num(v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{dominant, dominant_first};
+    use faer::c64;
+
+    /// The first k are those of the full ranking, in its order (ties to nine digits in
+    /// coordinate order), and the count is the full list's length.
+    #[test]
+    fn dominant_first_is_the_head_of_dominant() {
+        let names: Vec<String> = (0..40).map(|i| format!("q{i}")).collect();
+        // Sizes with ties (equal to nine digits), entries below 0.1 and complex phases.
+        let shape: Vec<c64> = (0..40)
+            .map(|i| {
+                let size =
+                    [1.0, 0.5, 0.5 + 1e-12, 0.09, 0.3, 1.0][i % 6] * (1.0 + (i / 6) as f64 * 0.01);
+                c64::from_polar(size, i as f64)
+            })
+            .collect();
+        let all = dominant(&names, &shape);
+        assert!(all.len() > 20 && all.len() < 40, "{}", all.len());
+        for k in [0, 1, 4, 7, all.len(), all.len() + 3] {
+            let (first, total) = dominant_first(&names, &shape, k);
+            assert_eq!(total, all.len());
+            assert_eq!(first, all[..k.min(all.len())]);
+        }
     }
 }
