@@ -65,7 +65,9 @@ fn ranked(shape: &[c64]) -> Vec<(std::cmp::Reverse<i64>, usize)> {
         .iter()
         .enumerate()
         .filter_map(|(i, z)| {
-            let size = z.norm();
+            // |z|, exactly as `norm` gives it (hypot(re, 0) = |re|), without the hypot of a
+            // real entry.
+            let size = if z.im == 0.0 { z.re.abs() } else { z.norm() };
             (size >= 0.1).then(|| (std::cmp::Reverse((size * 1e9).round() as i64), i))
         })
         .collect()

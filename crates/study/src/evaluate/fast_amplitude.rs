@@ -279,13 +279,9 @@ impl Family {
     }
 
     /// The largest |K_rs| + ω²|M_rs| + ω|C_rs| of lane `lane`: the size of the dynamic
-    /// stiffness before its parts cancel.
-    pub(crate) fn scale(&self, lane: usize, w: f64) -> f64 {
-        self.scale_in(lane, w, &mut vec![0.0; self.n * self.n])
-    }
-
-    /// [`Family::scale`] with the entries' sizes summed in `size` (n², overwritten).
-    fn scale_in(&self, lane: usize, w: f64, size: &mut [f64]) -> f64 {
+    /// stiffness before its parts cancel, with the entries' sizes summed in `size` (n²,
+    /// overwritten).
+    pub(crate) fn scale_in(&self, lane: usize, w: f64, size: &mut [f64]) -> f64 {
         size.fill(0.0);
         let mut k = 0;
         for (entries, factor) in [

@@ -237,6 +237,7 @@ impl Transient {
             dyn_a,
             responses,
             complex,
+            size,
         } = w;
         family.matrices(lane, m, c, k);
         if m.iter().chain(&*c).chain(&*k).any(|v| !v.is_finite()) {
@@ -320,7 +321,9 @@ impl Transient {
                 c64::new(cb, -sa)
             }));
             let x = &mut responses[at..];
-            complex.factor_solve(dyn_a, x, family.scale(lane, w)).ok()?;
+            complex
+                .factor_solve(dyn_a, x, family.scale_in(lane, w, size))
+                .ok()?;
             for i in 0..n {
                 xp0[i] += x[i].re;
                 xp0[n + i] -= w * x[i].im;
@@ -387,7 +390,12 @@ impl Transient {
                 for s in 0..r {
                     w.rows[(o * r + s) * BLOCK + j] = w.row[s];
                 }
-                // row ← row · Φ.
+                // row ← row · Φ (two states written out, summed as `sum` sums: the same bits).
+                if let (&[r0, r1], &[p00, p01, p10, p11]) = (&w.row[..], p.phi.as_slice()) {
+                    w.row[0] = r0 * p00 + r1 * p10;
+                    w.row[1] = r0 * p01 + r1 * p11;
+                    continue;
+                }
                 for s in 0..r {
                     w.next[s] = (0..r).map(|q| w.row[q] * p.phi[(q, s)]).sum();
                 }
@@ -838,6 +846,8 @@ struct Scratch {
     /// X_j for each frequency j, n at a time.
     responses: Vec<c64>,
     complex: ComplexLu,
+    /// n² entries' sizes for [`Family::scale_in`].
+    size: Vec<f64>,
 }
 
 impl Default for Scratch {
@@ -872,6 +882,7 @@ impl Scratch {
             dyn_a: vec![c64::new(0.0, 0.0); n * n],
             responses: Vec::new(),
             complex: ComplexLu::new(n),
+            size: vec![0.0; n * n],
         }
     }
 }
