@@ -24,7 +24,7 @@
 //! A `peak` over the grid need not visit every point. In the common case (two states, one
 //! frequency) each block is first bounded from the transient's size and the range of the
 //! steady oscillation over it ([`Bounds`]), whole and then by sub-blocks of [`SUB`] points,
-//! and what cannot exceed the running maximum is passed over ([`block2`]). The answer is
+//! and what cannot exceed the running maximum is passed over ([`walk`]). The answer is
 //! still the peak on the output grid, the same to the bit as over every point: a point passed
 //! over could not have changed the maximum. Once the transient has decayed, only the few
 //! points near each crest of the steady oscillation are evaluated.
@@ -44,6 +44,9 @@ use sulky_system::linalg::complex::ComplexLu;
 use sulky_system::linalg::{Dense, Lu};
 
 use super::fast_amplitude::Family;
+use walk::{Bounds, SUB, Walk2};
+
+mod walk;
 
 /// A metric part that is linear in the state: g·[q, q'] + g₀, its absolute value (`peak`
 /// only), reduced by maximum or root mean square.
@@ -118,9 +121,9 @@ pub(crate) struct Transient {
     sin: std::sync::Arc<[Vec<f64>]>,
     /// The forcing frequency of the two-state, one-frequency walk, when a sub-block of
     /// [`SUB`] points spans less than half its period so that it can be passed over by its
-    /// bounds ([`block2`]); None: every point is evaluated.
+    /// bounds ([`Walk2`]); None: every point is evaluated.
     omega: Option<f64>,
-    /// The instruction set [`kernel2`] runs on (AVX2 where the machine has it).
+    /// The instruction set [`Walk2`] runs on (AVX2 where the machine has it).
     arch: pulp::Arch,
 }
 
@@ -610,198 +613,6 @@ fn block(v: &[f64]) -> &[f64; BLOCK] {
     v.try_into().expect("a whole block")
 }
 
-/// Points per sub-block of the fused walk's bounds ([`block2`]).
-const SUB: usize = 8;
-
-/// Sub-blocks per block.
-const SUBS: usize = BLOCK / SUB;
-
-/// The relative slack on every bound of [`block2`]: far above the few roundings by which a
-/// computed point can exceed the exact value its bound holds.
-const SLACK: f64 = 1e-12;
-
-/// What lets the fused walk ([`block2`]) pass over a block, or a sub-block of [`SUB`] points, without
-/// evaluating it. A point of the block starting at b is y_j = c₀ + G_j·e_b + σ(t_{b+j}), with
-/// σ = α cos ωt + β sin ωt the steady oscillation. The transient part is bounded by
-/// |G_j·e_b| ≤ ‖G_j‖ ‖e_b‖ (Cauchy–Schwarz, ‖G_j‖ at most `gamma` over the sub-block), and σ
-/// over a sub-block lies between its values at the sub-block's ends unless it turns inside
-/// (its derivative changes sign; a sub-block spans under half a period, so it turns at most
-/// once), where it reaches ±A, A = √(α² + β²) = `amplitude`.
-#[derive(Clone, Copy, Debug)]
-struct Bounds {
-    /// max ‖G_j‖₂ over the j of each sub-block.
-    gamma: [f64; SUBS],
-    /// max ‖G_j‖₂ over the block.
-    gamma_block: f64,
-    amplitude: f64,
-    omega: f64,
-}
-
-impl Bounds {
-    /// The bounds of one part: `g` the rows G_j (two states), [α, β] its steady
-    /// oscillation's cosine and sine coefficients at frequency `omega`.
-    fn new(g: [&[f64; BLOCK]; 2], [al, be]: [f64; 2], omega: f64) -> Bounds {
-        let mut gamma = [0.0_f64; SUBS];
-        for (j, (a, b)) in g[0].iter().zip(g[1]).enumerate() {
-            gamma[j / SUB] = gamma[j / SUB].max(a * a + b * b);
-        }
-        let gamma = gamma.map(f64::sqrt);
-        Bounds {
-            gamma,
-            gamma_block: gamma.into_iter().fold(0.0, f64::max),
-            amplitude: (al * al + be * be).sqrt(),
-            omega,
-        }
-    }
-}
-
-/// The whole blocks of one part in the two-state, one-frequency case, folded into the
-/// running maximum `best` (of y_j, or of |y_j|), with the transient stepped from `e` a block
-/// at a time (e ← Φ^BLOCK e, `jump` row-major); returns the maximum and the state after the
-/// last block. A pulp operation, so that it is compiled for each instruction set and run on
-/// the widest the machine has: the same operations in the same order on every one (no fused
-/// multiply-add), so the same maxima to the bit.
-struct Walk2<'a> {
-    g: [&'a [f64; BLOCK]; 2],
-    /// cos ωt and sin ωt over the blocks walked.
-    waves: [&'a [f64]; 2],
-    jump: [f64; 4],
-    e: [f64; 2],
-    /// The steady state's [c₀, α, β].
-    steady: [f64; 3],
-    abs: bool,
-    bounds: Option<Bounds>,
-    best: f64,
-}
-
-impl pulp::WithSimd for Walk2<'_> {
-    type Output = (f64, [f64; 2]);
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> (f64, [f64; 2]) {
-        let Walk2 {
-            g,
-            waves: [cos, sin],
-            jump: [j00, j01, j10, j11],
-            e: [mut e0, mut e1],
-            steady: [c0, al, be],
-            abs,
-            bounds,
-            mut best,
-        } = self;
-        for (c, s) in cos
-            .as_chunks::<BLOCK>()
-            .0
-            .iter()
-            .zip(sin.as_chunks::<BLOCK>().0)
-        {
-            let v = [c0, e0, e1, al, be];
-            best = match &bounds {
-                Some(b) => block2(g, [c, s], v, abs, b, best),
-                None => kernel2(g, [c, s], v, abs, best),
-            };
-            (e0, e1) = (j00 * e0 + j01 * e1, j10 * e0 + j11 * e1);
-        }
-        (best, [e0, e1])
-    }
-}
-
-/// One whole block folded into `best` as [`kernel2`] folds it, passing over what its bounds
-/// show cannot exceed `best` ([`Bounds`]): first the block whole, then each sub-block. A point
-/// passed over is one whose value could not have changed the maximum, so the result is the
-/// maximum over every point, to the bit. Once the transient has decayed only the few points
-/// near each crest of the oscillation are evaluated.
-#[inline(always)]
-fn block2(
-    g: [&[f64; BLOCK]; 2],
-    [cos, sin]: [&[f64; BLOCK]; 2],
-    v: [f64; 5],
-    abs: bool,
-    b: &Bounds,
-    best: f64,
-) -> f64 {
-    let [c0, e0, e1, al, be] = v;
-    let norm = (e0 * e0 + e1 * e1).sqrt();
-    // |y| ≤ |c₀| + A + the transient's bound over the block (a NaN or an infinity is never
-    // passed over: the comparison fails).
-    let reach = c0.abs() + b.amplitude + b.gamma_block * norm;
-    if reach + SLACK * reach <= best {
-        return best;
-    }
-    let mut best = best;
-    for i in 0..SUBS {
-        let (first, last) = (i * SUB, i * SUB + SUB - 1);
-        let at_first = al * cos[first] + be * sin[first];
-        let at_last = al * cos[last] + be * sin[last];
-        let (mut low, mut high) = (at_first.min(at_last), at_first.max(at_last));
-        // σ' = ω (β cos ωt − α sin ωt) at the sub-block's ends.
-        let rising_first = b.omega * (be * cos[first] - al * sin[first]) > 0.0;
-        let rising_last = b.omega * (be * cos[last] - al * sin[last]) > 0.0;
-        if rising_first != rising_last {
-            // σ turns inside: a crest if it rose first, a trough if it fell.
-            if rising_first {
-                high = b.amplitude;
-            } else {
-                low = -b.amplitude;
-            }
-        }
-        let transient = b.gamma[i] * norm;
-        let steady = if abs {
-            (c0 + low).abs().max((c0 + high).abs())
-        } else {
-            c0 + high
-        };
-        let slack = SLACK * (c0.abs() + b.amplitude + transient);
-        if steady + transient + slack <= best {
-            continue;
-        }
-        #[cfg(test)]
-        tests::EVALUATED.with(|n| n.set(n.get() + 1));
-        let sub = |x| sub_block(x, first);
-        best = kernel2([sub(g[0]), sub(g[1])], [sub(cos), sub(sin)], v, abs, best);
-    }
-    best
-}
-
-/// The sub-block of `x` starting at `first`.
-fn sub_block(x: &[f64; BLOCK], first: usize) -> &[f64; SUB] {
-    // Invariant: callers pass a sub-block's start, so it lies inside the block.
-    x[first..first + SUB].try_into().expect("a whole sub-block")
-}
-
-/// `L` points with two states and one frequency, in one pass the compiler vectorises:
-/// y_j = c₀ + G0_j e₀ + G1_j e₁ + α cos_j + β sin_j, with `v` = [c₀, e₀, e₁, α, β], folded
-/// into the running maximum `best` of y_j (or |y_j|) through four running maxima. The maxima
-/// use a plain comparison (one instruction); a NaN cannot arise from finite Φ, e and
-/// coefficients, and an overflow to infinity is caught on the final state.
-#[inline(always)]
-fn kernel2<const L: usize>(
-    [g0, g1]: [&[f64; L]; 2],
-    [c, s]: [&[f64; L]; 2],
-    [c0, e0, e1, al, be]: [f64; 5],
-    abs: bool,
-    best: f64,
-) -> f64 {
-    let value = |j: usize| c0 + g0[j] * e0 + g1[j] * e1 + (al * c[j] + be * s[j]);
-    let mut m = [best; 4];
-    if abs {
-        for j in (0..L).step_by(4) {
-            for i in 0..4 {
-                let v = value(j + i).abs();
-                m[i] = if v > m[i] { v } else { m[i] };
-            }
-        }
-    } else {
-        for j in (0..L).step_by(4) {
-            for i in 0..4 {
-                let v = value(j + i);
-                m[i] = if v > m[i] { v } else { m[i] };
-            }
-        }
-    }
-    m.into_iter().fold(f64::NEG_INFINITY, f64::max)
-}
-
 /// e ← J e (`next` is scratch), written out for two states, the common case: the same sums
 /// as [`Dense::mul_vec`]'s.
 fn advance(jump: &Dense, e: &mut Vec<f64>, next: &mut Vec<f64>) {
@@ -921,117 +732,8 @@ pub(crate) fn exp2(b: &Dense) -> Dense {
 
 #[cfg(test)]
 mod tests {
-    use super::{BLOCK, Bounds, SUBS, block2, exp2, kernel2};
+    use super::exp2;
     use sulky_system::linalg::Dense;
-
-    thread_local! {
-        /// Sub-blocks [`block2`] evaluated on this thread.
-        pub(super) static EVALUATED: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-    }
-
-    /// A uniform number in [0, 1) (splitmix64).
-    fn uniform(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    }
-
-    /// Passing over what the bounds exclude changes no maximum, to the bit: on random blocks
-    /// (a damped oscillation's rows g Φ^j, forcing frequencies of either sign up to the
-    /// largest the bounds take, transients from far below to far above the steady amplitude,
-    /// offsets either side of zero), for y and |y|, from running maxima below, at and above
-    /// the block's own. The bounds must also pass over most sub-blocks once the transient is
-    /// small against a maximum the steady oscillation has reached (checked where a block
-    /// spans under half a period).
-    #[test]
-    fn passing_over_bounded_points_keeps_the_maximum_to_the_bit() {
-        let mut state = 7;
-        let h = 1e-3;
-        let (mut small, mut small_evaluated) = (0, 0);
-        for trial in 0..4000 {
-            let mut u = || uniform(&mut state);
-            let largest = if trial % 4 < 2 { 420.0 } else { 20.0 };
-            let omega = (if trial % 2 == 0 { 1.0 } else { -1.0 }) * largest * u();
-            let start = (u() * 9000.0) as usize;
-            let k: Vec<usize> = (start..start + BLOCK).collect();
-            let cos: Vec<f64> = k.iter().map(|&k| (omega * (k as f64 * h)).cos()).collect();
-            let sin: Vec<f64> = k.iter().map(|&k| (omega * (k as f64 * h)).sin()).collect();
-            // Rows g Φ^j of a damped oscillator's exact step.
-            let (wn, zeta) = (1.0 + 60.0 * u(), u());
-            let phi = exp2(&Dense::from_rows(&[
-                vec![0.0, h],
-                vec![-wn * wn * h, -2.0 * zeta * wn * h],
-            ]));
-            let (mut g0, mut g1) = (vec![0.0; BLOCK], vec![0.0; BLOCK]);
-            let mut row = [1.0 - 2.0 * u(), u() - 0.5];
-            for j in 0..BLOCK {
-                (g0[j], g1[j]) = (row[0], row[1]);
-                row = [
-                    row[0] * phi[(0, 0)] + row[1] * phi[(1, 0)],
-                    row[0] * phi[(0, 1)] + row[1] * phi[(1, 1)],
-                ];
-            }
-            let (al, be) = (2.0 * u() - 1.0, 2.0 * u() - 1.0);
-            let amplitude = al.hypot(be);
-            let size = amplitude * 10f64.powf(-10.0 * u() + 1.0);
-            let v = [
-                if trial % 3 == 0 {
-                    0.0
-                } else {
-                    amplitude * (4.0 * u() - 2.0)
-                },
-                size * (2.0 * u() - 1.0),
-                size * wn * (2.0 * u() - 1.0),
-                al,
-                be,
-            ];
-            let g = [block(&g0), block(&g1)];
-            let waves = [block(&cos), block(&sin)];
-            let bounds = Bounds::new(g, [al, be], omega);
-            for abs in [false, true] {
-                let all = kernel2(g, waves, v, abs, f64::NEG_INFINITY);
-                let mut bests = vec![f64::NEG_INFINITY, all, 0.5 * all, 2.0 * all, -all];
-                for e in 1..16 {
-                    let d = 10f64.powi(-e) * all.abs();
-                    bests.extend([all - d, all + d]);
-                }
-                bests.push(f64::from_bits(all.to_bits() + 1));
-                bests.push(f64::from_bits(all.to_bits() - 1));
-                for best in bests {
-                    let want = kernel2(g, waves, v, abs, best);
-                    let before = EVALUATED.with(std::cell::Cell::get);
-                    let got = block2(g, waves, v, abs, &bounds, best);
-                    let evaluated = EVALUATED.with(std::cell::Cell::get) - before;
-                    assert_eq!(
-                        got.to_bits(),
-                        want.to_bits(),
-                        "trial {trial}, abs {abs}, best {best}: {got} vs {want}"
-                    );
-                    // A block spanning under half a period holds at most one crest.
-                    let one_crest = omega.abs() * (BLOCK as f64 * h) < 1.5;
-                    let settled = size < 1e-6 * amplitude && v[0].to_bits() == 0;
-                    if abs && best.to_bits() == all.to_bits() && settled && one_crest {
-                        small += 1;
-                        small_evaluated += evaluated;
-                    }
-                }
-            }
-        }
-        // Only the sub-blocks that hold the crest or the block's largest point (at most
-        // two adjacent ones each) remain.
-        assert!(small > 100, "{small}");
-        assert!(
-            small_evaluated <= 2 * small,
-            "{small_evaluated} sub-blocks of {} evaluated",
-            small * SUBS
-        );
-    }
-
-    fn block(v: &[f64]) -> &[f64; BLOCK] {
-        v.try_into().unwrap()
-    }
 
     /// The closed form against the Padé exponential, in each regime (complex, real and nearly
     /// repeated eigenvalues).
