@@ -4,6 +4,8 @@
     pip install -r scripts/oracle/requirements.txt
     python3 scripts/oracle/signal_reference.py            # writes golden.json
     python3 scripts/oracle/signal_reference.py --check    # exit 1 (with a diff) if it is out of date
+                                                          # (numbers to 1e-12 relative: NumPy's
+                                                          # kernels round differently per CPU)
     python3 scripts/oracle/signal_reference.py --inputs   # also writes the recordings (needs openpyxl)
 
 The outputs are committed. They are:
@@ -124,7 +126,8 @@ def main():
         recording()
     return reference_file.run(__doc__.splitlines()[0], OUT / "golden.json", golden,
                               "spectra, windows, Lomb-Scargle and splines",
-                              f"NumPy {np.__version__} and SciPy {scipy.__version__}")
+                              f"NumPy {np.__version__} and SciPy {scipy.__version__}",
+                              tolerance=1e-12)
 
 
 if __name__ == "__main__":
