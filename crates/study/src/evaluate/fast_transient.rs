@@ -241,6 +241,7 @@ impl Transient {
             responses,
             complex,
             size,
+            a_s,
         } = w;
         family.matrices(lane, m, c, k);
         if m.iter().chain(&*c).chain(&*k).any(|v| !v.is_finite()) {
@@ -362,7 +363,9 @@ impl Transient {
         p.e0.clear();
         p.e0.extend(p.s.iter().map(|&i| self.x0[i] - xp0[i]));
         let r = p.s.len();
-        let mut a_s = Dense::zeros(r);
+        if a_s.n() != r {
+            *a_s = Dense::zeros(r);
+        }
         for (pi, &i) in p.s.iter().enumerate() {
             for (q, &j) in p.s.iter().enumerate() {
                 a_s[(pi, q)] = a[(i, j)] * self.h;
@@ -370,8 +373,8 @@ impl Transient {
         }
         p.phi = match r {
             0 => Dense::zeros(0),
-            2 => exp2(&a_s),
-            _ => sulky_ode::expm::expm(&a_s).ok()?,
+            2 => exp2(a_s),
+            _ => sulky_ode::expm::expm(a_s).ok()?,
         };
         p.phi.as_slice().iter().all(|v| v.is_finite()).then_some(())
     }
@@ -405,9 +408,13 @@ impl Transient {
                 std::mem::swap(&mut w.row, &mut w.next);
             }
         }
-        // Φ^BLOCK by squaring (BLOCK is a power of two).
-        let mut jump = p.phi.clone();
-        let mut square = Dense::zeros(r);
+        // Φ^BLOCK by squaring (BLOCK is a power of two), in buffers taken from `w` and handed
+        // back at the end.
+        let (mut jump, mut square) = (std::mem::take(&mut w.jump), std::mem::take(&mut w.square));
+        if jump.n() != r {
+            (jump, square) = (Dense::zeros(r), Dense::zeros(r));
+        }
+        jump.copy_from(&p.phi);
         for _ in 0..BLOCK.trailing_zeros() {
             if let &[a00, a01, a10, a11] = jump.as_slice() {
                 // Two states written out, summed as `mul_into` sums (from 0, zero factors
@@ -431,7 +438,9 @@ impl Transient {
             jump.mul_into(&jump, &mut square);
             std::mem::swap(&mut jump, &mut square);
         }
-        let mut acc = vec![Accumulator::default(); parts];
+        let mut acc = std::mem::take(&mut w.acc);
+        acc.clear();
+        acc.resize(parts, Accumulator::default());
         w.e.clear();
         w.e.extend_from_slice(&p.e0);
         // The whole blocks inside the window, [lo, hi) counted in blocks, are walked in one
@@ -442,7 +451,8 @@ impl Transient {
         let hi = ((self.steps + 1) / BLOCK).max(lo);
         self.blocks(p, w, &jump, &mut acc, 0..lo, |_| true);
         if lo < hi {
-            let mid = w.e.clone();
+            // The fused walks start from `w.e` and leave it as it is; the other parts' blocks
+            // below step it, or the walks' end state replaces it.
             let mut end = None;
             for o in (0..parts).filter(|&o| fused(o)) {
                 let g = |s: usize| block(&w.rows[(2 * o + s) * BLOCK..][..BLOCK]);
@@ -454,7 +464,7 @@ impl Transient {
                     g: [g(0), g(1)],
                     waves: [&self.cos[0][range.clone()], &self.sin[0][range]],
                     jump: [jump[(0, 0)], jump[(0, 1)], jump[(1, 0)], jump[(1, 1)]],
-                    e: [mid[0], mid[1]],
+                    e: [w.e[0], w.e[1]],
                     steady,
                     abs: part.abs,
                     bounds: self
@@ -479,10 +489,9 @@ impl Transient {
             }
         }
         self.blocks(p, w, &jump, &mut acc, hi..self.steps / BLOCK + 1, |_| true);
-        if w.e.iter().any(|v| !v.is_finite()) {
-            return None;
-        }
-        Some(self.finish(&acc))
+        let values = self.finish(&acc);
+        (w.jump, w.square, w.acc) = (jump, square, acc);
+        w.e.iter().all(|v| v.is_finite()).then_some(values)
     }
 
     /// The blocks `range` (counted in blocks) for the parts `which` takes, one block at a
@@ -633,6 +642,10 @@ struct Work {
     row: Vec<f64>,
     next: Vec<f64>,
     e: Vec<f64>,
+    /// Φ^BLOCK and the square it is computed through.
+    jump: Dense,
+    square: Dense,
+    acc: Vec<Accumulator>,
     scratch: Scratch,
 }
 
@@ -659,6 +672,8 @@ struct Scratch {
     complex: ComplexLu,
     /// n² entries' sizes for [`Family::scale_in`].
     size: Vec<f64>,
+    /// A·h on the states the parts read (resized when their number changes).
+    a_s: Dense,
 }
 
 impl Default for Scratch {
@@ -694,6 +709,7 @@ impl Scratch {
             responses: Vec::new(),
             complex: ComplexLu::new(n),
             size: vec![0.0; n * n],
+            a_s: Dense::zeros(0),
         }
     }
 }
