@@ -455,19 +455,26 @@ impl Lu {
             }
             return;
         }
-        for (s, &p) in scratch.iter_mut().zip(&self.perm) {
-            *s = b[p];
+        if n == 0 {
+            return;
         }
-        let data = &self.lu.data;
-        for i in 0..n {
-            let row = &data[i * n..i * n + i];
-            scratch[i] -= dot(row, &scratch[..i]);
+        let x = &mut scratch[..n];
+        for (x, &p) in x.iter_mut().zip(&self.perm) {
+            *x = b[p];
         }
-        for i in (0..n).rev() {
-            let row = &data[i * n + i + 1..(i + 1) * n];
-            scratch[i] = (scratch[i] - dot(row, &scratch[i + 1..])) / data[i * n + i];
+        // Row i of L (unit diagonal) and of U, by whole rows so that no index is checked.
+        let rows = self.lu.data.chunks_exact(n);
+        for (i, row) in rows.clone().enumerate() {
+            let (done, rest) = x.split_at_mut(i);
+            rest[0] -= dot(&row[..i], done);
         }
-        b.copy_from_slice(scratch);
+        for (i, row) in rows.enumerate().rev() {
+            let (head, done) = x.split_at_mut(i + 1);
+            head[i] = (head[i] - dot(&row[i + 1..], done)) / row[i];
+        }
+        for (b, &x) in b.iter_mut().zip(&*x) {
+            *b = x;
+        }
     }
 
     /// Solves A·X = B column by column, B (n×n) overwritten by X.

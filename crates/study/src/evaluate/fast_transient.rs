@@ -44,7 +44,7 @@ use sulky_system::linalg::complex::ComplexLu;
 use sulky_system::linalg::{Dense, Lu};
 
 use super::fast_amplitude::Family;
-use walk::{Bounds, SUB, Walk2};
+use walk::{Bounds, ENDS, SUB, SUBS, Walk2};
 
 mod walk;
 
@@ -123,6 +123,9 @@ pub(crate) struct Transient {
     /// [`SUB`] points spans less than half its period so that it can be passed over by its
     /// bounds ([`Walk2`]); None: every point is evaluated.
     omega: Option<f64>,
+    /// cos and sin at the ends of each sub-block of the whole blocks when `omega` is set
+    /// ([`walk::ends`]; empty otherwise).
+    ends: std::sync::Arc<[f64]>,
     /// The instruction set [`Walk2`] runs on (AVX2 where the machine has it).
     arch: pulp::Arch,
 }
@@ -173,6 +176,17 @@ impl Transient {
                 .map(|&w| (0..=steps).map(|k| f(w * time(k))).collect())
                 .collect()
         };
+        let (cos, sin) = (table(f64::cos), table(f64::sin));
+        let omega = match frequencies {
+            // A sub-block's phase span under 3 < π: at most one turn of the steady
+            // oscillation inside it.
+            &[w] if (w * h * (SUB - 1) as f64).abs() < 3.0 => Some(w),
+            _ => None,
+        };
+        let ends: std::sync::Arc<[f64]> = match omega {
+            Some(_) => walk::ends(&cos[0], &sin[0]).into(),
+            None => std::sync::Arc::new([]),
+        };
         Some(Transient {
             n: x0.len() / 2,
             h,
@@ -180,14 +194,10 @@ impl Transient {
             first,
             x0,
             parts,
-            cos: table(f64::cos),
-            sin: table(f64::sin),
-            omega: match frequencies {
-                // A sub-block's phase span under 3 < π: at most one turn of the steady
-                // oscillation inside it.
-                &[w] if (w * h * (SUB - 1) as f64).abs() < 3.0 => Some(w),
-                _ => None,
-            },
+            cos,
+            sin,
+            omega,
+            ends,
             arch: pulp::Arch::new(),
         })
     }
@@ -229,6 +239,8 @@ impl Transient {
             k,
             square,
             lu,
+            factored_m,
+            lu_k,
             a,
             column,
             scratch,
@@ -253,8 +265,18 @@ impl Transient {
                 square.row_mut(i).copy_from_slice(row);
             }
         };
-        fill(square, m);
-        lu.factor(square).ok()?;
+        // M is often the same from case to case (a sweep of stiffness and damping): its
+        // factors are kept while it is, bit for bit.
+        if factored_m.len() != m.len()
+            || m.iter()
+                .zip(&*factored_m)
+                .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            factored_m.clear();
+            fill(square, m);
+            lu.factor(square).ok()?;
+            factored_m.extend_from_slice(m);
+        }
         a.fill_zero();
         for (block, source) in [(0, &*k), (n, &*c)] {
             for j in 0..n {
@@ -300,9 +322,9 @@ impl Transient {
         }
         if forcing.iter().any(|&f| f != 0.0) {
             fill(square, k);
-            lu.factor(square).ok()?;
+            lu_k.factor(square).ok()?;
             q_static.copy_from_slice(forcing);
-            lu.solve(q_static, scratch);
+            lu_k.solve(q_static, scratch);
         }
         xp0[..n].copy_from_slice(q_static);
         let frequencies = family.frequencies();
@@ -371,11 +393,16 @@ impl Transient {
                 a_s[(pi, q)] = a[(i, j)] * self.h;
             }
         }
-        p.phi = match r {
-            0 => Dense::zeros(0),
-            2 => exp2(a_s),
-            _ => sulky_ode::expm::expm(a_s).ok()?,
-        };
+        match r {
+            2 => {
+                if p.phi.n() != 2 {
+                    p.phi = Dense::zeros(2);
+                }
+                exp2_into(a_s, &mut p.phi);
+            }
+            0 => p.phi = Dense::zeros(0),
+            _ => p.phi = sulky_ode::expm::expm(a_s).ok()?,
+        }
         p.phi.as_slice().iter().all(|v| v.is_finite()).then_some(())
     }
 
@@ -390,22 +417,27 @@ impl Transient {
         w.rows.resize(parts * r * BLOCK, 0.0);
         w.row.resize(r, 0.0);
         w.next.resize(r, 0.0);
-        for o in 0..parts {
-            w.row.copy_from_slice(&p.g[o]);
-            for j in 0..BLOCK {
-                for s in 0..r {
-                    w.rows[(o * r + s) * BLOCK + j] = w.row[s];
+        w.gamma2.clear();
+        if let &[p00, p01, p10, p11] = p.phi.as_slice() {
+            // Two states written out, with each sub-block's largest row norm for the bounds.
+            let rows = w.rows.as_chunks_mut::<BLOCK>().0.as_chunks_mut::<2>().0;
+            for (g, [g0, g1]) in p.g.iter().zip(rows) {
+                let phi = [p00, p01, p10, p11];
+                w.gamma2.push(walk::rows2([g[0], g[1]], phi, g0, g1));
+            }
+        } else {
+            for o in 0..parts {
+                w.row.copy_from_slice(&p.g[o]);
+                for j in 0..BLOCK {
+                    for s in 0..r {
+                        w.rows[(o * r + s) * BLOCK + j] = w.row[s];
+                    }
+                    // row ← row · Φ.
+                    for s in 0..r {
+                        w.next[s] = (0..r).map(|q| w.row[q] * p.phi[(q, s)]).sum();
+                    }
+                    std::mem::swap(&mut w.row, &mut w.next);
                 }
-                // row ← row · Φ (two states written out, summed as `sum` sums: the same bits).
-                if let (&[r0, r1], &[p00, p01, p10, p11]) = (&w.row[..], p.phi.as_slice()) {
-                    w.row[0] = r0 * p00 + r1 * p10;
-                    w.row[1] = r0 * p01 + r1 * p11;
-                    continue;
-                }
-                for s in 0..r {
-                    w.next[s] = (0..r).map(|q| w.row[q] * p.phi[(q, s)]).sum();
-                }
-                std::mem::swap(&mut w.row, &mut w.next);
             }
         }
         // Φ^BLOCK by squaring (BLOCK is a power of two), in buffers taken from `w` and handed
@@ -460,16 +492,21 @@ impl Transient {
                 let (steady, a) = ([p.constant[o], p.cos[o][0], p.sin[o][0]], &mut acc[o]);
                 let best = if part.abs { a.peak_abs } else { a.peak };
                 let range = lo * BLOCK..hi * BLOCK;
+                let bounds = self
+                    .omega
+                    .map(|omega| Bounds::new(w.gamma2[o], [steady[1], steady[2]], omega));
                 let (best, e) = self.arch.dispatch(Walk2 {
                     g: [g(0), g(1)],
                     waves: [&self.cos[0][range.clone()], &self.sin[0][range]],
+                    ends: match bounds {
+                        Some(_) => &self.ends[lo * ENDS..hi * ENDS],
+                        None => &[],
+                    },
                     jump: [jump[(0, 0)], jump[(0, 1)], jump[(1, 0)], jump[(1, 1)]],
                     e: [w.e[0], w.e[1]],
                     steady,
                     abs: part.abs,
-                    bounds: self
-                        .omega
-                        .map(|omega| Bounds::new([g(0), g(1)], [steady[1], steady[2]], omega)),
+                    bounds,
                     best,
                 });
                 if part.abs {
@@ -642,6 +679,8 @@ struct Work {
     row: Vec<f64>,
     next: Vec<f64>,
     e: Vec<f64>,
+    /// Per part with two states, each sub-block's largest ‖g_S Φ^j‖₂² ([`walk::rows2`]).
+    gamma2: Vec<[f64; SUBS]>,
     /// Φ^BLOCK and the square it is computed through.
     jump: Dense,
     square: Dense,
@@ -650,14 +689,18 @@ struct Work {
 }
 
 /// Scratch for [`Transient::prepare`] for n coordinates, reused across cases: M, C and K
-/// (row-major), a square matrix and its factors, A, the closure's marks and stack, the
+/// (row-major), a square matrix, the factors of M and of K, A, the closure's marks and stack, the
 /// steady state and its complex solves.
 struct Scratch {
     m: Vec<f64>,
     c: Vec<f64>,
     k: Vec<f64>,
     square: Dense,
+    /// The factors of M, and the M they are of (empty: none yet, or it was singular).
     lu: Lu,
+    factored_m: Vec<f64>,
+    /// The factors of K, for the static deflection.
+    lu_k: Lu,
     a: Dense,
     column: Vec<f64>,
     scratch: Vec<f64>,
@@ -697,6 +740,8 @@ impl Scratch {
             k: vec![0.0; n * n],
             square: Dense::zeros(n),
             lu: Lu::new(n),
+            factored_m: Vec::new(),
+            lu_k: Lu::new(n),
             a: Dense::zeros(2 * n),
             column: vec![0.0; n],
             scratch: vec![0.0; n],
@@ -717,11 +762,11 @@ impl Scratch {
 /// Output points per block (a power of two).
 const BLOCK: usize = 64;
 
-/// e^B for a 2×2 B, in closed form: with s = tr B / 2 and B' = B − s I (so B'² = δ² I,
+/// e^B for a 2×2 B into `out` (2×2), in closed form: with s = tr B / 2 and B' = B − s I (so B'² = δ² I,
 /// δ² = ((b00 − b11)/2)² + b01 b10), e^B = e^s (cosh δ · I + sinh δ / δ · B'); for δ² < 0 the
 /// hyperbolic functions become cos and sin of √(−δ²), and near δ = 0 both come from their
 /// series (error below 1e-17 for |δ²| < 1e-3).
-pub(crate) fn exp2(b: &Dense) -> Dense {
+fn exp2_into(b: &Dense, out: &mut Dense) {
     let s = 0.5 * (b[(0, 0)] + b[(1, 1)]);
     let d = 0.5 * (b[(0, 0)] - b[(1, 1)]);
     let z = d * d + b[(0, 1)] * b[(1, 0)];
@@ -738,11 +783,17 @@ pub(crate) fn exp2(b: &Dense) -> Dense {
         (x.cos(), x.sin() / x)
     };
     let es = s.exp();
-    let mut out = Dense::zeros(2);
     out[(0, 0)] = es * (ch + sh * d);
     out[(1, 1)] = es * (ch - sh * d);
     out[(0, 1)] = es * sh * b[(0, 1)];
     out[(1, 0)] = es * sh * b[(1, 0)];
+}
+
+/// [`exp2_into`] into a new matrix.
+#[cfg(test)]
+pub(crate) fn exp2(b: &Dense) -> Dense {
+    let mut out = Dense::zeros(2);
+    exp2_into(b, &mut out);
     out
 }
 

@@ -357,13 +357,15 @@ fn undamped_resonance_is_an_error_for_that_case() {
 
 /// peak(abs(x)), peak(x) and rms(x) over an output grid after a settling time, through the
 /// written-out exact discretisation, against the closed-form response of the base-excited
-/// SDOF (steady state plus the free vibration fixed by the initial state).
+/// SDOF (steady state plus the free vibration fixed by the initial state). The mass changes
+/// between some cases and not others, so that the factors of M kept from one case to the next
+/// are checked in both.
 #[test]
 fn time_domain_metrics_are_the_closed_form_response() {
     let model = model("examples/sdof.yaml");
     let eqs = sulky_mech::derive(&model).unwrap();
     let p = |n: &str| eqs.parameter(n).unwrap();
-    let (m, big_x, w) = (p("m"), p("X"), p("w"));
+    let (m0, big_x, w) = (p("m"), p("X"), p("w"));
     let (x0, v0) = (eqs.initial[0].0, eqs.initial[0].1);
     let (t_end, h, settle) = (3.0, 1e-3, 0.5);
     let s = Settings {
@@ -377,20 +379,26 @@ fn time_domain_metrics_are_the_closed_form_response() {
         .iter()
         .map(|m| Metric::parse(m).unwrap())
         .collect();
-    let names = vec!["k".to_string(), "zeta".to_string()];
+    let names = vec!["k".to_string(), "zeta".to_string(), "m".to_string()];
     let mut ev = Evaluator::new(&model, &mut eqs_mut, &names, &metrics, s, settle).unwrap();
     assert!(
         ev.path_description().contains("written out"),
         "{}",
         ev.path_description()
     );
-    let cases: Vec<Vec<f64>> = [(2e4, 0.02), (6e4, 0.3), (3e3, 0.9), (1e5, 0.05)]
-        .iter()
-        .map(|&(k, z)| vec![k, z])
-        .collect();
+    let cases: Vec<Vec<f64>> = [
+        (2e4, 0.02, m0),
+        (6e4, 0.3, m0),
+        (3e3, 0.9, 3.0 * m0),
+        (1e5, 0.05, 3.0 * m0),
+        (1e5, 0.05, m0),
+    ]
+    .iter()
+    .map(|&(k, z, m)| vec![k, z, m])
+    .collect();
     let refs: Vec<&[f64]> = cases.iter().map(Vec::as_slice).collect();
     for (case, got) in cases.iter().zip(ev.evaluate_many(&refs)) {
-        let (k, zeta) = (case[0], case[1]);
+        let (k, zeta, m) = (case[0], case[1], case[2]);
         let c = 2.0 * zeta * (k * m).sqrt();
         let wn = (k / m).sqrt();
         let wd = wn * (1.0 - zeta * zeta).sqrt();

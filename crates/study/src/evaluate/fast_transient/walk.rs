@@ -8,7 +8,7 @@ use super::BLOCK;
 pub(super) const SUB: usize = 8;
 
 /// Sub-blocks per block.
-const SUBS: usize = BLOCK / SUB;
+pub(super) const SUBS: usize = BLOCK / SUB;
 
 /// The relative slack on every bound of [`block2`]: far above the few roundings by which a
 /// computed point can exceed the exact value its bound holds.
@@ -32,14 +32,11 @@ pub(super) struct Bounds {
 }
 
 impl Bounds {
-    /// The bounds of one part: `g` the rows G_j (two states), [α, β] its steady
-    /// oscillation's cosine and sine coefficients at frequency `omega`.
-    pub(super) fn new(g: [&[f64; BLOCK]; 2], [al, be]: [f64; 2], omega: f64) -> Bounds {
-        let mut gamma = [0.0_f64; SUBS];
-        for (j, (a, b)) in g[0].iter().zip(g[1]).enumerate() {
-            gamma[j / SUB] = gamma[j / SUB].max(a * a + b * b);
-        }
-        let gamma = gamma.map(f64::sqrt);
+    /// The bounds of one part from `gamma2`, the largest ‖G_j‖₂² over the j of each sub-block
+    /// ([`rows2`]), with [α, β] its steady oscillation's cosine and sine coefficients at
+    /// frequency `omega`.
+    pub(super) fn new(gamma2: [f64; SUBS], [al, be]: [f64; 2], omega: f64) -> Bounds {
+        let gamma = gamma2.map(f64::sqrt);
         Bounds {
             gamma,
             gamma_block: gamma.into_iter().fold(0.0, f64::max),
@@ -48,6 +45,58 @@ impl Bounds {
         }
     }
 }
+
+/// The rows G_j = g Φ^j (j < [`BLOCK`]) of two states into `g0` and `g1` (`phi` row-major),
+/// each summed as the general product sums it (the same bits); returns the largest ‖G_j‖₂² of
+/// each sub-block for [`Bounds::new`]. A NaN row gives a NaN bound, which passes nothing over.
+pub(super) fn rows2(
+    [mut r0, mut r1]: [f64; 2],
+    [p00, p01, p10, p11]: [f64; 4],
+    g0: &mut [f64; BLOCK],
+    g1: &mut [f64; BLOCK],
+) -> [f64; SUBS] {
+    let mut gamma2 = [0.0; SUBS];
+    for (i, (g0, g1)) in g0
+        .as_chunks_mut::<SUB>()
+        .0
+        .iter_mut()
+        .zip(g1.as_chunks_mut::<SUB>().0)
+        .enumerate()
+    {
+        let mut largest = 0.0_f64;
+        for (a, b) in g0.iter_mut().zip(g1) {
+            (*a, *b) = (r0, r1);
+            let size = r0 * r0 + r1 * r1;
+            largest = if size <= largest { largest } else { size };
+            (r0, r1) = (r0 * p00 + r1 * p10, r0 * p01 + r1 * p11);
+        }
+        gamma2[i] = largest;
+    }
+    gamma2
+}
+
+/// The steady oscillation's tables at each sub-block's ends, for the blocks of a grid whose
+/// cos ωt and sin ωt are `cos` and `sin`: per whole block, [`ENDS`] numbers, cos at the
+/// sub-blocks' first points, cos at their last, then sin at their first and last ([`block2`]
+/// reads them side by side instead of eight points apart).
+pub(super) fn ends(cos: &[f64], sin: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(cos.len() / BLOCK * ENDS);
+    for (c, s) in cos
+        .as_chunks::<BLOCK>()
+        .0
+        .iter()
+        .zip(sin.as_chunks::<BLOCK>().0)
+    {
+        for table in [c, s] {
+            out.extend((0..SUBS).map(|i| table[i * SUB]));
+            out.extend((0..SUBS).map(|i| table[i * SUB + SUB - 1]));
+        }
+    }
+    out
+}
+
+/// Numbers per block in the table of [`ends`].
+pub(super) const ENDS: usize = 4 * SUBS;
 
 /// The whole blocks of one part in the two-state, one-frequency case, folded into the
 /// running maximum `best` (of y_j, or of |y_j|), with the transient stepped from `e` a block
@@ -59,6 +108,9 @@ pub(super) struct Walk2<'a> {
     pub(super) g: [&'a [f64; BLOCK]; 2],
     /// cos ωt and sin ωt over the blocks walked.
     pub(super) waves: [&'a [f64]; 2],
+    /// Their values at the sub-blocks' ends over the same blocks ([`ends`]; empty without
+    /// `bounds`).
+    pub(super) ends: &'a [f64],
     pub(super) jump: [f64; 4],
     pub(super) e: [f64; 2],
     /// The steady state's [c₀, α, β].
@@ -76,6 +128,7 @@ impl pulp::WithSimd for Walk2<'_> {
         let Walk2 {
             g,
             waves: [cos, sin],
+            ends,
             jump: [j00, j01, j10, j11],
             e: [mut e0, mut e1],
             steady: [c0, al, be],
@@ -83,18 +136,24 @@ impl pulp::WithSimd for Walk2<'_> {
             bounds,
             mut best,
         } = self;
-        for (c, s) in cos
+        let blocks = cos
             .as_chunks::<BLOCK>()
             .0
             .iter()
-            .zip(sin.as_chunks::<BLOCK>().0)
-        {
-            let v = [c0, e0, e1, al, be];
-            best = match &bounds {
-                Some(b) => block2(g, [c, s], v, abs, b, best),
-                None => kernel2(g, [c, s], v, abs, best),
-            };
-            (e0, e1) = (j00 * e0 + j01 * e1, j10 * e0 + j11 * e1);
+            .zip(sin.as_chunks::<BLOCK>().0);
+        match &bounds {
+            Some(b) => {
+                for ((c, s), ends) in blocks.zip(ends.as_chunks::<ENDS>().0) {
+                    best = block2(g, [c, s], ends, [c0, e0, e1, al, be], abs, b, best);
+                    (e0, e1) = (j00 * e0 + j01 * e1, j10 * e0 + j11 * e1);
+                }
+            }
+            None => {
+                for (c, s) in blocks {
+                    best = kernel2(g, [c, s], [c0, e0, e1, al, be], abs, best);
+                    (e0, e1) = (j00 * e0 + j01 * e1, j10 * e0 + j11 * e1);
+                }
+            }
         }
         (best, [e0, e1])
     }
@@ -109,6 +168,7 @@ impl pulp::WithSimd for Walk2<'_> {
 fn block2(
     g: [&[f64; BLOCK]; 2],
     [cos, sin]: [&[f64; BLOCK]; 2],
+    ends: &[f64; ENDS],
     v: [f64; 5],
     abs: bool,
     b: &Bounds,
@@ -122,22 +182,25 @@ fn block2(
     if reach + SLACK * reach <= best {
         return best;
     }
-    let mut best = best;
+    // Each sub-block's bound, the eight side by side (they vectorise).
+    let (cos_first, rest) = ends.split_at(SUBS);
+    let (cos_last, rest) = rest.split_at(SUBS);
+    let (sin_first, sin_last) = rest.split_at(SUBS);
+    let mut bound = [0.0; SUBS];
     for i in 0..SUBS {
-        let (first, last) = (i * SUB, i * SUB + SUB - 1);
-        let at_first = al * cos[first] + be * sin[first];
-        let at_last = al * cos[last] + be * sin[last];
+        let (cf, cl, sf, sl) = (cos_first[i], cos_last[i], sin_first[i], sin_last[i]);
+        let at_first = al * cf + be * sf;
+        let at_last = al * cl + be * sl;
         let (mut low, mut high) = (at_first.min(at_last), at_first.max(at_last));
         // σ' = ω (β cos ωt − α sin ωt) at the sub-block's ends.
-        let rising_first = b.omega * (be * cos[first] - al * sin[first]) > 0.0;
-        let rising_last = b.omega * (be * cos[last] - al * sin[last]) > 0.0;
-        if rising_first != rising_last {
-            // σ turns inside: a crest if it rose first, a trough if it fell.
-            if rising_first {
-                high = b.amplitude;
-            } else {
-                low = -b.amplitude;
-            }
+        let rising_first = b.omega * (be * cf - al * sf) > 0.0;
+        let rising_last = b.omega * (be * cl - al * sl) > 0.0;
+        // σ turns inside when they differ: a crest if it rose first, a trough if it fell.
+        if rising_first && !rising_last {
+            high = b.amplitude;
+        }
+        if !rising_first && rising_last {
+            low = -b.amplitude;
         }
         let transient = b.gamma[i] * norm;
         let steady = if abs {
@@ -146,12 +209,16 @@ fn block2(
             c0 + high
         };
         let slack = SLACK * (c0.abs() + b.amplitude + transient);
-        if steady + transient + slack <= best {
+        bound[i] = steady + transient + slack;
+    }
+    let mut best = best;
+    for (i, &bound) in bound.iter().enumerate() {
+        if bound <= best {
             continue;
         }
         #[cfg(test)]
         tests::EVALUATED.with(|n| n.set(n.get() + 1));
-        let sub = |x| sub_block(x, first);
+        let sub = |x| sub_block(x, i * SUB);
         best = kernel2([sub(g[0]), sub(g[1])], [sub(cos), sub(sin)], v, abs, best);
     }
     best
@@ -198,7 +265,7 @@ fn kernel2<const L: usize>(
 
 #[cfg(test)]
 mod tests {
-    use super::{BLOCK, Bounds, SUBS, block2, kernel2};
+    use super::{BLOCK, Bounds, SUB, SUBS, block2, ends, kernel2, rows2};
     use crate::evaluate::fast_transient::exp2;
     use sulky_system::linalg::Dense;
 
@@ -265,9 +332,24 @@ mod tests {
                 al,
                 be,
             ];
+            // `rows2` writes the same rows, and each sub-block's largest squared norm.
+            let (mut r0, mut r1) = ([0.0; BLOCK], [0.0; BLOCK]);
+            let p = [phi[(0, 0)], phi[(0, 1)], phi[(1, 0)], phi[(1, 1)]];
+            let gamma2 = rows2([g0[0], g1[0]], p, &mut r0, &mut r1);
+            for j in 0..BLOCK {
+                assert_eq!(r0[j].to_bits(), g0[j].to_bits());
+                assert_eq!(r1[j].to_bits(), g1[j].to_bits());
+                let size = g0[j] * g0[j] + g1[j] * g1[j];
+                assert!(size <= gamma2[j / SUB]);
+            }
+            for i in 0..SUBS {
+                let sizes = (i * SUB..(i + 1) * SUB).map(|j| g0[j] * g0[j] + g1[j] * g1[j]);
+                assert_eq!(gamma2[i].to_bits(), sizes.fold(0.0, f64::max).to_bits());
+            }
             let g = [block(&g0), block(&g1)];
             let waves = [block(&cos), block(&sin)];
-            let bounds = Bounds::new(g, [al, be], omega);
+            let ends: [f64; super::ENDS] = ends(&cos, &sin).try_into().unwrap();
+            let bounds = Bounds::new(gamma2, [al, be], omega);
             for abs in [false, true] {
                 let all = kernel2(g, waves, v, abs, f64::NEG_INFINITY);
                 let mut bests = vec![f64::NEG_INFINITY, all, 0.5 * all, 2.0 * all, -all];
@@ -280,7 +362,7 @@ mod tests {
                 for best in bests {
                     let want = kernel2(g, waves, v, abs, best);
                     let before = EVALUATED.with(std::cell::Cell::get);
-                    let got = block2(g, waves, v, abs, &bounds, best);
+                    let got = block2(g, waves, &ends, v, abs, &bounds, best);
                     let evaluated = EVALUATED.with(std::cell::Cell::get) - before;
                     assert_eq!(
                         got.to_bits(),
