@@ -29,6 +29,10 @@
 //! over could not have changed the maximum. Once the transient has decayed, only the few
 //! points near each crest of the steady oscillation are evaluated.
 //!
+//! An `rms` needs no point either where the system is small: its sum of squares over the grid
+//! is a quadratic form in the start state of the transient and the forcing's phases, which
+//! doubling gives in O(log points) small products ([`square_sum`]), to rounding.
+//!
 //! A case this does not cover (a singular mass matrix, an undamped resonance, a constant
 //! force on a coordinate with no restoring force, a forcing ramp) is handed back to the
 //! general simulation.
@@ -46,6 +50,7 @@ use sulky_system::linalg::{Dense, Lu};
 use super::fast_amplitude::Family;
 use walk::{Bounds, ENDS, SUB, SUBS, Walk2};
 
+mod square_sum;
 mod walk;
 
 /// A metric part that is linear in the state: g·[q, q'] + g₀, its absolute value (`peak`
@@ -119,6 +124,8 @@ pub(crate) struct Transient {
     /// cos ω_j t_k and sin ω_j t_k, `[j][k]` (shared by the evaluator's clones).
     cos: std::sync::Arc<[Vec<f64>]>,
     sin: std::sync::Arc<[Vec<f64>]>,
+    /// ω_j·h per forcing frequency, the phase step of [`square_sum`].
+    phase_steps: Vec<f64>,
     /// The forcing frequency of the two-state, one-frequency walk, when a sub-block of
     /// [`SUB`] points spans less than half its period so that it can be passed over by its
     /// bounds ([`Walk2`]); None: every point is evaluated.
@@ -196,6 +203,7 @@ impl Transient {
             parts,
             cos,
             sin,
+            phase_steps: frequencies.iter().map(|w| w * h).collect(),
             omega,
             ends,
             arch: pulp::Arch::new(),
@@ -413,6 +421,19 @@ impl Transient {
     fn step(&self, p: &Prepared, w: &mut Work) -> Option<smallvec::SmallVec<[f64; 4]>> {
         let r = p.s.len();
         let parts = self.parts.len();
+        // An `rms` part's sum of squares is a closed form ([`square_sum`]) where the augmented
+        // system is small; when every part's is, no point is visited.
+        let small = square_sum::size(r, self.cos.len()) <= square_sum::LARGEST;
+        let closed = |o: usize| self.parts[o].rms && small;
+        if (0..parts).all(closed) {
+            let mut acc = std::mem::take(&mut w.acc);
+            acc.clear();
+            acc.resize(parts, Accumulator::default());
+            let done = self.closed_forms(p, &mut acc, closed);
+            let values = done.map(|()| self.finish(&acc));
+            w.acc = acc;
+            return values;
+        }
         // rows[o][s][j] = (g_S Φ^j)_s.
         w.rows.resize(parts * r * BLOCK, 0.0);
         w.row.resize(r, 0.0);
@@ -475,13 +496,14 @@ impl Transient {
         acc.resize(parts, Accumulator::default());
         w.e.clear();
         w.e.extend_from_slice(&p.e0);
-        // The whole blocks inside the window, [lo, hi) counted in blocks, are walked in one
-        // fused pass per part wherever the case has two states and one frequency (the
-        // common case), and a block at a time for every other part and block.
+        // The other parts' whole blocks inside the window, [lo, hi) counted in blocks, are
+        // walked in one fused pass per part wherever the case has two states and one frequency
+        // (the common case), and a block at a time for every other part and block.
         let fused = |o: usize| r == 2 && self.cos.len() == 1 && !self.parts[o].rms;
+        let alone = |o: usize| !fused(o) && !closed(o);
         let lo = self.first.div_ceil(BLOCK);
         let hi = ((self.steps + 1) / BLOCK).max(lo);
-        self.blocks(p, w, &jump, &mut acc, 0..lo, |_| true);
+        self.blocks(p, w, &jump, &mut acc, 0..lo, |o| !closed(o));
         if lo < hi {
             // The fused walks start from `w.e` and leave it as it is; the other parts' blocks
             // below step it, or the walks' end state replaces it.
@@ -517,18 +539,45 @@ impl Transient {
                 a.count += (hi - lo) * BLOCK;
                 end = Some(e);
             }
-            if (0..parts).all(fused) {
-                if let Some(e) = end {
-                    w.e.copy_from_slice(&e);
-                }
-            } else {
-                self.blocks(p, w, &jump, &mut acc, lo..hi, |o| !fused(o));
+            match end {
+                Some(e) if !(0..parts).any(alone) => w.e.copy_from_slice(&e),
+                _ => self.blocks(p, w, &jump, &mut acc, lo..hi, alone),
             }
         }
-        self.blocks(p, w, &jump, &mut acc, hi..self.steps / BLOCK + 1, |_| true);
-        let values = self.finish(&acc);
+        self.blocks(p, w, &jump, &mut acc, hi..self.steps / BLOCK + 1, |o| {
+            !closed(o)
+        });
+        let done = self.closed_forms(p, &mut acc, closed);
+        let values = done.map(|()| self.finish(&acc));
         (w.jump, w.square, w.acc) = (jump, square, acc);
-        w.e.iter().all(|v| v.is_finite()).then_some(values)
+        values.filter(|_| w.e.iter().all(|v| v.is_finite()))
+    }
+
+    /// The sums of squares of the parts `closed` takes, in closed form ([`square_sum`]), into
+    /// `acc`; None when one overflows (the general simulation reports it).
+    fn closed_forms(
+        &self,
+        p: &Prepared,
+        acc: &mut [Accumulator],
+        closed: impl Fn(usize) -> bool,
+    ) -> Option<()> {
+        let count = self.steps + 1 - self.first;
+        for (o, a) in acc.iter_mut().enumerate().filter(|(o, _)| closed(*o)) {
+            let part = square_sum::Part {
+                g: &p.g[o],
+                constant: p.constant[o],
+                cos: &p.cos[o],
+                sin: &p.sin[o],
+            };
+            let (e0, first) = (&p.e0, self.first);
+            let squares =
+                square_sum::square_sum(&p.phi, e0, &self.phase_steps, &part, first, count)?;
+            if !squares.is_finite() {
+                return None;
+            }
+            (a.squares, a.count) = (squares, count);
+        }
+        Some(())
     }
 
     /// The blocks `range` (counted in blocks) for the parts `which` takes, one block at a
