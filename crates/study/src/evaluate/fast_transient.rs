@@ -570,8 +570,9 @@ impl Transient {
                 sin: &p.sin[o],
             };
             let (e0, first) = (&p.e0, self.first);
+            let steps = &self.phase_steps;
             let squares =
-                square_sum::square_sum(&p.phi, e0, &self.phase_steps, &part, first, count)?;
+                square_sum::square_sum(self.arch, &p.phi, e0, steps, &part, first, count)?;
             if !squares.is_finite() {
                 return None;
             }

@@ -42,8 +42,10 @@ pub(super) fn size(states: usize, frequencies: usize) -> usize {
 
 /// Σ y_k² over the `count` output points from `first` on, for the transient Φ (on S, from
 /// `e0`) and the forcing frequencies' phase steps `steps[j]` = ω_j·Δt; None when the augmented
-/// system is larger than [`LARGEST`].
+/// system is larger than [`LARGEST`]. Run on the widest instruction set `arch` has (the same
+/// operations in the same order on each, so the same bits).
 pub(super) fn square_sum(
+    arch: pulp::Arch,
     phi: &Dense,
     e0: &[f64],
     steps: &[f64],
@@ -51,24 +53,60 @@ pub(super) fn square_sum(
     first: usize,
     count: usize,
 ) -> Option<f64> {
-    // Fixed sizes, so that the products unroll; above 8 padded to 16 with states that stay 0.
-    Some(match size(e0.len(), steps.len()) {
-        1 => fixed::<1>(phi, e0, steps, part, first, count),
-        2 => fixed::<2>(phi, e0, steps, part, first, count),
-        3 => fixed::<3>(phi, e0, steps, part, first, count),
-        4 => fixed::<4>(phi, e0, steps, part, first, count),
-        5 => fixed::<5>(phi, e0, steps, part, first, count),
-        6 => fixed::<6>(phi, e0, steps, part, first, count),
-        7 => fixed::<7>(phi, e0, steps, part, first, count),
-        8 => fixed::<8>(phi, e0, steps, part, first, count),
-        ..=LARGEST => fixed::<LARGEST>(phi, e0, steps, part, first, count),
-        _ => return None,
+    arch.dispatch(Job {
+        phi,
+        e0,
+        steps,
+        part,
+        first,
+        count,
     })
+}
+
+/// The arguments of [`square_sum`], as a pulp operation.
+struct Job<'a> {
+    phi: &'a Dense,
+    e0: &'a [f64],
+    steps: &'a [f64],
+    part: &'a Part<'a>,
+    first: usize,
+    count: usize,
+}
+
+impl pulp::WithSimd for Job<'_> {
+    type Output = Option<f64>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Option<f64> {
+        let Job {
+            phi,
+            e0,
+            steps,
+            part,
+            first,
+            count,
+        } = self;
+        // Fixed sizes, so that the products unroll; above 8 padded to 16 with states that
+        // stay 0.
+        Some(match size(e0.len(), steps.len()) {
+            1 => fixed::<1>(phi, e0, steps, part, first, count),
+            2 => fixed::<2>(phi, e0, steps, part, first, count),
+            3 => fixed::<3>(phi, e0, steps, part, first, count),
+            4 => fixed::<4>(phi, e0, steps, part, first, count),
+            5 => fixed::<5>(phi, e0, steps, part, first, count),
+            6 => fixed::<6>(phi, e0, steps, part, first, count),
+            7 => fixed::<7>(phi, e0, steps, part, first, count),
+            8 => fixed::<8>(phi, e0, steps, part, first, count),
+            ..=LARGEST => fixed::<LARGEST>(phi, e0, steps, part, first, count),
+            _ => return None,
+        })
+    }
 }
 
 type Square<const D: usize> = [[f64; D]; D];
 
 /// [`square_sum`] in a D × D augmented system (d ≤ D; the rest is zero).
+#[inline(always)]
 fn fixed<const D: usize>(
     phi: &Dense,
     e0: &[f64],
@@ -127,10 +165,12 @@ fn fixed<const D: usize>(
     z.iter().zip(&sz).map(|(a, b)| a * b).sum()
 }
 
+#[inline(always)]
 fn identity<const D: usize>() -> Square<D> {
     std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
 }
 
+#[inline(always)]
 fn mul<const D: usize>(a: &Square<D>, b: &Square<D>) -> Square<D> {
     let mut out = [[0.0; D]; D];
     for (row, a_row) in out.iter_mut().zip(a) {
@@ -143,11 +183,13 @@ fn mul<const D: usize>(a: &Square<D>, b: &Square<D>) -> Square<D> {
     out
 }
 
+#[inline(always)]
 fn apply<const D: usize>(a: &Square<D>, x: &[f64; D]) -> [f64; D] {
     std::array::from_fn(|i| a[i].iter().zip(x).map(|(a, x)| a * x).sum())
 }
 
 /// a^m by squaring.
+#[inline(always)]
 fn power<const D: usize>(a: &Square<D>, m: usize) -> Square<D> {
     let (mut out, mut x, mut m) = (identity::<D>(), *a, m);
     while m > 0 {
@@ -254,7 +296,8 @@ mod tests {
                 cos: &cos,
                 sin: &sin,
             };
-            let got = square_sum(&phi, &e0, &steps, &part, first, count).unwrap();
+            let arch = pulp::Arch::new();
+            let got = square_sum(arch, &phi, &e0, &steps, &part, first, count).unwrap();
             // An undamped oscillation's phase after k steps is known to about k·ε (its step is
             // a rounded number), the reference's and the closed form's alike.
             let error = ((got - want) / want).abs() / ((first + count) as f64 * f64::EPSILON);
