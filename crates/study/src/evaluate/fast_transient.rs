@@ -42,65 +42,17 @@
     reason = "matrix and lane arithmetic reads clearest with explicit indices"
 )]
 
-use sulky_expr::{Expr, Func, Leaf, Node, Pool};
 use sulky_modal::c64;
 use sulky_system::linalg::complex::ComplexLu;
 use sulky_system::linalg::{Dense, Lu};
 
 use super::fast_amplitude::Family;
+pub(crate) use linear::{LinearPart, linear_part};
 use walk::{Bounds, ENDS, SUB, SUBS, Walk2};
 
+mod linear;
 mod square_sum;
 mod walk;
-
-/// A metric part that is linear in the state: g·[q, q'] + g₀, its absolute value (`peak`
-/// only), reduced by maximum or root mean square.
-#[derive(Clone, Debug)]
-pub(crate) struct LinearPart {
-    g: Vec<f64>,
-    g0: f64,
-    abs: bool,
-    rms: bool,
-}
-
-/// `e` (a pool expression over [q, q', parameters], every parameter but the swept ones already
-/// substituted) as a linear part; None when it is not g·[q, q'] + g₀ with numeric g and g₀
-/// (or that inside one `abs`).
-pub(crate) fn linear_part(
-    pool: &mut Pool,
-    e: Expr,
-    states: &[Leaf],
-    rms: bool,
-) -> Option<LinearPart> {
-    let (inner, abs) = match pool.node(e) {
-        Node::Call(Func::Abs, args) if !rms => (args[0], true),
-        _ => (e, false),
-    };
-    let grads = pool.gradient(inner, states);
-    let g = grads
-        .iter()
-        .map(|&d| pool.as_num(d))
-        .collect::<Option<Vec<f64>>>()?;
-    let zero = pool.num(0.0);
-    let mut at_rest = std::collections::HashMap::new();
-    for &l in states {
-        let s = pool.leaf(l);
-        at_rest.insert(s, zero);
-    }
-    let g0 = pool.substitute(inner, &at_rest);
-    let g0 = pool.as_num(g0)?;
-    // Linear exactly: L − g·x − g₀ must vanish identically.
-    let mut terms = vec![inner];
-    for (&gi, &l) in g.iter().zip(states) {
-        let x = pool.leaf(l);
-        let c = pool.num(-gi);
-        terms.push(pool.mul(vec![c, x]));
-    }
-    terms.push(pool.num(-g0));
-    let rest = pool.add(terms);
-    pool.is_num(rest, 0.0)
-        .then_some(LinearPart { g, g0, abs, rms })
-}
 
 /// What became of one case.
 pub(crate) enum Outcome {
@@ -837,6 +789,16 @@ fn exp2_into(b: &Dense, out: &mut Dense) {
     out[(1, 1)] = es * (ch - sh * d);
     out[(0, 1)] = es * sh * b[(0, 1)];
     out[(1, 0)] = es * sh * b[(1, 0)];
+}
+
+/// A uniform number in [0, 1) (splitmix64), for the tests of this module's parts.
+#[cfg(test)]
+pub(crate) fn uniform(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    (z ^ (z >> 31)) as f64 / 2f64.powi(64)
 }
 
 /// [`exp2_into`] into a new matrix.

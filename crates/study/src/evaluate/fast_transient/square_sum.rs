@@ -78,26 +78,18 @@ impl pulp::WithSimd for Job<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Option<f64> {
-        let Job {
-            phi,
-            e0,
-            steps,
-            part,
-            first,
-            count,
-        } = self;
         // Fixed sizes, so that the products unroll; above 8 padded to 16 with states that
         // stay 0.
-        Some(match size(e0.len(), steps.len()) {
-            1 => fixed::<1>(phi, e0, steps, part, first, count),
-            2 => fixed::<2>(phi, e0, steps, part, first, count),
-            3 => fixed::<3>(phi, e0, steps, part, first, count),
-            4 => fixed::<4>(phi, e0, steps, part, first, count),
-            5 => fixed::<5>(phi, e0, steps, part, first, count),
-            6 => fixed::<6>(phi, e0, steps, part, first, count),
-            7 => fixed::<7>(phi, e0, steps, part, first, count),
-            8 => fixed::<8>(phi, e0, steps, part, first, count),
-            ..=LARGEST => fixed::<LARGEST>(phi, e0, steps, part, first, count),
+        Some(match size(self.e0.len(), self.steps.len()) {
+            1 => fixed::<1>(&self),
+            2 => fixed::<2>(&self),
+            3 => fixed::<3>(&self),
+            4 => fixed::<4>(&self),
+            5 => fixed::<5>(&self),
+            6 => fixed::<6>(&self),
+            7 => fixed::<7>(&self),
+            8 => fixed::<8>(&self),
+            ..=LARGEST => fixed::<LARGEST>(&self),
             _ => return None,
         })
     }
@@ -107,14 +99,15 @@ type Square<const D: usize> = [[f64; D]; D];
 
 /// [`square_sum`] in a D × D augmented system (d ≤ D; the rest is zero).
 #[inline(always)]
-fn fixed<const D: usize>(
-    phi: &Dense,
-    e0: &[f64],
-    steps: &[f64],
-    part: &Part<'_>,
-    first: usize,
-    count: usize,
-) -> f64 {
+fn fixed<const D: usize>(job: &Job<'_>) -> f64 {
+    let &Job {
+        phi,
+        e0,
+        steps,
+        part,
+        first,
+        count,
+    } = job;
     let r = e0.len();
     // A = blockdiag(Φ, R(ω₁Δt), …, 1), z₀ = [e0, 1, 0, …, 1], h = [g_S, α₁, β₁, …, c₀].
     let mut a = [[0.0; D]; D];
@@ -207,16 +200,8 @@ fn power<const D: usize>(a: &Square<D>, m: usize) -> Square<D> {
 #[cfg(test)]
 mod tests {
     use super::{Part, square_sum};
+    use crate::evaluate::fast_transient::uniform;
     use sulky_system::linalg::Dense;
-
-    /// A uniform number in [0, 1) (splitmix64).
-    fn uniform(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    }
 
     /// The closed form against a reference sum: each point from e^{kAΔt} e₀ (an exponential
     /// every 64 points, stepped by Φ in between) and the sinusoids evaluated directly, the

@@ -266,21 +266,12 @@ fn kernel2<const L: usize>(
 #[cfg(test)]
 mod tests {
     use super::{BLOCK, Bounds, SUB, SUBS, block2, ends, kernel2, rows2};
-    use crate::evaluate::fast_transient::exp2;
+    use crate::evaluate::fast_transient::{exp2, uniform};
     use sulky_system::linalg::Dense;
 
     thread_local! {
         /// Sub-blocks [`block2`] evaluated on this thread.
         pub(super) static EVALUATED: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-    }
-
-    /// A uniform number in [0, 1) (splitmix64).
-    fn uniform(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
     }
 
     /// Passing over what the bounds exclude changes no maximum, to the bit: on random blocks
