@@ -515,16 +515,20 @@ impl Transient {
     ) -> Option<()> {
         let count = self.steps + 1 - self.first;
         for (o, a) in acc.iter_mut().enumerate().filter(|(o, _)| closed(*o)) {
-            let part = square_sum::Part {
-                g: &p.g[o],
-                constant: p.constant[o],
-                cos: &p.cos[o],
-                sin: &p.sin[o],
+            let job = square_sum::Job {
+                phi: &p.phi,
+                e0: &p.e0,
+                steps: &self.phase_steps,
+                part: square_sum::Part {
+                    g: &p.g[o],
+                    constant: p.constant[o],
+                    cos: &p.cos[o],
+                    sin: &p.sin[o],
+                },
+                first: self.first,
+                count,
             };
-            let (e0, first) = (&p.e0, self.first);
-            let steps = &self.phase_steps;
-            let squares =
-                square_sum::square_sum(self.arch, &p.phi, e0, steps, &part, first, count)?;
+            let squares = square_sum::square_sum(self.arch, job)?;
             if !squares.is_finite() {
                 return None;
             }

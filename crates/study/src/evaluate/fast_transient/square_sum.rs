@@ -41,36 +41,21 @@ pub(super) fn size(states: usize, frequencies: usize) -> usize {
 }
 
 /// Σ y_k² over the `count` output points from `first` on, for the transient Φ (on S, from
-/// `e0`) and the forcing frequencies' phase steps `steps[j]` = ω_j·Δt; None when the augmented
-/// system is larger than [`LARGEST`]. Run on the widest instruction set `arch` has (the same
-/// operations in the same order on each, so the same bits).
-pub(super) fn square_sum(
-    arch: pulp::Arch,
-    phi: &Dense,
-    e0: &[f64],
-    steps: &[f64],
-    part: &Part<'_>,
-    first: usize,
-    count: usize,
-) -> Option<f64> {
-    arch.dispatch(Job {
-        phi,
-        e0,
-        steps,
-        part,
-        first,
-        count,
-    })
+/// `e0`) and the forcing frequencies' phase steps `steps[j]` = ω_j·Δt.
+pub(super) struct Job<'a> {
+    pub(super) phi: &'a Dense,
+    pub(super) e0: &'a [f64],
+    pub(super) steps: &'a [f64],
+    pub(super) part: Part<'a>,
+    pub(super) first: usize,
+    pub(super) count: usize,
 }
 
-/// The arguments of [`square_sum`], as a pulp operation.
-struct Job<'a> {
-    phi: &'a Dense,
-    e0: &'a [f64],
-    steps: &'a [f64],
-    part: &'a Part<'a>,
-    first: usize,
-    count: usize,
+/// The sum of `job`; None when the augmented system is larger than [`LARGEST`]. Run on the
+/// widest instruction set `arch` has (the same operations in the same order on each, so the
+/// same bits).
+pub(super) fn square_sum(arch: pulp::Arch, job: Job<'_>) -> Option<f64> {
+    arch.dispatch(job)
 }
 
 impl pulp::WithSimd for Job<'_> {
@@ -100,14 +85,7 @@ type Square<const D: usize> = [[f64; D]; D];
 /// [`square_sum`] in a D × D augmented system (d ≤ D; the rest is zero).
 #[inline(always)]
 fn fixed<const D: usize>(job: &Job<'_>) -> f64 {
-    let &Job {
-        phi,
-        e0,
-        steps,
-        part,
-        first,
-        count,
-    } = job;
+    let (phi, e0, part, count) = (job.phi, job.e0, &job.part, job.count);
     let r = e0.len();
     // A = blockdiag(Φ, R(ω₁Δt), …, 1), z₀ = [e0, 1, 0, …, 1], h = [g_S, α₁, β₁, …, c₀].
     let mut a = [[0.0; D]; D];
@@ -118,18 +96,18 @@ fn fixed<const D: usize>(job: &Job<'_>) -> f64 {
         }
         (z[i], h[i]) = (e0[i], part.g[i]);
     }
-    for (j, &step) in steps.iter().enumerate() {
+    for (j, &step) in job.steps.iter().enumerate() {
         let (s, c) = step.sin_cos();
         let at = r + 2 * j;
         (a[at][at], a[at][at + 1], a[at + 1][at], a[at + 1][at + 1]) = (c, -s, s, c);
         (z[at], z[at + 1]) = (1.0, 0.0);
         (h[at], h[at + 1]) = (part.cos[j], part.sin[j]);
     }
-    let last = r + 2 * steps.len();
+    let last = r + 2 * job.steps.len();
     (a[last][last], z[last], h[last]) = (1.0, 1.0, part.constant);
 
     // w = A^first z₀, by squaring.
-    let z = apply(&power(&a, first), &z);
+    let z = apply(&power(&a, job.first), &z);
     // S_count and P = A^N, from the most significant bit of count down.
     let mut sum = [[0.0; D]; D];
     let mut p = identity::<D>();
@@ -199,7 +177,7 @@ fn power<const D: usize>(a: &Square<D>, m: usize) -> Square<D> {
 
 #[cfg(test)]
 mod tests {
-    use super::{Part, square_sum};
+    use super::{Job, Part, square_sum};
     use crate::evaluate::fast_transient::uniform;
     use sulky_system::linalg::Dense;
 
@@ -282,7 +260,15 @@ mod tests {
                 sin: &sin,
             };
             let arch = pulp::Arch::new();
-            let got = square_sum(arch, &phi, &e0, &steps, &part, first, count).unwrap();
+            let job = Job {
+                phi: &phi,
+                e0: &e0,
+                steps: &steps,
+                part,
+                first,
+                count,
+            };
+            let got = square_sum(arch, job).unwrap();
             // An undamped oscillation's phase after k steps is known to about k·ε (its step is
             // a rounded number), the reference's and the closed form's alike.
             let error = ((got - want) / want).abs() / ((first + count) as f64 * f64::EPSILON);
