@@ -104,7 +104,31 @@ pub trait Stepper {
     fn rewind(&mut self) -> bool {
         false
     }
+
+    /// Takes up to `limit` steps toward `t_end` without returning to the driver between them,
+    /// appending each step's end time to `times` and its state to `states`: what the driver's
+    /// loop does with [`Output::Steps`], for a method whose steps read nothing of the system
+    /// (the exact method's fixed-size step). It stops after a step whose state is not finite,
+    /// without appending it, so that the driver reports it. Returns the steps taken: 0, having
+    /// changed nothing, when the method has no such path (the default) or its next step needs
+    /// [`Stepper::step`] (a shorter last step).
+    fn steps_into(
+        &mut self,
+        t_end: f64,
+        limit: u64,
+        times: &mut Vec<f64>,
+        states: &mut Vec<f64>,
+    ) -> u64 {
+        let _ = (t_end, limit, times, states);
+        0
+    }
 }
+
+/// The most points of the growth fit ([`growth_note`]).
+const GROWTH_POINTS: usize = 1024;
+
+/// The most steps [`Stepper::steps_into`] takes between two calls of the driver's `progress`.
+const STEPS_PER_CALL: u64 = 4096;
 
 /// The result of a solve.
 #[derive(Clone, Debug, PartialEq)]
@@ -233,17 +257,28 @@ fn steps(
     let mut next_grid = 1u64;
     // Where the current steps must end: t_end, or a switch that a step crossed.
     let mut stop = options.t_end;
+    // Output at every step with no switch to look for: a method may take many steps at once.
+    let batched = switching.is_none() && options.output == Output::Steps;
     while method.t() < options.t_end {
+        if batched {
+            // Within the budget: the step that exceeds it is a single step below, reported
+            // before its row is written.
+            let limit = options.max_steps.saturating_sub(method.stats().steps);
+            let taken = method.steps_into(
+                options.t_end,
+                limit.min(STEPS_PER_CALL),
+                &mut sol.t,
+                &mut sol.y,
+            );
+            if taken > 0 {
+                check_step(sys, method, options)?;
+                progress(method.t());
+                continue;
+            }
+        }
         method.step(sys, stop)?;
         let t = method.t();
-        check_state(sys, method, t)?;
-        if method.stats().steps > options.max_steps {
-            return Err(SolveError::TooManySteps {
-                t,
-                h: t - method.t_prev(),
-                steps: method.stats().steps,
-            });
-        }
+        check_step(sys, method, options)?;
         if let Some(sw) = switching.as_deref_mut()
             && let Verdict::RetakeTo(t_switch) = sw.after_step(method, sys)?
         {
@@ -342,8 +377,9 @@ fn check_options(o: &Options, n: usize, y0: &[f64]) -> Result<(), SolveError> {
     }
 }
 
-fn check_state(sys: &dyn System, method: &dyn Stepper, t: f64) -> Result<(), SolveError> {
-    let y = method.y();
+/// After a step: its state is finite and the step budget not exceeded.
+fn check_step(sys: &dyn System, method: &dyn Stepper, options: &Options) -> Result<(), SolveError> {
+    let (t, y) = (method.t(), method.y());
     if let Some(i) = y.iter().position(|v| !v.is_finite()) {
         return Err(SolveError::NonFinite {
             t,
@@ -353,52 +389,64 @@ fn check_state(sys: &dyn System, method: &dyn Stepper, t: f64) -> Result<(), Sol
             hint: String::new(),
         });
     }
+    let steps = method.stats().steps;
+    if steps > options.max_steps {
+        return Err(SolveError::TooManySteps {
+            t,
+            h: t - method.t_prev(),
+            steps,
+        });
+    }
     Ok(())
 }
 
 /// A sentence when the state grew without bound over the run (by more than 10³): the running
 /// maximum of log‖y‖ over the second half of the output is fitted against t (exponential
 /// growth, an unstable mode) and against log t (polynomial growth, secular drift of a
-/// coordinate with no restoring force); the better fit, when good, is reported.
+/// coordinate with no restoring force); the better fit, when good, is reported. The fit takes
+/// the running maximum at up to [`GROWTH_POINTS`] evenly spaced rows; the maximum itself sees
+/// every row.
 fn growth_note(sol: &Solution) -> Option<String> {
     let m = sol.t.len();
     if m < 8 {
         return None;
     }
-    let norm = |k: usize| sol.state(k).iter().map(|v| v * v).sum::<f64>().sqrt();
-    let first = (0..m).map(norm).find(|&v| v > 0.0)?;
-    let last = norm(m - 1);
-    if last.is_nan() || last <= 1e3 * first {
+    // ‖y‖², so that a row costs no square root; a logarithm is taken only per fitted point.
+    let squared = |k: usize| sol.state(k).iter().map(|v| v * v).sum::<f64>();
+    let first = (0..m).map(squared).find(|&v| v > 0.0)?;
+    let last = squared(m - 1);
+    if last.is_nan() || last <= 1e6 * first {
         return None;
     }
-    let mut points = Vec::with_capacity(m / 2 + 1);
-    // The running maximum and its logarithm, taken again only when the maximum moves.
-    let (mut peak, mut log_peak): (f64, f64) = (0.0, f64::NEG_INFINITY);
-    for k in m / 2..m {
-        let size = norm(k);
-        if size > peak {
-            peak = size;
-            log_peak = peak.ln();
+    let half = m / 2;
+    let stride = (m - half).div_ceil(GROWTH_POINTS);
+    let mut points = Vec::with_capacity(GROWTH_POINTS);
+    let mut peak: f64 = 0.0;
+    for start in (half..m).step_by(stride) {
+        let end = (start + stride).min(m);
+        for k in start..end {
+            peak = peak.max(squared(k));
         }
-        if peak > 0.0 && sol.t[k] > 0.0 {
-            points.push((sol.t[k], log_peak));
+        let t = sol.t[end - 1];
+        if peak > 0.0 && t > 0.0 {
+            points.push((t, 0.5 * peak.ln()));
         }
     }
+    let growth = (last / first).sqrt();
     let exponential = fit(points.iter().copied())?;
     let power = fit(points.iter().map(|&(t, l)| (t.ln(), l)))?;
     if exponential.1 >= power.1 && exponential.1 >= 0.98 && exponential.0 > 0.0 {
         let rate = exponential.0;
         Some(format!(
             "the solution diverges exponentially: its size grew by a factor of {:.3e} and grows like e^({:.4} t) (doubling every {:.4} s) over the second half of the run; the model is unstable, see `sulky modes`",
-            last / first,
+            growth,
             rate,
             std::f64::consts::LN_2 / rate
         ))
     } else if power.1 >= 0.98 && power.0 > 0.0 {
         Some(format!(
             "the solution grows without bound like t^{:.2} (its size grew by a factor of {:.3e}): secular drift, typically a coordinate with no restoring force under a net force or initial velocity; see `sulky modes`",
-            power.0,
-            last / first
+            power.0, growth
         ))
     } else {
         None
@@ -541,4 +589,60 @@ pub(crate) fn initial_step(
         (0.01 / d1.max(d2)).powf(0.2)
     };
     Ok((100.0 * h0).min(h1).min(h_max))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A solution of two components with the given size at each time.
+    fn sized(t: &[f64], size: impl Fn(f64) -> f64) -> Solution {
+        let y = t
+            .iter()
+            .flat_map(|&t| {
+                let (s, c) = (3.0 * t).sin_cos();
+                [size(t) * s, size(t) * c]
+            })
+            .collect();
+        Solution {
+            method: "test",
+            t: t.to_vec(),
+            y,
+            dim: 2,
+            stats: Stats::default(),
+            notes: Vec::new(),
+        }
+    }
+
+    /// The number after `prefix` in `note`.
+    fn after(note: &str, prefix: &str) -> f64 {
+        let rest = &note[note.find(prefix).unwrap_or_else(|| panic!("{note}")) + prefix.len()..];
+        let end = rest.find([' ', ')']).unwrap_or(rest.len());
+        rest[..end]
+            .parse()
+            .unwrap_or_else(|e| panic!("{note}: {e}"))
+    }
+
+    /// The growth note's rate and power are the ones the size follows, whether the fit takes
+    /// every row of the second half (1,000 rows) or 1,024 of them (a million rows); a size that
+    /// grew by less than 10³ gets no note.
+    #[test]
+    fn the_growth_note_finds_the_rate_and_the_power() {
+        for rows in [1_001, 1_000_001] {
+            let t: Vec<f64> = (0..rows)
+                .map(|k| 10.0 * k as f64 / (rows - 1) as f64)
+                .collect();
+            let rate = after(
+                &growth_note(&sized(&t, |t| 2.0 * (1.7 * t).exp())).unwrap(),
+                "e^(",
+            );
+            assert!((rate - 1.7).abs() < 1e-3, "{rows} rows: rate {rate}");
+            let power = after(
+                &growth_note(&sized(&t, |t| 1e-3 + t.powi(3))).unwrap(),
+                "like t^",
+            );
+            assert!((power - 3.0).abs() < 0.02, "{rows} rows: power {power}");
+            assert_eq!(growth_note(&sized(&t, |t| 1.0 + 90.0 * t)), None);
+        }
+    }
 }

@@ -31,6 +31,12 @@
 use crate::error::SolveError;
 use crate::exact_fixed::{self, FixedStep};
 use crate::expm::expm_checked;
+use crate::rk4::hermite;
+use crate::solve::{Options, Output, Stepper};
+use crate::stats::Stats;
+use sulky_system::Lti;
+use sulky_system::System;
+use sulky_system::linalg::{Dense, Rect, dot};
 
 /// The largest relative disagreement between two computations of a step's exponential
 /// ([`expm_checked`]) that the exact method accepts: a trustworthy step gives about ε times the
@@ -38,12 +44,9 @@ use crate::expm::expm_checked;
 /// 1 ms step, 10⁶ rad per step), and a disagreement this large means rounding already
 /// dominates a single step.
 const EXPM_TRUST: f64 = 1e-8;
-use crate::rk4::hermite;
-use crate::solve::{Options, Output, Stepper};
-use crate::stats::Stats;
-use sulky_system::Lti;
-use sulky_system::System;
-use sulky_system::linalg::{Dense, Rect, dot};
+
+/// The most output rows [`Stepper::steps_into`] reserves room for at once.
+const ROWS_RESERVED: f64 = (1 << 20) as f64;
 
 /// How the input was represented.
 #[derive(Clone, Debug, PartialEq)]
@@ -196,6 +199,24 @@ impl Exact {
         Ok(())
     }
 
+    /// One step to `t_new` in the fixed-size form, s ← Φ s with the system not read, when the
+    /// stepper has it (false, changing nothing, otherwise). Φ must be the step's.
+    fn fixed_step(&mut self, t_new: f64, t_end: f64) -> bool {
+        let (Some(fixed), Some(Hold::Exact(w))) = (self.fixed.as_mut(), &self.hold) else {
+            return false;
+        };
+        self.k += 1;
+        let fresh = exact_fixed::fresh(self.k, t_new, t_end);
+        if fresh {
+            sulky_system::harmonic::basis(w, t_new, &mut self.basis);
+        }
+        fixed.step(fresh.then_some(self.basis.as_slice()));
+        self.t_prev = self.t;
+        self.t = t_new;
+        self.stats.steps += 1;
+        true
+    }
+
     /// B·P and the frequencies from the system's symbolic split of its forcing, when it has
     /// one: the columns are the state equation's coefficients of 1, t, sin ω_j t, cos ω_j t.
     fn split_basis(sys: &mut dyn System, d: usize) -> Option<(Vec<f64>, Rect)> {
@@ -328,19 +349,7 @@ impl Stepper for Exact {
         if h.to_bits() != self.phi_h.to_bits() {
             self.discretise(h)?;
         }
-        if let (Some(fixed), Some(Hold::Exact(w))) = (self.fixed.as_mut(), &self.hold) {
-            // The fixed-size form: s ← Φ s, the system not read.
-            self.k += 1;
-            // φ afresh from the grid time every RESYNC steps and at the end.
-            let fresh =
-                self.k.is_multiple_of(exact_fixed::RESYNC) || t_new.to_bits() == t_end.to_bits();
-            if fresh {
-                sulky_system::harmonic::basis(w, t_new, &mut self.basis);
-            }
-            fixed.step(fresh.then_some(self.basis.as_slice()));
-            self.t_prev = t;
-            self.t = t_new;
-            self.stats.steps += 1;
+        if self.fixed_step(t_new, t_end) {
             return Ok(());
         }
         let d = self.x.len();
@@ -369,6 +378,43 @@ impl Stepper for Exact {
         self.derivative(sys, t_new)?;
         self.stats.steps += 1;
         Ok(())
+    }
+
+    fn steps_into(
+        &mut self,
+        t_end: f64,
+        limit: u64,
+        times: &mut Vec<f64>,
+        states: &mut Vec<f64>,
+    ) -> u64 {
+        let (Some(fixed), Some(Hold::Exact(w))) = (self.fixed.as_mut(), &self.hold) else {
+            return 0;
+        };
+        // Φ is the grid step's (not yet the last, shorter one's).
+        if self.phi_h.to_bits() != self.h.to_bits() {
+            return 0;
+        }
+        // Room for the rows still to come, so that they are written without copying the
+        // rows before them as the output grows (up to a million rows at a time).
+        let rows = ((t_end - self.t) / self.h).ceil().min(ROWS_RESERVED) as usize;
+        times.reserve(rows);
+        states.reserve(rows * fixed.x().len());
+        let mut run = exact_fixed::Run {
+            t0: self.t0,
+            h: self.h,
+            t_end,
+            k: self.k,
+            t: self.t,
+            t_prev: self.t_prev,
+            w,
+            basis: &mut self.basis,
+            times,
+            states,
+        };
+        let taken = fixed.steps_into(&mut run, limit);
+        (self.k, self.t, self.t_prev) = (run.k, run.t, run.t_prev);
+        self.stats.steps += taken;
+        taken
     }
 
     fn t(&self) -> f64 {

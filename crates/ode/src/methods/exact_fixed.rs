@@ -28,6 +28,31 @@ pub(crate) const MAX_AUGMENTED: usize = 32;
 /// order of the rounding of ω·t itself once ω t > 64.
 pub(crate) const RESYNC: u64 = 64;
 
+/// Whether φ is set afresh from the grid time after step `k` ends at `t_new`: every
+/// [`RESYNC`] steps and at the end.
+pub(crate) fn fresh(k: u64, t_new: f64, t_end: f64) -> bool {
+    k.is_multiple_of(RESYNC) || t_new.to_bits() == t_end.to_bits()
+}
+
+/// A run of steps on the grid t0 + k·h ([`FixedStep::steps_into`]): where it stands, which it
+/// advances, and where its rows go.
+pub(crate) struct Run<'a> {
+    /// The grid: its start and step (Φ's), and the end.
+    pub t0: f64,
+    pub h: f64,
+    pub t_end: f64,
+    /// Steps taken, the time reached and the time at the last step's start.
+    pub k: u64,
+    pub t: f64,
+    pub t_prev: f64,
+    /// The forcing's frequencies, and room for the full basis φ(t).
+    pub w: &'a [f64],
+    pub basis: &'a mut [f64],
+    /// The output: each step's end time, and its state.
+    pub times: &'a mut Vec<f64>,
+    pub states: &'a mut Vec<f64>,
+}
+
 /// What the exact stepper needs of a fixed-size step, whatever its N.
 pub(crate) trait FixedStep: std::fmt::Debug + Send {
     /// The augmented state's length before padding.
@@ -39,6 +64,11 @@ pub(crate) trait FixedStep: std::fmt::Debug + Send {
     /// One step: s ← Φ s; then, when `basis` is given (φ at the new time, the full basis),
     /// φ is replaced by it.
     fn step(&mut self, basis: Option<&[f64]>);
+    /// Up to `limit` steps of length `run.h` along the grid, as many calls of `step` with φ
+    /// set afresh where [`fresh`] says, each step's time and state appended to the rows. It
+    /// stops before a step of another length (the last, shorter one) and after a step whose
+    /// state is not finite, that state not appended. Returns the steps taken.
+    fn steps_into(&mut self, run: &mut Run<'_>, limit: u64) -> u64;
     /// The state x at the last step's end.
     fn x(&self) -> &[f64];
     /// The Hermite interpolant of the last step [t0, t1] at t, from the states and the
@@ -115,6 +145,48 @@ impl<const N: usize> pulp::WithSimd for Times<'_, N> {
     }
 }
 
+/// [`FixedStep::steps_into`] as a pulp operation: the whole run is compiled for each
+/// instruction set, so a step's product is inline in the loop.
+struct Steps<'a, 'r, const N: usize> {
+    small: &'a mut Small<N>,
+    run: &'a mut Run<'r>,
+    limit: u64,
+}
+
+impl<const N: usize> pulp::WithSimd for Steps<'_, '_, N> {
+    type Output = u64;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> u64 {
+        let Steps { small, run, limit } = self;
+        let d = small.d;
+        let mut taken = 0;
+        while taken < limit && run.t < run.t_end {
+            let (t_new, h) = crate::solve::next_grid_time(run.t0, run.h, run.k, run.t, run.t_end);
+            if h.to_bits() != run.h.to_bits() {
+                break;
+            }
+            run.k += 1;
+            small.s_prev = small.s;
+            small.s = times(&small.phi, &small.s_prev);
+            if fresh(run.k, t_new, run.t_end) {
+                sulky_system::harmonic::basis(run.w, t_new, run.basis);
+                small.set_basis(run.basis);
+            }
+            run.t_prev = run.t;
+            run.t = t_new;
+            taken += 1;
+            let x = &small.s[..d];
+            if !x.iter().all(|v| v.is_finite()) {
+                break;
+            }
+            run.times.push(t_new);
+            run.states.extend(x.iter().copied());
+        }
+        taken
+    }
+}
+
 /// m·v for m stored by columns: each row's sum is in the order of the columns, as a dot
 /// product by rows would add it, but the rows go side by side (SIMD lanes).
 #[inline(always)]
@@ -156,6 +228,13 @@ impl<const N: usize> Small<N> {
         self.arch.dispatch(Times { m, v })
     }
 
+    /// φ's kept entries of s from the full basis.
+    fn set_basis(&mut self, basis: &[f64]) {
+        for (k, &j) in self.kept.iter().enumerate() {
+            self.s[self.d + k] = basis[j];
+        }
+    }
+
     /// Index into the full augmented state of s's entry `i`.
     fn full(&self, i: usize) -> usize {
         if i < self.d {
@@ -194,10 +273,17 @@ impl<const N: usize> FixedStep for Small<N> {
         self.s_prev = self.s;
         self.s = self.times(&self.phi, &self.s_prev);
         if let Some(basis) = basis {
-            for (k, &j) in self.kept.iter().enumerate() {
-                self.s[self.d + k] = basis[j];
-            }
+            self.set_basis(basis);
         }
+    }
+
+    fn steps_into(&mut self, run: &mut Run<'_>, limit: u64) -> u64 {
+        let arch = self.arch;
+        arch.dispatch(Steps {
+            small: self,
+            run,
+            limit,
+        })
     }
 
     fn x(&self) -> &[f64] {

@@ -470,3 +470,75 @@ fn exact_fixed_step_carries_a_constant_and_a_ramp() {
         .fold(0.0, f64::max);
     assert!(worst < 1e-11, "{worst:e}");
 }
+
+/// With output at every step, the exact method's fixed-size step takes its steps many at a
+/// time (`Stepper::steps_into`, no return to the driver between them); with output on a grid
+/// it takes them one by one. On the same grid both give the same rows to the bit, and stop the
+/// same way: at the step budget, and at a state that overflows.
+#[test]
+fn exact_steps_taken_many_at_a_time_are_the_single_steps() {
+    let rows = |sol: &sulky_ode::Solution| {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        (bits(&sol.t), bits(&sol.y))
+    };
+    let outcome = |mech: &mut Mechanical, o: Options| {
+        let mut m = sulky_ode::exact::Exact::new();
+        let y0 = mech.initial_state();
+        let (sol, failure) = sulky_ode::solve_partial(&mut m, mech, &y0, &o, &mut |_| {});
+        assert!(m.fixed_size().is_some());
+        (rows(&sol), sol.stats.steps, failure.map(|e| e.to_string()))
+    };
+    let both = |mech: &mut Mechanical, o: Options| {
+        let dt = o.dt.unwrap();
+        let at_once = outcome(mech, o);
+        let single = outcome(
+            mech,
+            Options {
+                output: Output::Every(dt),
+                ..o
+            },
+        );
+        assert_eq!(at_once, single);
+        at_once
+    };
+    let (mut mech, _) = common::mechanical("examples/sdof.yaml");
+    // 20,001 steps (more than one call's 4,096), the last one shorter.
+    let o = Options {
+        t_end: 20.0005,
+        dt: Some(1e-3),
+        output: Output::Steps,
+        ..Options::default()
+    };
+    let ((t, _), steps, failure) = both(&mut mech, o);
+    assert_eq!((t.len(), steps, failure), (20_002, 20_001, None));
+    // The budget: the step past it is reported, its row not written.
+    let ((t, _), steps, failure) = both(
+        &mut mech,
+        Options {
+            max_steps: 5_000,
+            ..o
+        },
+    );
+    assert_eq!((t.len(), steps), (5_001, 5_001));
+    assert!(failure.unwrap().contains("gave up after 5001 steps"));
+    // A state that overflows (x'' = 10⁶ x grows by e^1000 in a second): the solve stops at
+    // the first infinite value, its rows the finite ones before it.
+    let mut eqs = common::equations_text(
+        "sulky: 1\nname: runaway\nunits: none\nparameters: {a: 1e6}\n\
+         coordinates:\n  x: {initial: 1, rate: 0}\n\
+         equations:\n  x: x'' = a*x + 0.5*sin(3*t)\n",
+    );
+    let mut runaway = Mechanical::new(&mut eqs).unwrap();
+    let ((t, y), steps, failure) = both(&mut runaway, Options { t_end: 1.0, ..o });
+    let failure = failure.expect("it overflows");
+    assert!(
+        failure.contains("not finite") || failure.contains("inf"),
+        "{failure}"
+    );
+    assert_eq!(
+        t.len() as u64,
+        steps,
+        "the overflowing step's row is not written"
+    );
+    assert!(y.iter().all(|&b| f64::from_bits(b).is_finite()));
+}
