@@ -91,33 +91,48 @@ impl Pool {
     pub fn at_zero(&mut self, e: Expr, vars: &[Leaf]) -> Expr {
         let zero = self.num(0.0);
         let map: FastMap<Expr, Expr> = vars.iter().map(|&v| (self.leaf(v), zero)).collect();
+        self.substitute_in_terms(e, &map)
+    }
+
+    /// [`Pool::substitute`], with a shortcut for a sum: its terms that vanish (a key that `map`
+    /// sends to 0, a product with such a factor, a sum of such terms) are dropped without
+    /// being rebuilt, most terms of a linear residual when the state is set to 0; the others
+    /// are substituted. The same expression as `substitute`, which would rebuild each such
+    /// term as 0 and drop it from the sum.
+    pub fn substitute_in_terms<S: std::hash::BuildHasher>(
+        &mut self,
+        e: Expr,
+        map: &std::collections::HashMap<Expr, Expr, S>,
+    ) -> Expr {
         let Node::Add(terms) = self.node(e) else {
-            return self.substitute(e, &map);
+            return self.substitute(e, map);
         };
-        // A sum's terms that are a variable, or a product with one as a factor, vanish
-        // without being rebuilt (most terms of a linear residual); the others are substituted.
         let terms: SmallVec<[Expr; 8]> = SmallVec::from_slice(terms);
         let mut kept: SmallVec<[Expr; 8]> = SmallVec::with_capacity(terms.len());
         let mut changed = false;
         for t in terms {
-            if self.vanishes(t, &map) {
+            if self.vanishes(t, map) {
                 changed = true;
                 continue;
             }
-            let z = self.substitute(t, &map);
+            let z = self.substitute(t, map);
             changed |= z != t;
             kept.push(z);
         }
         if changed { self.add(kept) } else { e }
     }
 
-    /// Whether `e` is 0 once the keys of `zero` are: one of them, a product with such a
-    /// factor (a product with a factor 0 is 0), or a sum of such terms.
-    fn vanishes(&self, e: Expr, zero: &FastMap<Expr, Expr>) -> bool {
-        zero.contains_key(&e)
+    /// Whether `e` is 0 once the keys of `map` are replaced: a key sent to 0, a product with
+    /// such a factor (a product with a factor 0 is 0), or a sum of such terms.
+    fn vanishes<S: std::hash::BuildHasher>(
+        &self,
+        e: Expr,
+        map: &std::collections::HashMap<Expr, Expr, S>,
+    ) -> bool {
+        map.get(&e).is_some_and(|&v| self.is_num(v, 0.0))
             || match self.node(e) {
-                Node::Mul(f) => f.iter().any(|&x| self.vanishes(x, zero)),
-                Node::Add(t) => t.iter().all(|&x| self.vanishes(x, zero)),
+                Node::Mul(f) => f.iter().any(|&x| self.vanishes(x, map)),
+                Node::Add(t) => t.iter().all(|&x| self.vanishes(x, map)),
                 _ => false,
             }
     }
@@ -230,5 +245,47 @@ mod tests {
         let l = p.linear_form(lin, &[x, y]).unwrap();
         assert_eq!(p.to_text(l.constant), "sin(t)");
         assert!(p.is_num(l.linear[1], 3.0));
+    }
+
+    /// The shortcut that drops a sum's vanishing terms unbuilt gives `substitute`'s
+    /// expression, whether a key is sent to 0 or to another expression (an input's
+    /// definition), a product vanishes through a factor that is itself a vanishing sum, or
+    /// nothing changes.
+    #[test]
+    fn substituting_in_terms_is_substituting() {
+        let mut p = Pool::new();
+        let scope = Scope::default();
+        let zero = p.num(0.0);
+        let x = p.sym_leaf("x", 0);
+        let v = p.sym_leaf("x", 1);
+        let u = p.sym_leaf("u", 0);
+        let definition = p.parse("F*sin(w*t)", &scope).unwrap();
+        let mut map: FastMap<Expr, Expr> = FastMap::default();
+        map.insert(p.leaf(x), zero);
+        map.insert(p.leaf(v), zero);
+        map.insert(p.leaf(u), definition);
+        for text in [
+            "m*x'' + 2*k*x - k*y + c*x' - u",
+            "k*x + (x + x')*c + 3*u*u + sin(x) + g",
+            "k*x*u + c*x'",
+            "a*y + b",
+            "x",
+            "u",
+            "k*(x - u)",
+        ] {
+            let e = p.parse(text, &scope).unwrap();
+            let want = p.substitute(e, &map);
+            let got = p.substitute_in_terms(e, &map);
+            assert_eq!(
+                got,
+                want,
+                "{text}: {} vs {}",
+                p.to_text(got),
+                p.to_text(want)
+            );
+        }
+        let e = p.parse("k*x + (x + x')*c + 3*u + g", &scope).unwrap();
+        let f = p.substitute_in_terms(e, &map);
+        assert_eq!(p.to_text(f), "3*F*sin(w*t) + g");
     }
 }

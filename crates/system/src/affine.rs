@@ -19,8 +19,7 @@
 //! K, C and M are kept by rows ([`Rows`]), whose products give the same bits as the
 //! entry-by-entry updates `r_i += K_ij q_j` (then C, then M).
 
-use std::collections::HashMap;
-
+use sulky_expr::hash::FastMap;
 use sulky_expr::{Expr, Leaf, Pool, Sinusoidal, Tape, TapeWorkspace};
 
 use crate::linalg::copy;
@@ -81,16 +80,17 @@ impl Affine {
             return None;
         }
         let zero = pool.num(0.0);
-        let mut map: HashMap<Expr, Expr> = leaves[..3 * n]
+        let mut map: FastMap<Expr, Expr> = leaves[..3 * n]
             .iter()
             .map(|&l| (pool.leaf(l), zero))
             .collect();
         for (&l, &definition) in leaves[3 * n..].iter().zip(inputs) {
             map.insert(pool.leaf(l), definition);
         }
+        // The terms of a residual with q, q' or q'' as a factor vanish without being rebuilt.
         let forcing: Vec<Expr> = residuals
             .iter()
-            .map(|&r| pool.substitute(r, &map))
+            .map(|&r| pool.substitute_in_terms(r, &map))
             .collect();
         let sinusoidal = Sinusoids::compile(pool, &forcing, &leaves[t_slot..]);
         // Only t and the parameters are left (the tape does not copy the other slots in), and

@@ -205,9 +205,9 @@ impl Mechanical {
                 .filter_map(|l| index.get(&l).filter(|&&s| s < 3 * n).map(|&s| (s, l)))
                 .collect();
             present.sort_by_key(|&(s, _)| s);
-            let vars: Vec<Leaf> = present.iter().map(|&(_, l)| l).collect();
-            let grads = eqs.pool.gradient(r, &vars);
-            for (&(slot, _), d) in present.iter().zip(grads) {
+            // Each is in r (`Pool::gradient` would find them again).
+            for &(slot, l) in &present {
+                let d = eqs.pool.diff(r, l);
                 if eqs.pool.is_num(d, 0.0) {
                     continue;
                 }
