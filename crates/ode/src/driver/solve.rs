@@ -106,20 +106,14 @@ pub trait Stepper {
     }
 
     /// Takes up to `limit` steps toward `t_end` without returning to the driver between them,
-    /// appending each step's end time to `times` and its state to `states`: what the driver's
-    /// loop does with [`Output::Steps`], for a method whose steps read nothing of the system
-    /// (the exact method's fixed-size step). It stops after a step whose state is not finite,
-    /// without appending it, so that the driver reports it. Returns the steps taken: 0, having
-    /// changed nothing, when the method has no such path (the default) or its next step needs
+    /// appending each step's end time and state to `sol`'s rows: what the driver's loop does
+    /// with [`Output::Steps`], for a method whose steps read nothing of the system (the exact
+    /// method's fixed-size step). It stops after a step whose state is not finite, without
+    /// appending it, so that the driver reports it. Returns the steps taken: 0, having changed
+    /// nothing, when the method has no such path (the default) or its next step needs
     /// [`Stepper::step`] (a shorter last step).
-    fn steps_into(
-        &mut self,
-        t_end: f64,
-        limit: u64,
-        times: &mut Vec<f64>,
-        states: &mut Vec<f64>,
-    ) -> u64 {
-        let _ = (t_end, limit, times, states);
+    fn steps_into(&mut self, t_end: f64, limit: u64, sol: &mut Solution) -> u64 {
+        let _ = (t_end, limit, sol);
         0
     }
 }
@@ -264,12 +258,7 @@ fn steps(
             // Within the budget: the step that exceeds it is a single step below, reported
             // before its row is written.
             let limit = options.max_steps.saturating_sub(method.stats().steps);
-            let taken = method.steps_into(
-                options.t_end,
-                limit.min(STEPS_PER_CALL),
-                &mut sol.t,
-                &mut sol.y,
-            );
+            let taken = method.steps_into(options.t_end, limit.min(STEPS_PER_CALL), sol);
             if taken > 0 {
                 check_step(sys, method, options)?;
                 progress(method.t());

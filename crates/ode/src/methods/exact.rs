@@ -32,7 +32,7 @@ use crate::error::SolveError;
 use crate::exact_fixed::{self, FixedStep};
 use crate::expm::expm_checked;
 use crate::rk4::hermite;
-use crate::solve::{Options, Output, Stepper};
+use crate::solve::{Options, Output, Solution, Stepper};
 use crate::stats::Stats;
 use sulky_system::Lti;
 use sulky_system::System;
@@ -380,13 +380,7 @@ impl Stepper for Exact {
         Ok(())
     }
 
-    fn steps_into(
-        &mut self,
-        t_end: f64,
-        limit: u64,
-        times: &mut Vec<f64>,
-        states: &mut Vec<f64>,
-    ) -> u64 {
+    fn steps_into(&mut self, t_end: f64, limit: u64, sol: &mut Solution) -> u64 {
         let (Some(fixed), Some(Hold::Exact(w))) = (self.fixed.as_mut(), &self.hold) else {
             return 0;
         };
@@ -397,8 +391,8 @@ impl Stepper for Exact {
         // Room for the rows still to come, so that they are written without copying the
         // rows before them as the output grows (up to a million rows at a time).
         let rows = ((t_end - self.t) / self.h).ceil().min(ROWS_RESERVED) as usize;
-        times.reserve(rows);
-        states.reserve(rows * fixed.x().len());
+        sol.t.reserve(rows);
+        sol.y.reserve(rows * fixed.x().len());
         let mut run = exact_fixed::Run {
             t0: self.t0,
             h: self.h,
@@ -408,8 +402,8 @@ impl Stepper for Exact {
             t_prev: self.t_prev,
             w,
             basis: &mut self.basis,
-            times,
-            states,
+            times: &mut sol.t,
+            states: &mut sol.y,
         };
         let taken = fixed.steps_into(&mut run, limit);
         (self.k, self.t, self.t_prev) = (run.k, run.t, run.t_prev);
