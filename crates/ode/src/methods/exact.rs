@@ -26,7 +26,9 @@
 //! A small system with the exact basis (at most 32 states and basis functions that force
 //! them) steps over fixed-size arrays (`methods/exact_fixed.rs`): s ← Φ s and nothing else, φ
 //! carried by Φ and set afresh from the grid time every 64 steps, the derivative computed only
-//! when an output time falls inside a step ([`Exact::fixed_size`] says whether it did).
+//! when an output time falls inside a step ([`Exact::fixed_size`] says whether it did). With
+//! output at every step it takes up to 4,096 steps per call of the driver
+//! ([`Stepper::steps_into`]), writing their rows itself.
 
 use crate::error::SolveError;
 use crate::exact_fixed::{self, FixedStep};

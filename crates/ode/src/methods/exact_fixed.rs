@@ -16,7 +16,9 @@
 //! loops have constant lengths, so they unroll and vectorise. The product Φ·s is compiled
 //! twice, for the portable baseline (SSE2) and for AVX2, and pulp picks the one the machine
 //! runs at start; both add the same products in the same order (no fused multiply-add), so
-//! the results are the same to the bit on every machine.
+//! the results are the same to the bit on every machine. A run of steps with a row written
+//! after each ([`FixedStep::steps_into`]) is compiled the same way, whole: its steps call
+//! nothing but, every 64 steps, the sinusoids.
 
 use sulky_system::linalg::{Dense, Rect};
 
