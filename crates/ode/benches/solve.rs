@@ -140,7 +140,9 @@ fn chain(c: &mut Criterion) {
 
 /// The exact method's step alone, through `solve` (the driver's per-step work included) with
 /// output at every step: the disk (4 states and a sinusoid: the fixed-size step over x and
-/// sin, cos) and the SDOF on a moving base (2 states), 10,000 steps each.
+/// sin, cos), the SDOF on a moving base (2 states) and the thesis's appendix B model as coded
+/// (8 states and two sinusoids, 12 in all; unstable, it grows by 10¹⁵ over the run), 10,000
+/// steps each.
 fn exact_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("exact_step");
     group
@@ -150,6 +152,7 @@ fn exact_step(c: &mut Criterion) {
     for (case, path, dt) in [
         ("disk-newton", "thesis/disk-newton.yaml", 1e-3),
         ("sdof", "examples/sdof.yaml", 1e-4),
+        ("appendix-b", "thesis/appendix-b-as-coded.yaml", 1e-3),
     ] {
         let mut mech = mechanical(path, &[]);
         let y0 = mech.initial_state();
