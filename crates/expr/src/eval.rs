@@ -11,7 +11,7 @@
     reason = "canonical forms compare numbers exactly: 1, -1, 1/2 and 2 are identities or special forms, not approximations"
 )]
 
-use crate::hash::FastMap;
+use crate::hash::SmallMap;
 
 use crate::ast::{Ast, AstKind, Factor, Sign, UnitResolver};
 use crate::diag::{Diagnostic, Diagnostics};
@@ -230,26 +230,33 @@ impl Pool {
     /// Evaluates `e` with the leaf values from `lookup`. Shared subexpressions are computed
     /// once. Every operation is checked; the error names the first node without a finite value.
     pub fn eval(&self, e: Expr, lookup: &dyn Fn(Leaf) -> Option<f64>) -> Result<f64, EvalError> {
-        let mut values: FastMap<Expr, f64> = FastMap::default();
+        let mut values: SmallMap<Expr, f64> = SmallMap::default();
         if self.is_atom(e) {
             // A parameter or a number, as most matrix entries are: no order to find.
             return self.eval_node(e, &values, lookup);
         }
+        let mut last = f64::NAN;
         for node in self.topological(&[e]) {
-            let v = self.eval_node(node, &values, lookup)?;
-            values.insert(node, v);
+            last = self.eval_node(node, &values, lookup)?;
+            values.insert_new(node, last);
         }
-        Ok(values[&e])
+        // The order ends with `e` itself.
+        Ok(last)
     }
 
     fn eval_node(
         &self,
         e: Expr,
-        values: &FastMap<Expr, f64>,
+        values: &SmallMap<Expr, f64>,
         lookup: &dyn Fn(Leaf) -> Option<f64>,
     ) -> Result<f64, EvalError> {
         let fail = |message: String| EvalError { node: e, message };
-        let v = |c: &Expr| values[c];
+        // Children come first in the order, so each has its value.
+        let v = |c: &Expr| {
+            values
+                .get(*c)
+                .expect("a child is ordered before its parent")
+        };
         let out = match self.node(e) {
             Node::Num(n) => n.value(),
             Node::Pi => std::f64::consts::PI,

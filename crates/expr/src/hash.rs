@@ -77,56 +77,110 @@ impl Hasher for FastHasher {
     }
 }
 
-/// How many nodes a [`Visited`] scans before they move into its hash set.
-const VISITED_SMALL: usize = 32;
+/// How many entries a [`SmallMap`] (and so a [`Visited`]) scans before they move into its
+/// hash table.
+const SMALL_ENTRIES: usize = 32;
 
-/// The nodes one traversal has visited: a short list scanned linearly while it is small, a
-/// [`FastSet`] beyond. Most expressions a derivation walks (an energy term, a residual, a
-/// matrix entry) have a few dozen nodes, where allocating and growing a hash table costs
-/// more than the scan; a large one still costs O(1) per node.
-pub(crate) struct Visited<T> {
-    small: smallvec::SmallVec<[T; VISITED_SMALL]>,
-    large: FastSet<T>,
+/// A map from nodes to values for one traversal: a short list scanned linearly while it is
+/// small, a [`FastMap`] beyond. Most expressions a derivation walks (an energy term, a
+/// residual, a matrix entry) have a few dozen nodes, where allocating and growing a hash
+/// table costs more than the scan; a large one still costs O(1) per node.
+pub(crate) struct SmallMap<K, V> {
+    small: smallvec::SmallVec<[(K, V); SMALL_ENTRIES]>,
+    large: FastMap<K, V>,
 }
+
+impl<K, V> Default for SmallMap<K, V> {
+    fn default() -> Self {
+        SmallMap {
+            small: smallvec::SmallVec::new(),
+            large: FastMap::default(),
+        }
+    }
+}
+
+impl<K: Copy + Eq + std::hash::Hash, V: Copy> SmallMap<K, V> {
+    /// Sets `key` to `value` unless it has one; whether it was new.
+    #[inline]
+    pub(crate) fn insert_new(&mut self, key: K, value: V) -> bool {
+        if self.large.is_empty() {
+            if self.small.iter().any(|(k, _)| *k == key) {
+                return false;
+            }
+            if self.small.len() < SMALL_ENTRIES {
+                self.small.push((key, value));
+                return true;
+            }
+            self.large.extend(self.small.drain(..));
+        }
+        match self.large.entry(key) {
+            std::collections::hash_map::Entry::Occupied(_) => false,
+            std::collections::hash_map::Entry::Vacant(slot) => {
+                slot.insert(value);
+                true
+            }
+        }
+    }
+
+    /// The value of `key`, if it has one.
+    #[inline]
+    pub(crate) fn get(&self, key: K) -> Option<V> {
+        if self.large.is_empty() {
+            self.small.iter().find(|(k, _)| *k == key).map(|&(_, v)| v)
+        } else {
+            self.large.get(&key).copied()
+        }
+    }
+}
+
+/// The nodes one traversal has visited ([`SmallMap`] without values).
+pub(crate) struct Visited<T>(SmallMap<T, ()>);
 
 impl<T> Default for Visited<T> {
     fn default() -> Self {
-        Visited {
-            small: smallvec::SmallVec::new(),
-            large: FastSet::default(),
-        }
+        Visited(SmallMap::default())
     }
 }
 
 impl<T: Copy + Eq + std::hash::Hash> Visited<T> {
     /// Adds `x`; whether it was new.
+    #[inline]
     pub(crate) fn insert(&mut self, x: T) -> bool {
-        if self.large.is_empty() {
-            if self.small.contains(&x) {
-                return false;
-            }
-            if self.small.len() < VISITED_SMALL {
-                self.small.push(x);
-                return true;
-            }
-            self.large.extend(self.small.drain(..));
-        }
-        self.large.insert(x)
+        self.0.insert_new(x, ())
     }
 
     /// Whether `x` has been added.
+    #[inline]
     pub(crate) fn contains(&self, x: T) -> bool {
-        if self.large.is_empty() {
-            self.small.contains(&x)
-        } else {
-            self.large.contains(&x)
-        }
+        self.0.get(x).is_some()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_map_agrees_with_a_hash_map_before_and_after_it_grows_one() {
+        let mut small = SmallMap::default();
+        let mut reference = HashMap::new();
+        // 200 insertions of 90 distinct keys; a repeated key keeps its first value.
+        for i in 0..200u32 {
+            let key = (i * 37) % 90;
+            let new = !reference.contains_key(&key);
+            if new {
+                reference.insert(key, i);
+            }
+            assert_eq!(small.insert_new(key, i), new, "insert {key} at step {i}");
+            for k in 0..95u32 {
+                assert_eq!(
+                    small.get(k),
+                    reference.get(&k).copied(),
+                    "get {k} at step {i}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn visited_agrees_with_a_hash_set_before_and_after_it_grows_one() {

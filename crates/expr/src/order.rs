@@ -57,24 +57,29 @@ pub fn compare_terms(pool: &Pool, a: Expr, b: Expr) -> Ordering {
     if a == b {
         return Ordering::Equal;
     }
-    let factors = |e: Expr| -> Vec<Expr> {
-        match pool.node(e) {
-            Node::Mul(f) => f
-                .iter()
-                .copied()
-                .filter(|&x| pool.as_num(x).is_none())
-                .collect(),
-            _ => vec![e],
-        }
-    };
-    let (fa, fb) = (factors(a), factors(b));
-    for (&x, &y) in fa.iter().zip(&fb) {
-        let o = compare(pool, pool.base(x), pool.base(y)).then_with(|| compare(pool, x, y));
-        if o != Ordering::Equal {
-            return o;
+    // The factors without numbers, read in place (this runs inside every sum's sort).
+    fn factors<'a>(pool: &'a Pool, e: &'a Expr) -> &'a [Expr] {
+        match pool.node(*e) {
+            Node::Mul(f) => f,
+            _ => std::slice::from_ref(e),
         }
     }
-    fa.len().cmp(&fb.len()).then_with(|| compare(pool, a, b))
+    let not_number = |x: &&Expr| pool.as_num(**x).is_none();
+    let (fa, fb) = (factors(pool, &a), factors(pool, &b));
+    let (mut ia, mut ib) = (fa.iter().filter(not_number), fb.iter().filter(not_number));
+    loop {
+        match (ia.next(), ib.next()) {
+            (Some(&x), Some(&y)) => {
+                let o = compare(pool, pool.base(x), pool.base(y)).then_with(|| compare(pool, x, y));
+                if o != Ordering::Equal {
+                    return o;
+                }
+            }
+            (None, None) => return compare(pool, a, b),
+            (None, Some(_)) => return Ordering::Less,
+            (Some(_), None) => return Ordering::Greater,
+        }
+    }
 }
 
 fn lexicographic(pool: &Pool, x: &[Expr], y: &[Expr]) -> Ordering {

@@ -15,7 +15,7 @@
 
 use smallvec::SmallVec;
 
-use crate::hash::FastMap;
+use crate::hash::{FastMap, SmallMap};
 use crate::pool::{Expr, Leaf, Node, Pool};
 
 /// The coefficients of `e = constant + Σ linear[i]·v[i] + ½ Σ hessian[i][j]·v[i]·v[j]`.
@@ -52,9 +52,10 @@ impl Pool {
     /// The degree of `e` as a polynomial in `vars`, or `Err(culprit)` when it is not one
     /// (a variable inside a function, under a fractional or negative power, or in an exponent).
     pub fn degree(&self, e: Expr, vars: &[Leaf]) -> Result<u32, Expr> {
-        let mut memo: FastMap<Expr, u32> = FastMap::default();
+        let mut memo: SmallMap<Expr, u32> = SmallMap::default();
         for node in self.topological(&[e]) {
-            let d = |c: &Expr| memo[c];
+            // Children come first in the order, so each has its degree.
+            let d = |c: &Expr| memo.get(*c).expect("a child is ordered before its parent");
             let deg = match self.node(node) {
                 Node::Num(_) | Node::Pi => 0,
                 Node::Time | Node::Sym(..) => {
@@ -82,9 +83,9 @@ impl Pool {
                     }
                 }
             };
-            memo.insert(node, deg);
+            memo.insert_new(node, deg);
         }
-        Ok(memo[&e])
+        Ok(memo.get(e).expect("the root is ordered last"))
     }
 
     /// `e` with every variable in `vars` set to 0.

@@ -462,6 +462,15 @@ impl Pool {
         if c == 1.0 {
             return e;
         }
+        if c != 0.0
+            && c.is_finite()
+            && matches!(self.node(e), Node::Sym(..) | Node::Time | Node::Call(..))
+        {
+            // What `mul` makes of a finite nonzero number and an atom, without its grouping
+            // and sorting: the product `[c, e]` (numbers sort first).
+            let c = self.num(c);
+            return self.intern_operands(Shape::Mul, &[c, e]);
+        }
         let c = self.num(c);
         self.mul([c, e])
     }
@@ -599,6 +608,15 @@ impl Pool {
             return None;
         }
         let terms: SmallVec<[Expr; 8]> = SmallVec::from_slice(terms);
+        if lead == -1.0
+            && let Some(negated) = self.negated_in_order(&terms)
+        {
+            // `-(a - b)`, the commonest case (a difference of coordinates), without the
+            // sum's constructor.
+            let monic = self.intern_operands(Shape::Add, &negated);
+            let exponent = self.num(power);
+            return Some((crate::eval::power(-1.0, power), self.pow(monic, exponent)));
+        }
         let divided: Vec<Expr> = terms
             .iter()
             .map(|&t| {
@@ -619,6 +637,32 @@ impl Pool {
         Some((content, self.pow(monic, exponent)))
     }
 
+    /// The terms of the canonical sum `terms` with their signs changed, in the order
+    /// [`Pool::add`] would sort them, or `None` where the order might change. It does not
+    /// change where each term's factors (its rest) differ from the others' and at most one
+    /// term is a number: the sum sorts by the rests and puts the number last, and neither
+    /// sees the sign. Two terms with the same rest (an unfolded overflow) sort by their
+    /// coefficients, and several numbers by value, which a sign reverses.
+    fn negated_in_order(&mut self, terms: &[Expr]) -> Option<SmallVec<[Expr; 8]>> {
+        let mut negated: SmallVec<[Expr; 8]> = SmallVec::with_capacity(terms.len());
+        let mut numbers = 0;
+        let mut previous = None;
+        for &t in terms {
+            let (c, rest) = self.split_coefficient(t);
+            if self.as_num(t).is_some() {
+                numbers += 1;
+                negated.push(self.num(-c));
+                continue;
+            }
+            if previous == Some(rest) {
+                return None;
+            }
+            previous = Some(rest);
+            negated.push(self.scale(-c, rest));
+        }
+        (numbers <= 1).then_some(negated)
+    }
+
     /// The base of a power, or the expression itself.
     pub fn base(&self, e: Expr) -> Expr {
         match self.node(e) {
@@ -637,9 +681,22 @@ impl Pool {
             return base;
         }
         let integer = e.filter(|v| v.fract() == 0.0);
-        match (self.node(base).clone(), e) {
-            (Node::Num(b), Some(e)) => {
-                let b = b.value();
+        // What the cases below need of the base, copied out of the pool (a sum's or a
+        // product's operands are not cloned to look at them).
+        enum Base {
+            Num(f64),
+            Pow(Expr, Expr),
+            Mul,
+            Other,
+        }
+        let seen = match self.node(base) {
+            Node::Num(b) => Base::Num(b.value()),
+            Node::Pow(b, a) => Base::Pow(*b, *a),
+            Node::Mul(_) => Base::Mul,
+            _ => Base::Other,
+        };
+        match (seen, e) {
+            (Base::Num(b), Some(e)) => {
                 if b == 1.0 {
                     return base;
                 }
@@ -648,19 +705,23 @@ impl Pool {
                     return self.num(v);
                 }
             }
-            (Node::Num(b), None) if b.value() == 1.0 => return base,
-            (Node::Num(b), _) if b.value() == 0.0 && e.is_some_and(|v| v > 0.0) => return base,
-            (Node::Pow(b, a), Some(_)) if integer.is_some() => {
+            (Base::Num(1.0), None) => return base,
+            (Base::Num(b), _) if b == 0.0 && e.is_some_and(|v| v > 0.0) => return base,
+            (Base::Pow(b, a), Some(_)) if integer.is_some() => {
                 let product = self.mul([a, exponent]);
                 return self.pow(b, product);
             }
             // (a·b)ⁿ = aⁿ·bⁿ, unless a number's power would overflow or underflow where the
             // product's does not ((2z)^2187 with z = 0.1 is 0, 2^2187·z^2187 is inf·0).
-            (Node::Mul(factors), Some(n))
-                if integer.is_some() && factors.iter().all(|&f| self.power_is_normal(f, n)) =>
-            {
-                let powered: Vec<Expr> = factors.iter().map(|&f| self.pow(f, exponent)).collect();
-                return self.mul(powered);
+            (Base::Mul, Some(n)) if integer.is_some() => {
+                if let Node::Mul(factors) = self.node(base)
+                    && factors.iter().all(|&f| self.power_is_normal(f, n))
+                {
+                    let factors: SmallVec<[Expr; 8]> = SmallVec::from_slice(factors);
+                    let powered: SmallVec<[Expr; 8]> =
+                        factors.iter().map(|&f| self.pow(f, exponent)).collect();
+                    return self.mul(powered);
+                }
             }
             _ => {}
         }
@@ -797,6 +858,27 @@ mod tests {
         // The content of each sum moves out, and equal sums combine.
         let d = p.parse("k*(x - y)*(2*x - 2*y)", &scope).unwrap();
         assert_eq!(p.to_text(d), "2*k*(x - y)^2");
+    }
+
+    #[test]
+    fn a_negated_sum_in_a_product_keeps_the_order_of_its_terms() {
+        // `-x1 + x2` (lead coefficient -1) is made monic by changing every sign in place.
+        let mut p = Pool::new();
+        let scope = crate::Scope::default();
+        let a = p.parse("k*(x2 - x1)^2", &scope).unwrap();
+        let b = p.parse("k*(x1 - x2)^2", &scope).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(p.to_text(a), "k*(x1 - x2)^2");
+        let odd = p.parse("k*(3 - 2*x1 + x2*y)^3", &scope).unwrap();
+        // (3 - 2*x1 + x2*y)^3 = (-2)^3*(x1 - 1.5 - x2*y/2)^3 (a lead of -2: by division).
+        assert_eq!(p.to_text(odd), "-8*k*(x1 - 1/2*x2*y - 1.5)^3");
+        let c = p.parse("k*(x2*y - x1 + 3)", &scope).unwrap();
+        assert_eq!(p.to_text(c), "-k*(x1 - x2*y - 3)");
+        // Two terms with one rest (1e308*b twice: their sum would overflow, so both stay)
+        // would change order with their signs: the sum's constructor sorts them instead.
+        let d = p.parse("k*(-a + 1e308*b + 1e308*b)", &scope).unwrap();
+        let e = p.parse("-k*(a - 1e308*b - 1e308*b)", &scope).unwrap();
+        assert_eq!(d, e);
     }
 
     #[test]
