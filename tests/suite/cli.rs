@@ -335,3 +335,37 @@ fn check_warns_about_the_structure_of_the_matrices() {
     let o = sulky(&["check", &model("thesis/left-arm.yaml")]);
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_chain_with_one_sign_wrong_is_told_in_a_few_lines() {
+    // Twelve beads joined by springs of stiffness -k: every bead's K entry is negative and
+    // every mode grows. Five coordinates are named and the rest counted, the loop's warning
+    // is given once, and the verdict lists five growth rates and the fastest.
+    let path = model_file(
+        "one-sign-wrong",
+        "chain.yaml",
+        "sulky: 1\nparameters:\n  m: 1 [kg]\n  k: 1000 [N/m]\ncoordinates:\n  x: {count: 12}\ncomponents:\n  - {type: mass, for: i in 1..12, at: \"x[i]\", value: m}\n  - {type: spring, name: link, for: i in 1..11, between: [\"x[i]\", \"x[i+1]\"], stiffness: -k}\n  - {type: spring, name: ends, for: i in 1..1, between: [\"x[1]\", 0], stiffness: -k}\n  - {type: spring, name: right, between: [\"x[12]\", 0], stiffness: -k}\n",
+    );
+    let o = sulky(&["check", &path]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.matches("the stiffness on `").count(), 5, "{err}");
+    assert!(err.contains("the stiffness on `x[5]` is negative"), "{err}");
+    assert!(
+        err.contains("7 more coordinates have a negative stiffness on the diagonal of K too, the last `x[12]`"),
+        "{err}"
+    );
+    assert_eq!(err.matches("is negative (-1000)").count(), 3, "{err}");
+    assert!(
+        err.contains("the stiffness of spring `link[1]` is negative (-1000) (and in 10 more members of `link`)"),
+        "{err}"
+    );
+    let out = stdout(&o);
+    let verdict = out.lines().find(|l| l.starts_with("stability:")).unwrap();
+    assert!(
+        verdict.contains("unstable: 12 growing modes ("),
+        "{verdict}"
+    );
+    assert_eq!(verdict.matches("rate ").count(), 6, "{verdict}");
+    assert!(verdict.contains(", … 6 more, up to rate "), "{verdict}");
+}

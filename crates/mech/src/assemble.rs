@@ -514,15 +514,21 @@ impl NumericMatrices {
         };
         let name = |i: usize| coordinates.get(i).map_or("?", String::as_str);
         let massless = self.massless();
+        // One list per kind of finding: a long chain with one sign wrong would otherwise
+        // name thousands of coordinates, one line each.
+        let mut no_mass = Kind::new("no mass or inertia");
+        let mut negligible = Kind::new("a negligible mass or inertia");
+        let mut negative_mass = Kind::new("a negative mass on the diagonal of M");
+        let mut negative_stiffness = Kind::new("a negative stiffness on the diagonal of K");
         for i in 0..m.len() {
             if let Some(&(_, own)) = massless.iter().find(|&&(j, _)| j == i) {
-                out.push(if own == 0.0 {
-                    format!(
+                if own == 0.0 {
+                    no_mass.push(name(i), || format!(
                         "`{}` has no mass or inertia (its row of M is zero): the mass matrix is singular",
                         name(i)
-                    )
+                    ));
                 } else {
-                    format!(
+                    negligible.push(name(i), || format!(
                         "`{}` has a negligible mass or inertia ({} in M, {}): it is treated as massless",
                         name(i),
                         sulky_expr::shortest(own),
@@ -531,23 +537,28 @@ impl NumericMatrices {
                         } else {
                             format!("below {MASS_RTOL:.1e} times the largest entry of M")
                         }
+                    ));
+                }
+            } else if m[i][i] < 0.0 {
+                negative_mass.push(name(i), || {
+                    format!(
+                        "the mass matrix has {} < 0 on the diagonal for `{}`",
+                        m[i][i],
+                        name(i)
                     )
                 });
-            } else if m[i][i] < 0.0 {
-                out.push(format!(
-                    "the mass matrix has {} < 0 on the diagonal for `{}`",
-                    m[i][i],
-                    name(i)
-                ));
             }
             if k[i][i] < 0.0 {
-                out.push(format!(
+                negative_stiffness.push(name(i), || format!(
                     "the stiffness on `{}` is negative (K = {}): it pushes `{}` away from equilibrium; a spring with the wrong sign?",
                     name(i),
                     k[i][i],
                     name(i)
                 ));
             }
+        }
+        for kind in [no_mass, negligible, negative_mass, negative_stiffness] {
+            kind.finish(&mut out);
         }
         for (label, a) in [("M", &m), ("C", &c), ("K", &k)] {
             let n = a.len();
@@ -570,6 +581,51 @@ impl NumericMatrices {
             }
         }
         out
+    }
+}
+
+/// How many coordinates a structure warning of one kind names one by one; the rest are
+/// counted in one line.
+const COORDINATES_LISTED: usize = 5;
+
+/// The structure warnings of one kind, the first [`COORDINATES_LISTED`] written out.
+struct Kind {
+    what: &'static str,
+    lines: Vec<String>,
+    more: usize,
+    last: String,
+}
+
+impl Kind {
+    fn new(what: &'static str) -> Kind {
+        Kind {
+            what,
+            lines: Vec::new(),
+            more: 0,
+            last: String::new(),
+        }
+    }
+
+    /// One more coordinate of this kind; `line` is formatted only while it is listed.
+    fn push(&mut self, coordinate: &str, line: impl FnOnce() -> String) {
+        if self.lines.len() < COORDINATES_LISTED {
+            self.lines.push(line());
+        } else {
+            self.more += 1;
+            self.last = coordinate.to_string();
+        }
+    }
+
+    fn finish(self, out: &mut Vec<String>) {
+        out.extend(self.lines);
+        match self.more {
+            0 => {}
+            1 => out.push(format!("`{}` has {} too", self.last, self.what)),
+            n => out.push(format!(
+                "{n} more coordinates have {} too, the last `{}`",
+                self.what, self.last
+            )),
+        }
     }
 }
 

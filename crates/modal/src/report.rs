@@ -15,6 +15,9 @@ use crate::words::{dominant_first, num};
 
 mod json;
 
+/// How many growth rates the verdict line lists before it counts the rest.
+const RATES_LISTED: usize = 5;
+
 /// Above this many coordinates, only the lowest modes are shown unless asked otherwise.
 const SHOW_ALL: usize = 100;
 
@@ -91,7 +94,8 @@ impl Report {
         }
     }
 
-    /// One line: the verdict with the counts that matter.
+    /// One line: the verdict with the counts that matter (at most `RATES_LISTED` growth
+    /// rates and the last one).
     pub fn verdict_line(&self) -> String {
         let a = &self.analysis;
         let count = |c: Class| a.of_class(c).count();
@@ -101,11 +105,22 @@ impl Report {
             .map(|m| format!("rate {} s⁻¹", num(m.growth_rate.unwrap_or(0.0))))
             .collect();
         if !unstable.is_empty() {
+            // A long chain may have thousands: the first few and the last (the order the
+            // modes are listed in) keep the line readable.
+            let listed = if unstable.len() > RATES_LISTED + 1 {
+                format!(
+                    "{}, … {} more, up to {}",
+                    unstable[..RATES_LISTED].join(", "),
+                    unstable.len() - RATES_LISTED - 1,
+                    unstable[unstable.len() - 1]
+                )
+            } else {
+                unstable.join(", ")
+            };
             line += &format!(
-                ": {} growing mode{} ({})",
+                ": {} growing mode{} ({listed})",
                 unstable.len(),
                 if unstable.len() == 1 { "" } else { "s" },
-                unstable.join(", ")
             );
         }
         let rigid = count(Class::RigidBody);

@@ -92,6 +92,8 @@ pub(crate) fn components(
             Some(l) => l.values.iter().map(|v| Some(*v)).collect(),
             None => vec![None],
         };
+        let start = cx.diags.len();
+        let mut first_end = None;
         for v in members {
             let before = cx.error_count();
             let bind = v.and_then(|v| lp.as_ref().map(|l| (l.var.as_str(), v)));
@@ -110,9 +112,15 @@ pub(crate) fn components(
                     span: entry.span,
                 });
             }
+            first_end.get_or_insert(cx.diags.len());
             if cx.error_count() > before {
                 break; // one failing member of a loop is reported, not all of them
             }
+        }
+        if lp.is_some()
+            && let Some(first_end) = first_end
+        {
+            cx.fold_repeated_warnings(start, first_end, &base);
         }
     }
     check_gravity(cx, &mut out, &gravity, bodies);

@@ -98,6 +98,36 @@ impl<'a> Ctx<'a> {
         self.push(at_path(Diagnostic::warning(message, span), path, help));
     }
 
+    /// Folds the warnings recorded since `first_end` into the ones the first member of a loop
+    /// gave (recorded from `start` to `first_end`) where they are at the same place: every
+    /// member of `for: i in 1..N` with `stiffness: -k` warns at the same `-k`, and one warning
+    /// that counts the others says it once.
+    pub fn fold_repeated_warnings(&mut self, start: usize, first_end: usize, family: &str) {
+        let mut repeats = vec![0usize; first_end - start];
+        let later = self.diags.split_off(first_end);
+        for d in later {
+            let same = (d.severity == Severity::Warning)
+                .then(|| {
+                    self.diags[start..first_end].iter().position(|f| {
+                        f.severity == Severity::Warning && f.span == d.span && f.label == d.label
+                    })
+                })
+                .flatten();
+            match same {
+                Some(i) => repeats[i] += 1,
+                None => self.diags.push(d),
+            }
+        }
+        for (d, n) in self.diags[start..first_end].iter_mut().zip(repeats) {
+            if n > 0 {
+                d.message += &format!(
+                    " (and in {n} more member{} of `{family}`)",
+                    if n == 1 { "" } else { "s" }
+                );
+            }
+        }
+    }
+
     /// How many errors (not warnings) have been recorded.
     pub fn error_count(&self) -> usize {
         self.diags

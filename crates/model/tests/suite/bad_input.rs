@@ -256,6 +256,24 @@ fn negative_stiffness_is_a_warning() {
 }
 
 #[test]
+fn a_loop_warns_once_for_all_its_members() {
+    // Every member of the loop has the same `-k`: one warning, counting the others, not
+    // one per member. A warning at another place stays its own.
+    let m = ok(
+        "sulky: 1\nparameters:\n  m: 1 [kg]\n  k: 10 [N/m]\ncoordinates:\n  x: {count: 5}\ncomponents:\n  - {type: mass, for: i in 1..5, at: \"x[i]\", value: m}\n  - {type: spring, name: link, for: i in 1..4, between: [\"x[i]\", \"x[i+1]\"], stiffness: -k}\n  - {type: spring, name: end, for: i in 1..1, between: [\"x[5]\", 0], stiffness: \"k*(i - 2)\"}\n",
+    );
+    let messages: Vec<&str> = m.warnings.iter().map(|d| d.message.as_str()).collect();
+    assert_eq!(
+        messages,
+        [
+            "the stiffness of spring `link[1]` is negative (-10) (and in 3 more members of `link`)",
+            "the stiffness of spring `end[1]` is negative (-10)",
+        ],
+        "{messages:?}"
+    );
+}
+
+#[test]
 fn warnings_come_with_errors() {
     let r = fails(&format!(
         "{BASE}{MASS}  - {{type: spring, between: [x, 0], stiffness: -k}}\n  - {{type: damper, between: [x, 0], coefficient: cc}}\n"
