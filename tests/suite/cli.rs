@@ -368,4 +368,12 @@ fn a_chain_with_one_sign_wrong_is_told_in_a_few_lines() {
     );
     assert_eq!(verdict.matches("rate ").count(), 6, "{verdict}");
     assert!(verdict.contains(", … 6 more, up to rate "), "{verdict}");
+    // `modes` explains five growing modes and counts the other seven.
+    let o = sulky(&["modes", &path]);
+    let out = stdout(&o);
+    assert_eq!(out.matches("error: Mode ").count(), 5, "{out}");
+    assert!(
+        out.contains("error: 7 more modes grow too, the fastest mode "),
+        "{out}"
+    );
 }

@@ -109,7 +109,13 @@ pub(crate) fn diagnose_given(
         parts(system, components, d, scaling.as_deref())
     };
     let mut k = 0;
+    let mut explained = 0;
     while k < unstable_modes.len() {
+        if explained == UNSTABLE_EXPLAINED {
+            out.push(more_unstable(&unstable_modes[k..]));
+            break;
+        }
+        explained += 1;
         let (first, mode) = unstable_modes[k];
         let mut numbers = vec![first + 1];
         while let Some(&(next, other)) = unstable_modes.get(k + numbers.len()) {
@@ -165,6 +171,30 @@ pub(crate) fn diagnose_given(
     }
     out.sort_by_key(|x| x.severity);
     out
+}
+
+/// How many unstable findings are explained one by one; the rest are counted in one. A long
+/// chain with one sign wrong has thousands of growing modes, each explanation a paragraph.
+const UNSTABLE_EXPLAINED: usize = 5;
+
+/// The growing modes past the ones explained, counted with the fastest.
+fn more_unstable(rest: &[(usize, &Mode)]) -> Diagnosis {
+    let (fastest, rate) = rest
+        .iter()
+        .map(|&(i, m)| (i + 1, m.growth_rate.unwrap_or(0.0)))
+        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+    Diagnosis {
+        severity: Severity::Error,
+        message: format!(
+            "{} more mode{} grow{} too, the fastest mode {fastest} with rate {} s⁻¹; they are not explained one by one. Fix: correct what is named above and check again.",
+            rest.len(),
+            if rest.len() == 1 { "" } else { "s" },
+            if rest.len() == 1 { "s" } else { "" },
+            num(rate)
+        ),
+        components: Vec::new(),
+        coordinates: Vec::new(),
+    }
 }
 
 fn linearisation_note(
