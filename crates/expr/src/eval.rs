@@ -251,7 +251,7 @@ impl Pool {
         lookup: &dyn Fn(Leaf) -> Option<f64>,
     ) -> Result<f64, EvalError> {
         let fail = |message: String| EvalError { node: e, message };
-        // Children come first in the order, so each has its value.
+        // `topological` lists children before their parents, so each has its value.
         let v = |c: &Expr| {
             values
                 .get(*c)

@@ -53,8 +53,9 @@ impl Pool {
     /// (a variable inside a function, under a fractional or negative power, or in an exponent).
     pub fn degree(&self, e: Expr, vars: &[Leaf]) -> Result<u32, Expr> {
         let mut memo: SmallMap<Expr, u32> = SmallMap::default();
+        let mut last = 0;
         for node in self.topological(&[e]) {
-            // Children come first in the order, so each has its degree.
+            // `topological` lists children before their parents, so each has its degree.
             let d = |c: &Expr| memo.get(*c).expect("a child is ordered before its parent");
             let deg = match self.node(node) {
                 Node::Num(_) | Node::Pi => 0,
@@ -84,8 +85,10 @@ impl Pool {
                 }
             };
             memo.insert_new(node, deg);
+            last = deg;
         }
-        Ok(memo.get(e).expect("the root is ordered last"))
+        // The order ends with `e` itself.
+        Ok(last)
     }
 
     /// `e` with every variable in `vars` set to 0.
