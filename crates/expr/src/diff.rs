@@ -236,7 +236,7 @@ impl Pool {
 
     /// The derivative of a node without operands.
     fn derive_atom(&mut self, e: Expr, wrt: &Wrt) -> Expr {
-        match *self.node(e) {
+        match self.node(e) {
             Node::Time => {
                 let hit = matches!(wrt, Wrt::Partial(Leaf::Time) | Wrt::Time(_));
                 self.num(if hit { 1.0 } else { 0.0 })
@@ -357,14 +357,14 @@ enum View {
 }
 
 impl View {
-    fn of(node: &Node) -> View {
+    fn of(node: Node) -> View {
         match node {
             Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => View::Atom,
             Node::Add(c) => View::Add(SmallVec::from_slice(c)),
             Node::Mul(c) => View::Mul(SmallVec::from_slice(c)),
-            Node::Pow(a, b) => View::Pow(*a, *b),
-            Node::Call(f, c) => View::Call(*f, SmallVec::from_slice(c)),
-            Node::Table(id, order, a) => View::Table(*id, *order, *a),
+            Node::Pow(a, b) => View::Pow(a, b),
+            Node::Call(f, c) => View::Call(f, SmallVec::from_slice(c)),
+            Node::Table(id, order, a) => View::Table(id, order, a),
         }
     }
 }

@@ -263,16 +263,16 @@ impl Pool {
             Node::Time => {
                 lookup(Leaf::Time).ok_or_else(|| fail("the time `t` has no value".into()))?
             }
-            Node::Sym(n, order) => lookup(Leaf::Sym(*n, *order)).ok_or_else(|| {
+            Node::Sym(n, order) => lookup(Leaf::Sym(n, order)).ok_or_else(|| {
                 fail(format!(
                     "`{}` has no value",
-                    leaf_name(self.name_str(*n), *order)
+                    leaf_name(self.name_str(n), order)
                 ))
             })?,
             Node::Add(c) => c.iter().map(v).sum(),
             Node::Mul(c) => c.iter().map(v).product(),
             Node::Pow(a, b) => {
-                let (x, y) = (v(a), v(b));
+                let (x, y) = (v(&a), v(&b));
                 if let Some(why) = power_domain_error(x, y) {
                     return Err(fail(why));
                 }
@@ -287,11 +287,11 @@ impl Pool {
                 f.apply(a, b)
             }
             Node::Table(id, order, a) => {
-                let (x, table) = (v(a), self.table_data(*id));
+                let (x, table) = (v(&a), self.table_data(id));
                 if !table.covers(x) {
                     return Err(fail(crate::table::outside(table, x)));
                 }
-                table.eval(x, *order)
+                table.eval(x, order)
             }
         };
         if out.is_finite() {

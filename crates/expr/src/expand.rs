@@ -16,7 +16,7 @@ impl Pool {
     pub fn expand(&mut self, e: Expr) -> Option<Expr> {
         let mut memo: FastMap<Expr, Expr> = FastMap::default();
         for node in self.topological(&[e]) {
-            let expanded = match self.node(node).clone() {
+            let expanded = match self.node(node) {
                 Node::Add(terms) => {
                     let terms: Vec<Expr> = terms.iter().map(|t| memo[t]).collect();
                     let sum = self.add(terms);

@@ -9,7 +9,7 @@ use std::cmp::Ordering;
 
 use crate::pool::{Expr, Node, Pool};
 
-fn rank(node: &Node) -> u8 {
+fn rank(node: Node) -> u8 {
     match node {
         Node::Num(_) => 0,
         Node::Pi => 1,
@@ -32,20 +32,20 @@ pub fn compare(pool: &Pool, a: Expr, b: Expr) -> Ordering {
     rank(na).cmp(&rank(nb)).then_with(|| match (na, nb) {
         (Node::Num(x), Node::Num(y)) => x.value().total_cmp(&y.value()),
         (Node::Sym(x, ox), Node::Sym(y, oy)) => {
-            natural(pool.name_str(*x), pool.name_str(*y)).then(ox.cmp(oy))
+            natural(pool.name_str(x), pool.name_str(y)).then(ox.cmp(&oy))
         }
         (Node::Pow(ba, ea), Node::Pow(bb, eb)) => {
-            compare(pool, *ba, *bb).then_with(|| compare(pool, *ea, *eb))
+            compare(pool, ba, bb).then_with(|| compare(pool, ea, eb))
         }
         (Node::Add(x), Node::Add(y)) | (Node::Mul(x), Node::Mul(y)) => lexicographic(pool, x, y),
         (Node::Call(fx, x), Node::Call(fy, y)) => {
-            fx.cmp(fy).then_with(|| lexicographic(pool, x, y))
+            fx.cmp(&fy).then_with(|| lexicographic(pool, x, y))
         }
         (Node::Table(ix, ox, x), Node::Table(iy, oy, y)) => {
-            natural(pool.table_data(*ix).label(), pool.table_data(*iy).label())
-                .then(ix.cmp(iy))
-                .then(ox.cmp(oy))
-                .then_with(|| compare(pool, *x, *y))
+            natural(pool.table_data(ix).label(), pool.table_data(iy).label())
+                .then(ix.cmp(&iy))
+                .then(ox.cmp(&oy))
+                .then_with(|| compare(pool, x, y))
         }
         _ => Ordering::Equal,
     })

@@ -64,7 +64,7 @@ impl Pool {
                 }
                 Node::Add(c) => c.iter().map(d).max().unwrap_or(0),
                 Node::Mul(c) => c.iter().map(d).sum(),
-                Node::Pow(b, x) => match (d(b), d(x), self.as_num(*x)) {
+                Node::Pow(b, x) => match (d(&b), d(&x), self.as_num(x)) {
                     (0, 0, _) => 0,
                     (db, 0, Some(n)) if n >= 0.0 && n.fract() == 0.0 && n <= 64.0 => db * n as u32,
                     _ => return Err(node),
@@ -77,7 +77,7 @@ impl Pool {
                     }
                 }
                 Node::Table(_, _, x) => {
-                    if d(x) == 0 {
+                    if d(&x) == 0 {
                         0
                     } else {
                         return Err(node);

@@ -77,9 +77,11 @@ impl Num {
     }
 }
 
-/// One node of the DAG. Children are handles into the same pool.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum Node {
+/// One node of the DAG, as [`Pool::node`] shows it and the constructors intern it: children
+/// are handles into the same pool, and the operands of a sum, product or call are borrowed
+/// (from the pool, or from the constructor's buffer while a node is looked up).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Node<'a> {
     /// A number.
     Num(Num),
     /// The constant π, kept symbolic so it prints as `pi`.
@@ -89,62 +91,76 @@ pub enum Node {
     /// A symbol and its time-derivative order: `Sym(x, 2)` is `x''`.
     Sym(Name, u8),
     /// A sum of at least two terms; a number, if any, is last.
-    Add(Box<[Expr]>),
+    Add(&'a [Expr]),
     /// A product of at least two factors; a number, if any, is first.
-    Mul(Box<[Expr]>),
+    Mul(&'a [Expr]),
     /// `base ^ exponent`.
     Pow(Expr, Expr),
     /// A built-in function of its arguments. `sqrt(x)` is stored as `x^(1/2)`.
-    Call(Func, Box<[Expr]>),
+    Call(Func, &'a [Expr]),
     /// The `order`-th derivative of a tabulated function ([`Pool::add_table`]) at the
     /// argument: `Table(u, 1, t)` is u'(t).
     Table(TableId, u8, Expr),
+}
+
+/// How the pool stores a node: 16 bytes, with the operands of a sum, product or call as a
+/// range of the pool's one operand list instead of an allocation of their own. A model's
+/// derivation interns millions of nodes: stored this way a sum of two terms takes 24 bytes
+/// instead of 56 (a 24-byte node and a 32-byte heap block), a new node costs no allocation,
+/// the nodes of one equation lie together, and copying a pool copies flat vectors.
+#[derive(Clone, Copy, Debug)]
+enum Stored {
+    Num(Num),
+    Pi,
+    Time,
+    Sym(Name, u8),
+    Add(Span),
+    Mul(Span),
+    Pow(Expr, Expr),
+    Call(Func, Span),
+    Table(TableId, u8, Expr),
+}
+
+/// Where a node's operands are in [`Pool`]'s operand list.
+#[derive(Clone, Copy, Debug)]
+struct Span {
+    start: u32,
+    len: u32,
 }
 
 /// A handle to a [`Table`] of a [`Pool`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct TableId(pub(crate) u32);
 
-/// A node with operands, named without building it: [`Pool::intern_operands`] looks one up
-/// from a borrowed slice, so a node that exists already costs no allocation.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Shape {
-    Add,
-    Mul,
-    Call(Func),
-}
-
-/// The 32-bit hash of a node with operands: the same for [`hash_node`] of the built node.
-fn hash_operands(shape: Shape, operands: &[Expr]) -> u32 {
+/// A node's 32-bit hash, kept beside it so the table grows without hashing any node again.
+fn hash_node(node: Node<'_>) -> u32 {
     use std::hash::{Hash, Hasher};
     let mut h = crate::hash::FastHasher::default();
-    match shape {
-        Shape::Add => h.write_u8(4),
-        Shape::Mul => h.write_u8(5),
-        Shape::Call(f) => {
+    // A node with operands hashes its kind and its operands one by one (without the
+    // slice's length, which the derived `Hash` would write first).
+    let operands = match node {
+        Node::Add(c) => {
+            h.write_u8(4);
+            c
+        }
+        Node::Mul(c) => {
+            h.write_u8(5);
+            c
+        }
+        Node::Call(f, c) => {
             h.write_u8(7);
             f.hash(&mut h);
+            c
         }
-    }
+        _ => {
+            node.hash(&mut h);
+            &[]
+        }
+    };
     for e in operands {
         h.write_u32(e.0);
     }
     fold(h.finish())
-}
-
-/// A node's 32-bit hash, kept beside it so the table grows without hashing any node again.
-fn hash_node(node: &Node) -> u32 {
-    use std::hash::{Hash, Hasher};
-    match node {
-        Node::Add(c) => hash_operands(Shape::Add, c),
-        Node::Mul(c) => hash_operands(Shape::Mul, c),
-        Node::Call(f, c) => hash_operands(Shape::Call(*f), c),
-        _ => {
-            let mut h = crate::hash::FastHasher::default();
-            node.hash(&mut h);
-            fold(h.finish())
-        }
-    }
 }
 
 fn fold(h: u64) -> u32 {
@@ -160,7 +176,9 @@ fn spread(h: u32) -> u64 {
 /// The store of interned expression nodes and symbol names.
 #[derive(Clone, Debug, Default)]
 pub struct Pool {
-    nodes: Vec<Node>,
+    nodes: Vec<Stored>,
+    /// The operands of every sum, product and call, each node's in one run ([`Span`]).
+    operands: Vec<Expr>,
     /// Each node's 32-bit hash ([`hash_node`]), so that growing `index` rehashes no node.
     hashes: Vec<u32>,
     /// Handles by their node's hash; the nodes themselves live in `nodes` only.
@@ -201,8 +219,32 @@ impl Pool {
     }
 
     /// The node behind a handle.
-    pub fn node(&self, e: Expr) -> &Node {
-        &self.nodes[e.0 as usize]
+    #[inline]
+    pub fn node(&self, e: Expr) -> Node<'_> {
+        self.view(self.nodes[e.0 as usize])
+    }
+
+    #[inline]
+    fn view(&self, stored: Stored) -> Node<'_> {
+        // A span is always within the operand list, which only grows: the empty fallback is
+        // never taken. It keeps the view free of a panic, so that a caller matching only,
+        // say, a number costs no bounds check of operands it never looks at.
+        let ops = |s: Span| {
+            self.operands
+                .get(s.start as usize..(s.start + s.len) as usize)
+                .unwrap_or(&[])
+        };
+        match stored {
+            Stored::Num(n) => Node::Num(n),
+            Stored::Pi => Node::Pi,
+            Stored::Time => Node::Time,
+            Stored::Sym(n, order) => Node::Sym(n, order),
+            Stored::Add(s) => Node::Add(ops(s)),
+            Stored::Mul(s) => Node::Mul(ops(s)),
+            Stored::Pow(b, e) => Node::Pow(b, e),
+            Stored::Call(f, s) => Node::Call(f, ops(s)),
+            Stored::Table(id, order, a) => Node::Table(id, order, a),
+        }
     }
 
     /// The interned name `name`, interning it if new.
@@ -226,42 +268,38 @@ impl Pool {
         &self.names[name.0 as usize]
     }
 
-    pub(crate) fn intern(&mut self, node: Node) -> Expr {
-        let hash = hash_node(&node);
-        let nodes = &self.nodes;
-        if let Some(&e) = self
-            .index
-            .find(spread(hash), |&e| nodes[e.0 as usize] == node)
-        {
+    /// The handle of `node`, storing it if it is new. A node that exists already is found
+    /// from the borrowed view, without copying its operands.
+    pub(crate) fn intern(&mut self, node: Node<'_>) -> Expr {
+        let hash = hash_node(node);
+        if let Some(&e) = self.index.find(spread(hash), |&e| {
+            self.view(self.nodes[e.0 as usize]) == node
+        }) {
             return e;
         }
-        self.push_new(hash, node)
-    }
-
-    /// [`Pool::intern`] of the node `shape(operands)`, built only when it is new.
-    fn intern_operands(&mut self, shape: Shape, operands: &[Expr]) -> Expr {
-        let hash = hash_operands(shape, operands);
-        let nodes = &self.nodes;
-        let same = |&e: &Expr| match (&nodes[e.0 as usize], shape) {
-            (Node::Add(c), Shape::Add) | (Node::Mul(c), Shape::Mul) => **c == *operands,
-            (Node::Call(f, c), Shape::Call(g)) => *f == g && **c == *operands,
-            _ => false,
+        let mut span = |c: &[Expr]| {
+            let start = self.operands.len();
+            self.operands.extend_from_slice(c);
+            // A pool of 2^32 operands would be 16 GiB of them; the handles are 32-bit too.
+            let start = u32::try_from(start).expect("fewer than 2^32 operands in a pool");
+            Span {
+                start,
+                len: c.len() as u32,
+            }
         };
-        if let Some(&e) = self.index.find(spread(hash), same) {
-            return e;
-        }
-        let operands: Box<[Expr]> = operands.into();
-        let node = match shape {
-            Shape::Add => Node::Add(operands),
-            Shape::Mul => Node::Mul(operands),
-            Shape::Call(f) => Node::Call(f, operands),
+        let stored = match node {
+            Node::Num(n) => Stored::Num(n),
+            Node::Pi => Stored::Pi,
+            Node::Time => Stored::Time,
+            Node::Sym(n, order) => Stored::Sym(n, order),
+            Node::Add(c) => Stored::Add(span(c)),
+            Node::Mul(c) => Stored::Mul(span(c)),
+            Node::Pow(b, e) => Stored::Pow(b, e),
+            Node::Call(f, c) => Stored::Call(f, span(c)),
+            Node::Table(id, order, a) => Stored::Table(id, order, a),
         };
-        self.push_new(hash, node)
-    }
-
-    fn push_new(&mut self, hash: u32, node: Node) -> Expr {
         let e = Expr(self.nodes.len() as u32);
-        self.nodes.push(node);
+        self.nodes.push(stored);
         self.hashes.push(hash);
         let hashes = &self.hashes;
         self.index
@@ -290,8 +328,9 @@ impl Pool {
 
     /// The value of `e` if it is a number.
     pub fn as_num(&self, e: Expr) -> Option<f64> {
-        match self.node(e) {
-            Node::Num(n) => Some(n.value()),
+        // Asked of nearly every operand the constructors see: read without the view.
+        match self.nodes[e.0 as usize] {
+            Stored::Num(n) => Some(n.value()),
             _ => None,
         }
     }
@@ -328,9 +367,9 @@ impl Pool {
 
     /// The leaf `e` is, if it is a symbol or the time.
     pub fn as_leaf(&self, e: Expr) -> Option<Leaf> {
-        match *self.node(e) {
-            Node::Sym(n, order) => Some(Leaf::Sym(n, order)),
-            Node::Time => Some(Leaf::Time),
+        match self.nodes[e.0 as usize] {
+            Stored::Sym(n, order) => Some(Leaf::Sym(n, order)),
+            Stored::Time => Some(Leaf::Time),
             _ => None,
         }
     }
@@ -420,7 +459,7 @@ impl Pool {
         if terms.len() == 1 {
             return terms[0];
         }
-        self.intern_operands(Shape::Add, &terms)
+        self.intern(Node::Add(&terms))
     }
 
     /// Splits a term into its numeric coefficient and the rest: `3*x*y` → `(3, x*y)`.
@@ -438,7 +477,7 @@ impl Pool {
                         rest[0]
                     } else {
                         // Still canonical: a sorted, flat product without its number.
-                        self.intern_operands(Shape::Mul, &rest)
+                        self.intern(Node::Mul(&rest))
                     };
                     (c, rest)
                 }
@@ -469,7 +508,7 @@ impl Pool {
             // What `mul` makes of a finite nonzero number and an atom, without its grouping
             // and sorting: the product `[c, e]` (numbers sort first).
             let c = self.num(c);
-            return self.intern_operands(Shape::Mul, &[c, e]);
+            return self.intern(Node::Mul(&[c, e]));
         }
         let c = self.num(c);
         self.mul([c, e])
@@ -493,7 +532,7 @@ impl Pool {
                     pending.extend(children.iter().rev().copied());
                     continue;
                 }
-                Node::Pow(b, e) => (*b, *e),
+                Node::Pow(b, e) => (b, e),
                 _ => (f, self.num(1.0)),
             };
             exponents.push(base, exponent);
@@ -583,7 +622,7 @@ impl Pool {
             let c = self.num(coefficient);
             out.insert(0, c);
         }
-        self.intern_operands(Shape::Mul, &out)
+        self.intern(Node::Mul(&out))
     }
 
     /// For a factor that is a sum, or an integer power of a sum, whose first term has a
@@ -591,11 +630,11 @@ impl Pool {
     fn monic_factor(&mut self, f: Expr) -> Option<(f64, Expr)> {
         let (sum, power) = match self.node(f) {
             Node::Add(_) => (f, 1.0),
-            Node::Pow(b, x) if matches!(self.node(*b), Node::Add(_)) => {
+            Node::Pow(b, x) if matches!(self.node(b), Node::Add(_)) => {
                 let n = self
-                    .as_num(*x)
+                    .as_num(x)
                     .filter(|n| n.fract() == 0.0 && n.abs() <= 64.0)?;
-                (*b, n)
+                (b, n)
             }
             _ => return None,
         };
@@ -613,7 +652,7 @@ impl Pool {
         {
             // `-(a - b)`, the commonest case (a difference of coordinates), without the
             // sum's constructor.
-            let monic = self.intern_operands(Shape::Add, &negated);
+            let monic = self.intern(Node::Add(&negated));
             let exponent = self.num(power);
             return Some((crate::eval::power(-1.0, power), self.pow(monic, exponent)));
         }
@@ -665,8 +704,8 @@ impl Pool {
 
     /// The base of a power, or the expression itself.
     pub fn base(&self, e: Expr) -> Expr {
-        match self.node(e) {
-            Node::Pow(b, _) => *b,
+        match self.nodes[e.0 as usize] {
+            Stored::Pow(b, _) => b,
             _ => e,
         }
     }
@@ -691,7 +730,7 @@ impl Pool {
         }
         let seen = match self.node(base) {
             Node::Num(b) => Base::Num(b.value()),
-            Node::Pow(b, a) => Base::Pow(*b, *a),
+            Node::Pow(b, a) => Base::Pow(b, a),
             Node::Mul(_) => Base::Mul,
             _ => Base::Other,
         };
@@ -754,7 +793,7 @@ impl Pool {
                 return self.num(v);
             }
         }
-        self.intern_operands(Shape::Call(func), args)
+        self.intern(Node::Call(func, args))
     }
 }
 
@@ -796,6 +835,36 @@ mod tests {
     }
 
     #[test]
+    fn a_node_reads_back_its_operands_and_an_existing_one_stores_none() {
+        let mut p = Pool::new();
+        let (x, y, z) = (p.sym("x", 0), p.sym("y", 1), p.sym("z", 2));
+        let sum = p.add([x, y, z]);
+        let angle = p.call(Func::Atan2, &[y, sum]);
+        let product = p.mul([angle, z]);
+        let Node::Add(terms) = p.node(sum) else {
+            panic!("{:?}", p.node(sum));
+        };
+        let mut sorted = [x, y, z];
+        sorted.sort_by(|&a, &b| compare(&p, a, b));
+        assert_eq!(terms, &sorted[..]);
+        assert_eq!(p.node(angle), Node::Call(Func::Atan2, &[y, sum]));
+        assert!(matches!(p.node(product), Node::Mul(f) if f.len() == 2 && f.contains(&angle)));
+        // Looking up nodes that exist, from other buffers and orders, stores nothing.
+        let (nodes, operands) = (p.len(), p.operands.len());
+        assert_eq!(p.add(vec![z, x, y]), sum);
+        assert_eq!(p.call(Func::Atan2, &[y, sum]), angle);
+        assert_eq!(p.mul([z, angle]), product);
+        assert_eq!((p.len(), p.operands.len()), (nodes, operands));
+        // A copy is independent: what it interns the original does not see.
+        let mut copy = p.clone();
+        let w = copy.sym("w", 0);
+        let bigger = copy.add([sum, w]);
+        assert_eq!(copy.node(sum), p.node(sum));
+        assert!(matches!(copy.node(bigger), Node::Add(t) if t.len() == 4));
+        assert_eq!(p.len(), nodes);
+    }
+
+    #[test]
     fn interning_shares_equal_nodes() {
         let mut p = Pool::new();
         let x = p.sym("x", 0);
@@ -816,7 +885,7 @@ mod tests {
         let product = p.mul([two, z]);
         // 2^2187 overflows, (2z)^2187 at z = 0.1 is 0: kept as one power.
         let big = p.powf(product, 2187.0);
-        assert!(matches!(p.node(big), Node::Pow(b, _) if *b == product));
+        assert!(matches!(p.node(big), Node::Pow(b, _) if b == product));
         let value = p.eval(big, &|_| Some(0.1)).unwrap();
         assert_eq!(value.to_bits(), 0f64.to_bits());
         // 2^3 is fine: distributed as usual.
@@ -896,7 +965,7 @@ mod tests {
         assert_eq!(sq, p.mul([four, a2]));
         // (a^2)^(1/2) is |a|, so it must stay a power of a power.
         let half = p.powf(a2, 0.5);
-        assert!(matches!(p.node(half), Node::Pow(base, _) if *base == a2));
+        assert!(matches!(p.node(half), Node::Pow(base, _) if base == a2));
         let zero = p.num(0.0);
         assert_eq!(p.add([a, zero]), a);
     }

@@ -62,13 +62,13 @@ impl Pool {
                 Node::Num(v) => format_number(v.value()).len(),
                 Node::Pi => 2,
                 Node::Time => 1,
-                Node::Sym(name, order) => self.name_str(*name).len() + *order as usize,
+                Node::Sym(name, order) => self.name_str(name).len() + order as usize,
                 Node::Add(c) => sum(c).saturating_add(3 * c.len()),
                 Node::Mul(c) => sum(c).saturating_add(2 * c.len()),
-                Node::Pow(b, x) => len[b].saturating_add(len[x]).saturating_add(5),
+                Node::Pow(b, x) => len[&b].saturating_add(len[&x]).saturating_add(5),
                 Node::Call(f, c) => sum(c).saturating_add(f.name().len() + 2 * c.len() + 2),
                 Node::Table(id, order, a) => {
-                    len[a].saturating_add(self.table_data(*id).label().len() + *order as usize + 2)
+                    len[&a].saturating_add(self.table_data(id).label().len() + order as usize + 2)
                 }
             };
             len.insert(node, n);
@@ -104,7 +104,7 @@ impl Pool {
             }
             Node::Pi => out.push_str("pi"),
             Node::Time => out.push('t'),
-            Node::Sym(n, order) => out.push_str(&leaf_name(self.name_str(*n), *order)),
+            Node::Sym(n, order) => out.push_str(&leaf_name(self.name_str(n), order)),
             Node::Add(terms) => self.wrap(parent > SUM, out, |out| {
                 for (i, &t) in terms.iter().enumerate() {
                     let (c, rest) = self.coefficient_parts(t);
@@ -122,7 +122,7 @@ impl Pool {
                 self.wrap(parent > own, out, |out| self.product(e, out));
             }
             Node::Pow(b, x) => {
-                let (b, x) = (*b, *x);
+                let (b, x) = (b, x);
                 match self.as_num(x) {
                     // A number to a negative power stays a power: `1/0^2` would read back as
                     // `1/0`, since `0^2` folds.
@@ -155,9 +155,9 @@ impl Pool {
                 out.push(')');
             }
             Node::Table(id, order, a) => {
-                out.push_str(&leaf_name(self.table_data(*id).label(), *order));
+                out.push_str(&leaf_name(self.table_data(id).label(), order));
                 out.push('(');
-                self.text(*a, 0, out);
+                self.text(a, 0, out);
                 out.push(')');
             }
         }
@@ -183,7 +183,7 @@ impl Pool {
             Node::Sym(..) | Node::Pi | Node::Time | Node::Call(..) => true,
             Node::Num(n) => n.value() >= 0.0 && as_fraction(n.value()).is_none(),
             Node::Pow(b, x) => {
-                !(self.as_num(*x).is_some_and(|p| p < 0.0 || p == 0.5) && self.as_num(*b).is_none())
+                !(self.as_num(x).is_some_and(|p| p < 0.0 || p == 0.5) && self.as_num(b).is_none())
             }
             _ => false,
         }
@@ -195,7 +195,7 @@ impl Pool {
             Node::Num(n) => (n.value(), None),
             Node::Mul(f) => match self.node(f[0]) {
                 Node::Num(n) => (n.value(), Some(&f[1..])),
-                _ => (1.0, Some(&f[..])),
+                _ => (1.0, Some(f)),
             },
             _ => (1.0, None),
         }
@@ -239,7 +239,7 @@ impl Pool {
                     let leads_with_sum = c == -1.0
                         && factors[1..]
                             .iter()
-                            .find(|&&f| !matches!(self.node(f), Node::Pow(_, x) if self.as_num(*x).is_some_and(|p| p < 0.0)))
+                            .find(|&&f| !matches!(self.node(f), Node::Pow(_, x) if self.as_num(x).is_some_and(|p| p < 0.0)))
                             .is_some_and(|&f| matches!(self.node(f), Node::Add(_)));
                     if leads_with_sum {
                         out.push('(');
@@ -260,8 +260,8 @@ impl Pool {
         let mut denominator: Vec<(Expr, f64)> = Vec::new();
         for &f in factors {
             match self.node(f) {
-                Node::Pow(b, x) => match self.as_num(*x) {
-                    Some(p) if p < 0.0 && self.as_num(*b).is_none() => denominator.push((*b, -p)),
+                Node::Pow(b, x) => match self.as_num(x) {
+                    Some(p) if p < 0.0 && self.as_num(b).is_none() => denominator.push((b, -p)),
                     _ => numerator.push((f, None)),
                 },
                 _ => numerator.push((f, None)),
@@ -340,7 +340,7 @@ impl Pool {
             }
             Node::Pi => out.push_str("\\pi"),
             Node::Time => out.push('t'),
-            Node::Sym(n, order) => out.push_str(&latex_symbol(self.name_str(*n), *order)),
+            Node::Sym(n, order) => out.push_str(&latex_symbol(self.name_str(n), order)),
             Node::Add(terms) => self.latex_wrap(parent > SUM, out, |out| {
                 for (i, &t) in terms.iter().enumerate() {
                     let (c, rest) = self.coefficient_parts(t);
@@ -366,7 +366,7 @@ impl Pool {
                 });
             }
             Node::Pow(b, x) => {
-                let (b, x) = (*b, *x);
+                let (b, x) = (b, x);
                 match self.as_num(x) {
                     Some(p) if p < 0.0 => {
                         out.push_str("\\frac{1}{");
@@ -426,13 +426,13 @@ impl Pool {
                 out.push_str("\\right)");
             }
             Node::Table(id, order, a) => {
-                let label = self.table_data(*id).label().replace('_', "\\_");
+                let label = self.table_data(id).label().replace('_', "\\_");
                 let _ = write!(
                     out,
                     "\\operatorname{{{label}}}{}\\left(",
-                    "'".repeat(*order as usize)
+                    "'".repeat(order as usize)
                 );
-                self.latex(*a, 0, out);
+                self.latex(a, 0, out);
                 out.push_str("\\right)");
             }
         }
@@ -443,8 +443,8 @@ impl Pool {
         let mut denominator: Vec<(Expr, f64)> = Vec::new();
         for &f in factors {
             match self.node(f) {
-                Node::Pow(b, x) if self.as_num(*x).is_some_and(|p| p < 0.0) => {
-                    denominator.push((*b, -self.as_num(*x).unwrap_or(1.0)));
+                Node::Pow(b, x) if self.as_num(x).is_some_and(|p| p < 0.0) => {
+                    denominator.push((b, -self.as_num(x).unwrap_or(1.0)));
                 }
                 _ => numerator.push(f),
             }

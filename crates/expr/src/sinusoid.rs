@@ -98,18 +98,17 @@ impl Pool {
                     self.gather(*e, coefficient, parts)?;
                 }
                 [e] => {
-                    let Node::Call(func @ (Func::Sin | Func::Cos), args) = self.node(*e).clone()
-                    else {
+                    let Node::Call(func @ (Func::Sin | Func::Cos), &[arg]) = self.node(*e) else {
                         return None;
                     };
                     // The argument is a·t + b exactly when its rate is free of t.
-                    let rate = self.dt(args[0], &|_| false);
+                    let rate = self.dt(arg, &|_| false);
                     if self.depends_on(rate, Leaf::Time) {
                         return None;
                     }
                     let mut at_zero = HashMap::new();
                     at_zero.insert(time, self.num(0.0));
-                    let b = self.substitute(args[0], &at_zero);
+                    let b = self.substitute(arg, &at_zero);
                     let (sb, cb) = (self.call(Func::Sin, &[b]), self.call(Func::Cos, &[b]));
                     let (on_sin, on_cos) = match func {
                         Func::Sin => (

@@ -433,7 +433,7 @@ impl Equations {
                 let switches = matches!(f, Func::Abs | Func::Sign | Func::Min | Func::Max);
                 let text = |e: &Expr| self.pool.to_text(*e);
                 (switches && self.pool.leaves(args).iter().any(|l| leaves.contains(l))).then(|| {
-                    match args.as_ref() {
+                    match args {
                         [a, b] => format!("{} = {}", text(a), text(b)),
                         [a, ..] => format!("{} = 0", text(a)),
                         [] => text(&e),

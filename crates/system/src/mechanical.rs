@@ -1182,7 +1182,7 @@ fn tabulated_span(eqs: &Equations) -> Option<TimeSpan> {
             let sulky_expr::Node::Table(id, ..) = eqs.pool.node(e) else {
                 continue;
             };
-            let (start, end) = eqs.pool.table_data(*id).range();
+            let (start, end) = eqs.pool.table_data(id).range();
             let by = format!("the table of input `{name}`");
             span = Some(match span {
                 None => TimeSpan { start, end, by },

@@ -58,7 +58,7 @@ impl Pool {
     /// `(u, the other factors)` when `e` is cos(u)² or a product with one factor cos(u)².
     fn squared_cosine(&self, e: Expr) -> Option<(Expr, SmallVec<[Expr; 8]>)> {
         let cosine = |pool: &Pool, f: Expr| match pool.node(f) {
-            Node::Pow(base, exponent) if pool.is_num(*exponent, 2.0) => match pool.node(*base) {
+            Node::Pow(base, exponent) if pool.is_num(exponent, 2.0) => match pool.node(base) {
                 Node::Call(Func::Cos, args) if args.len() == 1 => Some(args[0]),
                 _ => None,
             },

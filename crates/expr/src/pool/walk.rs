@@ -14,8 +14,8 @@ impl Pool {
         match self.node(e) {
             Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => vec![],
             Node::Add(c) | Node::Mul(c) | Node::Call(_, c) => c.to_vec(),
-            Node::Pow(a, b) => vec![*a, *b],
-            Node::Table(_, _, a) => vec![*a],
+            Node::Pow(a, b) => vec![a, b],
+            Node::Table(_, _, a) => vec![a],
         }
     }
 
@@ -79,17 +79,20 @@ impl Pool {
         )
     }
 
-    /// The operands of a node, in order, borrowed; a power's base and exponent are copied
-    /// into `pair`.
+    /// The operands of a node, in order, borrowed; a power's base and exponent, and a
+    /// table's argument, are copied into `pair`.
     fn operands<'a>(&'a self, e: Expr, pair: &'a mut [Expr; 2]) -> &'a [Expr] {
         match self.node(e) {
             Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => &[],
             Node::Add(c) | Node::Mul(c) | Node::Call(_, c) => c,
             Node::Pow(a, b) => {
-                *pair = [*a, *b];
+                *pair = [a, b];
                 pair
             }
-            Node::Table(_, _, a) => std::slice::from_ref(a),
+            Node::Table(_, _, a) => {
+                pair[0] = a;
+                &pair[..1]
+            }
         }
     }
 
@@ -130,7 +133,7 @@ impl Pool {
 
     fn rebuild_always(&mut self, e: Expr, memo: &FastMap<Expr, Expr>) -> Expr {
         let map = |c: &Expr| *memo.get(c).unwrap_or(c);
-        match self.node(e).clone() {
+        match self.node(e) {
             Node::Num(_) | Node::Pi | Node::Time | Node::Sym(..) => e,
             Node::Add(c) => self.add(c.iter().map(map).collect::<Vec<_>>()),
             Node::Mul(c) => self.mul(c.iter().map(map).collect::<Vec<_>>()),

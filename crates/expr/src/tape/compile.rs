@@ -132,15 +132,11 @@ impl Compiler<'_> {
                     }
                 }
             }
-            Node::Add(terms) => {
-                let terms = terms.clone();
-                self.sum(e, &terms)?
-            }
+            Node::Add(terms) => self.sum(e, terms)?,
             Node::Mul(factors) => {
-                let factors = factors.clone();
                 let (c, rest) = match pool.as_num(factors[0]) {
                     Some(c) => (c, &factors[1..]),
-                    None => (1.0, &factors[..]),
+                    None => (1.0, factors),
                 };
                 let magnitude = self.product(e, c.abs(), rest)?;
                 if c < 0.0 {
@@ -149,18 +145,14 @@ impl Compiler<'_> {
                     magnitude
                 }
             }
-            Node::Pow(b, x) => {
-                let (b, x) = (*b, *x);
-                match pool.as_num(x) {
-                    Some(p) => self.power(e, b, p)?,
-                    None => {
-                        let (rb, rx) = (self.emit(b)?, self.emit(x)?);
-                        self.push(Op::Powf(rb, rx), e)
-                    }
+            Node::Pow(b, x) => match pool.as_num(x) {
+                Some(p) => self.power(e, b, p)?,
+                None => {
+                    let (rb, rx) = (self.emit(b)?, self.emit(x)?);
+                    self.push(Op::Powf(rb, rx), e)
                 }
-            }
+            },
             Node::Call(f, args) => {
-                let (f, args) = (*f, args.clone());
                 let a = self.emit(args[0])?;
                 match args.get(1) {
                     Some(&b) => {
@@ -171,7 +163,7 @@ impl Compiler<'_> {
                 }
             }
             Node::Table(id, order, a) => {
-                let (id, order, a) = (*id, *order, *a);
+                let (id, order, a) = (id, order, a);
                 let a = self.emit(a)?;
                 self.push(Op::Table(id.0, order, a), e)
             }
@@ -215,7 +207,6 @@ impl Compiler<'_> {
         let r = match pool.node(t) {
             Node::Num(n) => self.constant(-n.value()),
             Node::Mul(factors) => {
-                let factors = factors.clone();
                 let c = pool.as_num(factors[0]).unwrap_or(1.0);
                 self.product(t, -c, &factors[1..])?
             }
@@ -235,9 +226,9 @@ impl Compiler<'_> {
         let mut denominator: Option<u32> = None;
         for &f in factors {
             let (slot, r) = match pool.node(f) {
-                Node::Pow(b, x) if pool.as_num(*x).is_some_and(|p| p < 0.0) => {
-                    let p = -pool.as_num(*x).unwrap_or(-1.0);
-                    (&mut denominator, self.positive_power(f, *b, p)?)
+                Node::Pow(b, x) if pool.as_num(x).is_some_and(|p| p < 0.0) => {
+                    let p = -pool.as_num(x).unwrap_or(-1.0);
+                    (&mut denominator, self.positive_power(f, b, p)?)
                 }
                 _ => (&mut numerator, self.emit(f)?),
             };

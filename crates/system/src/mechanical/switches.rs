@@ -46,7 +46,7 @@ impl Switches {
             let Node::Call(f, args) = pool.node(e) else {
                 continue;
             };
-            let (f, args) = (*f, args.clone());
+            let args = args.to_vec();
             let g = match f {
                 Func::Abs | Func::Sign => args[0],
                 Func::Min | Func::Max => pool.sub(args[0], args[1]),
