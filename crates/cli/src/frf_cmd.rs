@@ -30,7 +30,7 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
         ],
         &[&args.model],
     )?;
-    let model = load(&args.model, &args.set, crate::EXIT_ERROR)?;
+    let mut model = load(&args.model, &args.set, crate::EXIT_ERROR)?;
     print_warnings(&model);
     let at = crate::model_cmd::operating_point(&args.at)?;
     let mut eq = derive(&model).map_err(|d| Failure::error(model.source.render(&d)))?;
@@ -62,7 +62,7 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     } else if at != sulky_modal::OperatingPoint::Default {
         eprintln!("note: the model is linear; it needs no operating point, so --at is ignored");
     }
-    let response = response(&model, &mut eq, &system, args)?;
+    let response = response(&mut model, &mut eq, &system, args)?;
     emit(&response, args)?;
     if let Some(path) = &args.plot {
         let title = format!(
@@ -84,9 +84,10 @@ pub(crate) fn frf(args: &FrfArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The grid (defaults around the natural frequencies) and the response on it.
+/// The grid (defaults around the natural frequencies) and the response on it. The model's
+/// expanded components are freed once the output is read: the solves need none of them.
 fn response(
-    model: &Model,
+    model: &mut Model,
     eq: &mut sulky_mech::Equations,
     system: &System,
     args: &FrfArgs,
@@ -119,6 +120,7 @@ fn response(
             e => Failure::error(format!("error: {e}")),
         },
     )?;
+    model.components = Vec::new();
     let freq_hz = grid.frequencies();
     let mut values = Vec::with_capacity(freq_hz.len());
     for &f in &freq_hz {

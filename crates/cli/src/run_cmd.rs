@@ -69,7 +69,7 @@ fn write(dir: &Path, name: &str, text: &str) -> Result<PathBuf, Failure> {
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
-    let model = model(args)?;
+    let mut model = model(args)?;
     let mut warnings = String::new();
     for w in &model.warnings {
         let text = model.source.render_one(w);
@@ -95,8 +95,14 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let dir = folder.dir().to_path_buf();
     let modes = crate::modes_cmd::stability(&model, &mut eq, &assembled);
     let settings = settings(&model, &args.solver, Some(default_t_end(&modes)))?;
-    let simulation = run_simulation(&model, &mut eq, &settings, crate::args::Start::Initial, &[])
-        .map(|(sim, _)| sim);
+    let simulation = run_simulation(
+        &mut model,
+        &mut eq,
+        &settings,
+        crate::args::Start::Initial,
+        &[],
+    )
+    .map(|(sim, _)| sim);
 
     let mut report = format!("# sulky report: {}\n\n", model.name);
     report.push_str(&format!("Model: `{}`\n\n", model.source.path));

@@ -94,8 +94,6 @@ impl From<Failure> for SimFailure {
     }
 }
 
-/// Derives, compiles and simulates, with a progress line on stderr after the first second;
-/// from the static equilibrium at rest when `start` says so (and a note with it).
 /// An extra output column (`--column`): its text, unit and values at the output rows.
 pub(crate) struct Column {
     pub name: String,
@@ -103,8 +101,14 @@ pub(crate) struct Column {
     pub values: Vec<f64>,
 }
 
+/// Compiles and simulates the derived `eqs`, with a progress line on stderr after the first
+/// second; from the static equilibrium at rest when `start` says so (and a note with it).
+///
+/// Once the `--column`s are read, the model's expanded components are freed: nothing after
+/// needs them (the report and plots use its name, units and coordinates), and on a large
+/// model they are a fifth of the memory the integration would otherwise hold at its peak.
 pub(crate) fn run_simulation(
-    model: &Model,
+    model: &mut Model,
     eqs: &mut sulky_mech::Equations,
     settings: &Settings,
     start: Start,
@@ -121,6 +125,7 @@ pub(crate) fn run_simulation(
             })?,
         )
     };
+    model.components = Vec::new();
     if start == Start::Equilibrium {
         let e = crate::equilibrium_cmd::solve(eqs, &[])?;
         eqs.initial = e.positions.iter().map(|&(_, q)| (q, 0.0)).collect();
@@ -310,14 +315,14 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), Failure> {
         ],
         &[&args.model],
     )?;
-    let model = crate::model_cmd::load(&args.model, &args.set, crate::EXIT_ERROR)?;
+    let mut model = crate::model_cmd::load(&args.model, &args.set, crate::EXIT_ERROR)?;
     for w in &model.warnings {
         eprint!("{}", model.source.render_one(w));
     }
     let settings = settings(&model, &args.solver, None)?;
     let mut eqs = derive(&model).map_err(|d| Failure::error(model.source.render(&d)))?;
     let (sim, extra, failure) =
-        match run_simulation(&model, &mut eqs, &settings, args.from, &args.column) {
+        match run_simulation(&mut model, &mut eqs, &settings, args.from, &args.column) {
             Ok((sim, extra)) => (sim, extra, None),
             Err(SimFailure {
                 failure,
