@@ -317,10 +317,6 @@ pub(crate) fn sweep_table(names: Vec<String>) -> Table {
     Table { names, columns }
 }
 
-/// A sweep's results, a row as `Results::iter` gives it: the case and its metrics or why it
-/// failed.
-type SweepRow<'r> = (usize, Result<&'r [f64], &'r str>);
-
 impl Table {
     /// The sweep's rows as named columns for a binary format, as the CSV has them: `index`, the
     /// swept values, the metrics (NaN where a case failed) and `error` (empty, or why it failed,
@@ -332,59 +328,58 @@ impl Table {
         results: &sulky_study::Results,
     ) -> Table {
         let mut table = Table::default();
-        table.fill_sweep_rows(grid, metrics, &mut results.iter(), results.len());
+        table.fill_sweep_rows(grid, metrics, results, 0..results.len());
         table
     }
 
-    /// The next `n` rows of a sweep's results, as [`Table::of_sweep`] gives them all, in
-    /// place of the table's rows (its columns' memory is reused: a row group at a time, a
-    /// fresh allocation each time would fault its pages in again).
-    fn fill_sweep_rows<'r>(
+    /// The shard `rows` of a sweep's results, as [`Table::of_sweep`] gives them all, in place
+    /// of the table's rows (its columns' memory is reused: a row group at a time, a fresh
+    /// allocation each time would fault its pages in again). Filled a column at a time, each
+    /// a tight loop over the rows: row by row, through the results' iterator, this cost more
+    /// than the Parquet encoding.
+    fn fill_sweep_rows(
         &mut self,
         grid: &sulky_study::Grid,
         metrics: &[String],
-        rows: &mut dyn Iterator<Item = SweepRow<'r>>,
-        n: usize,
+        results: &sulky_study::Results,
+        rows: std::ops::Range<usize>,
     ) {
-        let width = 1 + grid.names.len() + metrics.len();
-        if self.columns.len() != width + 1 {
+        let (swept, width) = (grid.names.len(), results.width);
+        if self.columns.len() != 1 + swept + metrics.len() + 1 {
             *self = sweep_table(sweep_names(&grid.names, metrics));
         }
-        let mut numbers: Vec<&mut Vec<f64>> = Vec::with_capacity(width);
-        let mut errors = None;
-        for column in &mut self.columns {
+        // The failures among `rows`, in order (`errors` is sorted by row).
+        let failures = {
+            let from = results.errors.partition_point(|(r, _)| *r < rows.start);
+            let to = results.errors.partition_point(|(r, _)| *r < rows.end);
+            &results.errors[from..to]
+        };
+        let cases = rows.clone().map(|r| results.index(r));
+        for (c, column) in self.columns.iter_mut().enumerate() {
             match column {
                 Values::Numbers(v) => {
                     v.clear();
-                    numbers.push(v);
+                    if c == 0 {
+                        v.extend(cases.clone().map(|k| k as f64));
+                    } else if c <= swept {
+                        let j = c - 1;
+                        v.extend(cases.clone().map(|k| grid.values[k * swept + j]));
+                    } else {
+                        let m = c - 1 - swept;
+                        v.extend(rows.clone().map(|r| results.values[r * width + m]));
+                        for &(r, _) in failures {
+                            v[r - rows.start] = f64::NAN;
+                        }
+                    }
                 }
                 Values::Text(v) => {
-                    v.clear();
-                    errors = Some(v);
-                }
-            }
-        }
-        let (index, rest) = numbers.split_at_mut(1);
-        let (swept, values) = rest.split_at_mut(grid.names.len());
-        let mut no_errors = Vec::new();
-        let errors = errors.unwrap_or(&mut no_errors);
-        for (k, row) in rows.take(n) {
-            index[0].push(k as f64);
-            for (column, &v) in swept.iter_mut().zip(grid.case(k)) {
-                column.push(v);
-            }
-            match row {
-                Ok(row) => {
-                    for (column, &v) in values.iter_mut().zip(row) {
-                        column.push(v);
+                    // Empty but for the failures: the previous block's are emptied in place.
+                    v.truncate(rows.len());
+                    v.iter_mut().for_each(String::clear);
+                    v.resize_with(rows.len(), String::new);
+                    for (r, e) in failures {
+                        v[r - rows.start] = one_line(e);
                     }
-                    errors.push(String::new());
-                }
-                Err(e) => {
-                    for column in values.iter_mut() {
-                        column.push(f64::NAN);
-                    }
-                    errors.push(one_line(e));
                 }
             }
         }
@@ -457,20 +452,19 @@ pub(crate) fn write_sweep(
                     .collect();
                 bytes = npy_records_header(&names, &kinds, &widths, results.len());
             }
-            let mut rows = results.iter();
-            let mut left = results.len();
+            let mut first = 0;
             let mut block = Table::default();
             loop {
-                let n = left.min(crate::parquet::ROWS_PER_GROUP);
-                block.fill_sweep_rows(grid, metrics, &mut rows, n);
+                let n = (results.len() - first).min(crate::parquet::ROWS_PER_GROUP);
+                block.fill_sweep_rows(grid, metrics, results, first..first + n);
                 match parquet.as_mut() {
                     Some(writer) => writer.group(&block, 0..n, &mut bytes).map_err(failed)?,
                     None => block.npy_records(&widths, 0..n, &mut bytes),
                 }
                 file.write_all(&bytes)?;
                 bytes.clear();
-                left -= n;
-                if left == 0 {
+                first += n;
+                if first == results.len() {
                     break;
                 }
             }
@@ -986,6 +980,51 @@ mod tests {
             assert!(std::fs::read(&path).unwrap() == whole, "{format:?}");
         }
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_shard_s_table_holds_what_its_csv_rows_say() {
+        // Shard 1 of 3 of a 3 × 7 grid (cases 1, 4, 7, ...), failures in the first and last
+        // rows and one between; filled as the writer does, in blocks that split the rows.
+        let grid = sulky_study::Grid {
+            names: vec!["k".into(), "c".into()],
+            values: (0..42).map(|i| 10.0 + i as f64 / 8.0).collect(),
+        };
+        let rows = 7;
+        let results = sulky_study::Results {
+            shard: sulky_study::Shard { index: 1, count: 3 },
+            width: 2,
+            values: (0..2 * rows).map(|i| -(i as f64) / 3.0).collect(),
+            errors: vec![
+                (0, "did not\n converge".into()),
+                (3, "θ grew".into()),
+                (6, "stopped".into()),
+            ],
+        };
+        let metrics = vec!["a".to_string(), "b".to_string()];
+        let csv = results.csv_rows(&grid, 0..rows);
+        let mut block = Table::default();
+        let mut checked = 0;
+        for part in [0..2, 2..5, 5..7] {
+            block.fill_sweep_rows(&grid, &metrics, &results, part.clone());
+            for (line, r) in csv.lines().skip(part.start).zip(0..part.len()) {
+                let expected = fields(line).unwrap();
+                for (c, column) in block.columns.iter().enumerate() {
+                    match column {
+                        Values::Numbers(v) if expected[c].is_empty() => {
+                            assert!(v[r].is_nan(), "{line}: column {c}")
+                        }
+                        Values::Numbers(v) => {
+                            let read: f64 = expected[c].parse().unwrap();
+                            assert_eq!(v[r].to_bits(), read.to_bits(), "{line}: {c}")
+                        }
+                        Values::Text(v) => assert_eq!(v[r], expected[c], "{line}"),
+                    }
+                }
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, rows);
     }
 
     #[test]

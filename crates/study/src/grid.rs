@@ -43,10 +43,27 @@ impl Grid {
         // the memory of its cases.
         let total = Grid::count(ranges, parameters, units)?;
         let mut values = Vec::with_capacity(total * ranges.len());
-        Grid::walk(ranges, parameters, units, &mut |case| {
-            values.extend_from_slice(case);
-            Ok::<(), RangeError>(())
-        })?;
+        let mut visited = 0usize;
+        Grid::runs(
+            ranges,
+            parameters,
+            units,
+            &mut |earlier: &[f64], last: &[f64]| {
+                // The count above bounds the cases; this keeps `walk`'s limit should it not.
+                visited = visited.saturating_add(last.len());
+                if visited > MAX_CASES {
+                    return Err(too_many_cases(ranges));
+                }
+                for &v in last {
+                    // A case is a few numbers: pushed, where `extend_from_slice` calls `memcpy`.
+                    for &x in earlier {
+                        values.push(x);
+                    }
+                    values.push(v);
+                }
+                Ok(())
+            },
+        )?;
         Ok(Grid { names, values })
     }
 
@@ -54,23 +71,40 @@ impl Grid {
     /// them: `visit` receives each case's values (memory is one range's values per swept
     /// name, whatever the number of cases). Stops at the first error, `visit`'s or a range's;
     /// more than [`MAX_CASES`] cases is an error.
-    pub fn walk<E: From<RangeError>>(
+    pub fn walk<E, F>(
         ranges: &[Range],
         parameters: &dyn Fn(&str) -> Option<f64>,
         units: &dyn UnitResolver,
-        visit: &mut dyn FnMut(&[f64]) -> Result<(), E>,
-    ) -> Result<(), E> {
-        let names: Vec<String> = ranges.iter().map(|r| r.name.clone()).collect();
-        let mut chosen = Vec::with_capacity(ranges.len());
+        visit: &mut F,
+    ) -> Result<(), E>
+    where
+        E: From<RangeError>,
+        F: FnMut(&[f64]) -> Result<(), E> + ?Sized,
+    {
         let mut visited = 0usize;
-        Grid::walk_from(
+        let mut case: Vec<f64> = Vec::with_capacity(ranges.len());
+        Grid::runs(
             ranges,
-            &names,
             parameters,
             units,
-            &mut chosen,
-            &mut visited,
-            visit,
+            &mut |earlier: &[f64], last: &[f64]| {
+                case.clear();
+                case.extend_from_slice(earlier);
+                let mut one = |case: &[f64]| {
+                    if visited >= MAX_CASES {
+                        return Err(E::from(too_many_cases(ranges)));
+                    }
+                    visited += 1;
+                    visit(case)
+                };
+                let at = case.len();
+                case.push(0.0);
+                for &v in last {
+                    case[at] = v;
+                    one(&case)?;
+                }
+                Ok(())
+            },
         )
     }
 
@@ -180,29 +214,43 @@ impl Grid {
         Ok(())
     }
 
-    fn walk_from<E: From<RangeError>>(
+    /// The cases of `ranges` in order, a run at a time: `visit` receives the values of every
+    /// range but the last, and all the last range's values for them (the cases of a run
+    /// differ only in the last value). With no range there is no case, as [`Grid::count`]
+    /// and [`Grid::expand`] have it.
+    /// Generic in the visitor, so that [`Grid::expand`]'s loop over a run is inlined.
+    fn runs<E, F>(
+        ranges: &[Range],
+        parameters: &dyn Fn(&str) -> Option<f64>,
+        units: &dyn UnitResolver,
+        visit: &mut F,
+    ) -> Result<(), E>
+    where
+        E: From<RangeError>,
+        F: FnMut(&[f64], &[f64]) -> Result<(), E> + ?Sized,
+    {
+        let names: Vec<String> = ranges.iter().map(|r| r.name.clone()).collect();
+        let mut chosen = Vec::with_capacity(ranges.len());
+        Grid::runs_from(ranges, &names, parameters, units, &mut chosen, visit)
+    }
+
+    /// [`Grid::runs`] from the values `chosen` so far.
+    fn runs_from<E, F>(
         ranges: &[Range],
         names: &[String],
         parameters: &dyn Fn(&str) -> Option<f64>,
         units: &dyn UnitResolver,
         chosen: &mut Vec<f64>,
-        visited: &mut usize,
-        visit: &mut dyn FnMut(&[f64]) -> Result<(), E>,
-    ) -> Result<(), E> {
+        visit: &mut F,
+    ) -> Result<(), E>
+    where
+        E: From<RangeError>,
+        F: FnMut(&[f64], &[f64]) -> Result<(), E> + ?Sized,
+    {
         let depth = chosen.len();
-        if depth == ranges.len() {
-            if *visited >= MAX_CASES {
-                return Err(RangeError {
-                    text: ranges[0].text.clone(),
-                    message: format!(
-                        "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
-                    ),
-                }
-                .into());
-            }
-            *visited += 1;
-            return visit(chosen);
-        }
+        let Some(range) = ranges.get(depth) else {
+            return Ok(()); // no range at all
+        };
         let lookup = |n: &str| {
             names[..depth]
                 .iter()
@@ -210,10 +258,13 @@ impl Grid {
                 .map(|i| chosen[i])
                 .or_else(|| parameters(n))
         };
-        let values = ranges[depth].values(&lookup, units)?;
+        let values = range.values(&lookup, units)?;
+        if depth + 1 == ranges.len() {
+            return visit(chosen, &values);
+        }
         for v in values {
             chosen.push(v);
-            Grid::walk_from(ranges, names, parameters, units, chosen, visited, visit)?;
+            Grid::runs_from(ranges, names, parameters, units, chosen, visit)?;
             chosen.pop();
         }
         Ok(())
@@ -233,6 +284,16 @@ impl Grid {
     pub fn case(&self, k: usize) -> &[f64] {
         let d = self.names.len();
         &self.values[k * d..(k + 1) * d]
+    }
+}
+
+/// The error of a sweep beyond [`MAX_CASES`] cases, named after its first range.
+fn too_many_cases(ranges: &[Range]) -> RangeError {
+    RangeError {
+        text: ranges.first().map(|r| r.text.clone()).unwrap_or_default(),
+        message: format!(
+            "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
+        ),
     }
 }
 
@@ -387,6 +448,36 @@ mod tests {
             (visits, stopped.unwrap_err().message.as_str()),
             (3, "stopped")
         );
+    }
+
+    #[test]
+    fn expanding_stores_the_cases_walking_visits_for_any_number_of_ranges() {
+        // Three ranges, the middle one reading the first; one; and none (no case).
+        let ranges = [
+            Range::parse("a=[1, 2]").unwrap(),
+            Range::parse("b=linspace(0, a, 2*a + 1)").unwrap(),
+            Range::parse("c=[10, 20, 30]").unwrap(),
+        ];
+        let params = |n: &str| matches!(n, "a" | "b" | "c").then_some(0.0);
+        for ranges in [&ranges[..], &ranges[..1], &[]] {
+            let grid = Grid::expand(ranges, &params, &NoUnits).unwrap();
+            let mut walked = Vec::new();
+            let mut cases = 0;
+            Grid::walk(ranges, &params, &NoUnits, &mut |case| {
+                walked.extend_from_slice(case);
+                cases += 1;
+                Ok::<(), RangeError>(())
+            })
+            .unwrap();
+            assert_eq!(grid.values, walked);
+            assert_eq!(cases, Grid::count(ranges, &params, &NoUnits).unwrap());
+            if ranges.len() == 3 {
+                // a = 1: b = 0, 0.5, 1; a = 2: b = 0, 0.5, ..., 2; each with c = 10, 20, 30.
+                assert_eq!(cases, (3 + 5) * 3);
+                assert_eq!(grid.case(4), &[1.0, 0.5, 20.0]);
+                assert_eq!(grid.case(23), &[2.0, 2.0, 30.0]);
+            }
+        }
     }
 
     #[test]

@@ -281,14 +281,21 @@ pub fn extremes(metrics: &[String], results: &Results) -> Vec<Extremes> {
             max: None,
         })
         .collect();
-    for (index, row) in results.iter() {
-        let Ok(row) = row else { continue };
-        for (e, &x) in all.iter_mut().zip(row) {
-            if e.min.is_none_or(|(m, _)| x < m) {
-                e.min = Some((x, index));
+    // A metric at a time down its column, passing over the failed rows (`errors` is in row
+    // order): a tight loop, where row by row through `Results::iter` cost more per row than
+    // writing it.
+    for (m, e) in all.iter_mut().enumerate().take(results.width) {
+        let mut failures = results.errors.iter().map(|&(r, _)| r).peekable();
+        for r in 0..results.len() {
+            if failures.next_if_eq(&r).is_some() {
+                continue;
             }
-            if e.max.is_none_or(|(m, _)| x > m) {
-                e.max = Some((x, index));
+            let x = results.values[r * results.width + m];
+            if e.min.is_none_or(|(low, _)| x < low) {
+                e.min = Some((x, results.index(r)));
+            }
+            if e.max.is_none_or(|(high, _)| x > high) {
+                e.max = Some((x, results.index(r)));
             }
         }
     }

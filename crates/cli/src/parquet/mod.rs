@@ -245,8 +245,15 @@ fn plain(values: &Values, rows: std::ops::Range<usize>, out: &mut Vec<u8>) {
     out.reserve(plain_size(values, rows.clone()));
     match values {
         Values::Numbers(v) => {
-            for x in &v[rows] {
-                out.extend_from_slice(&x.to_le_bytes());
+            // 512 numbers at a time through a buffer on the stack: a loop the compiler turns
+            // into wide copies, then one append, where an `extend_from_slice` per number
+            // checks the capacity each time.
+            let mut buffer = [0u8; 8 * 512];
+            for chunk in v[rows].chunks(512) {
+                for (bytes, x) in buffer.chunks_exact_mut(8).zip(chunk) {
+                    bytes.copy_from_slice(&x.to_le_bytes());
+                }
+                out.extend_from_slice(&buffer[..8 * chunk.len()]);
             }
         }
         Values::Text(v) => {
