@@ -134,10 +134,12 @@ impl Pool {
             let start = self.operands.len();
             self.operands.extend_from_slice(c);
             // A pool of 2^32 operands would be 16 GiB of them; the handles are 32-bit too.
-            let start = u32::try_from(start).expect("fewer than 2^32 operands in a pool");
+            // The end is checked, so the start and the length fit as well.
+            let end =
+                u32::try_from(self.operands.len()).expect("fewer than 2^32 operands in a pool");
             Span {
-                start,
-                len: c.len() as u32,
+                start: start as u32,
+                len: end - start as u32,
             }
         };
         let stored = match node {
