@@ -52,7 +52,7 @@ impl Grid {
                 // The count above bounds the cases; this keeps `walk`'s limit should it not.
                 visited = visited.saturating_add(last.len());
                 if visited > MAX_CASES {
-                    return Err(too_many_cases(ranges));
+                    return Err(too_many_cases(first_text(ranges)));
                 }
                 for &v in last {
                     // A case is a few numbers: pushed, where `extend_from_slice` calls `memcpy`.
@@ -92,7 +92,7 @@ impl Grid {
                 case.extend_from_slice(earlier);
                 let mut one = |case: &[f64]| {
                     if visited >= MAX_CASES {
-                        return Err(E::from(too_many_cases(ranges)));
+                        return Err(E::from(too_many_cases(first_text(ranges))));
                     }
                     visited += 1;
                     visit(case)
@@ -116,12 +116,7 @@ impl Grid {
         parameters: &dyn Fn(&str) -> Option<f64>,
         units: &dyn UnitResolver,
     ) -> Result<usize, RangeError> {
-        let too_many = |r: &Range| RangeError {
-            text: r.text.clone(),
-            message: format!(
-                "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
-            ),
-        };
+        let too_many = |r: &Range| too_many_cases(&r.text);
         let Some(last) = ranges.len().checked_sub(1) else {
             return Ok(0);
         };
@@ -181,21 +176,11 @@ impl Grid {
             *total = total
                 .checked_add(range.count(&lookup, units)?)
                 .filter(|&n| n <= MAX_CASES)
-                .ok_or_else(|| RangeError {
-                    text: ranges[0].text.clone(),
-                    message: format!(
-                        "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
-                    ),
-                })?;
+                .ok_or_else(|| too_many_cases(&ranges[0].text))?;
             return Ok(());
         }
         if range.count(&lookup, units)? > MAX_CASES {
-            return Err(RangeError {
-                text: range.text.clone(),
-                message: format!(
-                    "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
-                ),
-            });
+            return Err(too_many_cases(&range.text));
         }
         for v in range.values(&lookup, units)? {
             chosen.push(v);
@@ -287,10 +272,15 @@ impl Grid {
     }
 }
 
-/// The error of a sweep beyond [`MAX_CASES`] cases, named after its first range.
-fn too_many_cases(ranges: &[Range]) -> RangeError {
+/// The text of the first range, which a sweep's size errors point at.
+fn first_text(ranges: &[Range]) -> &str {
+    ranges.first().map_or("", |r| r.text.as_str())
+}
+
+/// The error of a sweep beyond [`MAX_CASES`] cases, at the range `text`.
+fn too_many_cases(text: &str) -> RangeError {
     RangeError {
-        text: ranges.first().map(|r| r.text.clone()).unwrap_or_default(),
+        text: text.to_string(),
         message: format!(
             "the sweep has more than {MAX_CASES} cases; split it or use coarser ranges"
         ),
