@@ -198,8 +198,7 @@ fn large_models_come_as_sparse_triplets() {
 
 #[test]
 fn check_reports_every_problem_and_exits_3() {
-    let dir = std::env::temp_dir().join(format!("sulky-cli-check-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("cli-check");
     let bad = dir.join("bad.yaml");
     std::fs::write(
         &bad,
@@ -219,7 +218,6 @@ fn check_reports_every_problem_and_exits_3() {
     assert_eq!(v["diagnostics"][0]["line"], 7);
     let o = sulky(&["check", &model("smart-sulky.yaml")]);
     assert!(o.status.success(), "{}", stderr(&o));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

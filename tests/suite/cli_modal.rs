@@ -113,8 +113,7 @@ fn modes_linearises_a_nonlinear_model_at_the_given_point() {
     assert!(text.contains("stability: unstable"), "{text}");
     // The JSON report's sentences name the analysis's settings as flags too, on stdout and
     // in a file alike.
-    let dir = std::env::temp_dir().join(format!("sulky-test-modes-json-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("modes-json");
     let file = dir.join("inverted.json");
     let args = [
         "modes",
@@ -140,7 +139,6 @@ fn modes_linearises_a_nonlinear_model_at_the_given_point() {
     let written = sulky(&[&args[..], &["-o", file.to_str().unwrap()]].concat());
     assert!(written.status.success(), "{}", stderr(&written));
     assert_eq!(std::fs::read(&file).unwrap(), o.stdout);
-    std::fs::remove_dir_all(&dir).unwrap();
     // Rates are part of the operating point, named in text and JSON.
     let o = sulky(&[
         "modes",
@@ -201,8 +199,7 @@ fn modes_of_the_10000_mass_chain_are_its_lowest() {
 
 #[test]
 fn frf_writes_csv_with_magnitude_and_phase() {
-    let dir = std::env::temp_dir().join(format!("sulky-frf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("frf");
     let file = dir.join("frf.csv");
     let o = sulky(&[
         "frf",
@@ -237,7 +234,6 @@ fn frf_writes_csv_with_magnitude_and_phase() {
         assert!((r[1] - r[3].hypot(r[4])).abs() < 1e-12 * r[1]);
         assert!((r[2] - r[4].atan2(r[3]).to_degrees()).abs() < 1e-9);
     }
-    std::fs::remove_dir_all(&dir).ok();
 
     let o = sulky(&[
         "frf",
@@ -402,7 +398,7 @@ const ELASTIC_PENDULUM: &str = "sulky: 1\nname: elastic-pendulum\nparameters:\n 
 #[test]
 fn equilibrium_hangs_a_spring_pendulum_at_m_g_over_k_and_modes_use_it() {
     let path = model_file("equilibrium", "ep.yaml", ELASTIC_PENDULUM);
-    let f = path.as_str();
+    let f: &str = &path;
     let o = sulky(&["equilibrium", f, "--format", "json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v = json(&o);
@@ -465,7 +461,7 @@ fn a_constant_force_on_a_free_mass_has_no_equilibrium_and_says_why() {
         "pushed.yaml",
         "sulky: 1\nname: pushed\nparameters:\n  m: 2 [kg]\n  F: 3 [N]\ncoordinates: {x: {initial: 0}}\ncomponents:\n  - {type: mass, name: body, coordinate: x, value: m}\n  - {type: force, name: push, at: x, value: F}\n",
     );
-    let f = path.as_str();
+    let f: &str = &path;
     for args in [
         vec!["equilibrium", f],
         vec!["simulate", f, "--from", "equilibrium", "--t-end", "1"],

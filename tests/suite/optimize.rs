@@ -211,8 +211,7 @@ fn piecewise_linear_actuator_is_checked_by_simulation() {
     assert!(f(&a["optimal"]) < f(&a["passive"]));
     assert!(f(&a["optimal"]) <= f(&a["out_of_phase"]["value"]));
     // Text output and -o.
-    let dir = std::env::temp_dir().join(format!("sulky-optimize-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("optimize");
     let out = dir.join("report.txt");
     let t = sulky(&[
         "optimize",
@@ -242,7 +241,6 @@ fn piecewise_linear_actuator_is_checked_by_simulation() {
     ] {
         assert!(text.contains(needle), "{needle}: {text}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
