@@ -87,6 +87,39 @@ def test_a_sweep_with_failures_keeps_the_reasons_as_text(root, sulky_bin, tmp_pa
     assert [s.rstrip() for s in mat["error"]] == errors
 
 
+def test_a_grid_s_parquet_columns_are_encoded_as_they_repeat(root, cli, tmp_path):
+    # 150 × 120 cases in two row groups: `k` in runs and `zeta` cycling take dictionaries,
+    # the case numbers are whole (INT64, differences packed), the metric stays PLAIN; pyarrow
+    # and pandas read back the CSV's values to the last bit, the index as integers as pandas
+    # reads the CSV's.
+    sweep = [
+        "sweep", root / "models/examples/sdof.yaml",
+        "--vary", "k=linspace(3000,6000,150)",
+        "--vary", "zeta=linspace(0.01,0.3,120)",
+        "--metric", "amplitude(x)",
+    ]
+    cli(*sweep, "-o", tmp_path / "grid.csv")
+    cli(*sweep, "-o", tmp_path / "grid.parquet")
+    names, rows = read_csv(tmp_path / "grid.csv")
+    meta = pq.ParquetFile(tmp_path / "grid.parquet").metadata
+    encodings = {
+        meta.row_group(0).column(c).path_in_schema: meta.row_group(0).column(c).encodings
+        for c in range(meta.num_columns)
+    }
+    assert "DELTA_BINARY_PACKED" in encodings["index"], encodings
+    assert "RLE_DICTIONARY" in encodings["k"] and "RLE_DICTIONARY" in encodings["zeta"], encodings
+    assert "RLE_DICTIONARY" not in encodings["amplitude(x)"], encodings
+    assert meta.num_row_groups == 2
+    table = pq.read_table(tmp_path / "grid.parquet")
+    assert str(table.schema.field("index").type) == "int64"
+    for i, name in enumerate(names[:4]):
+        assert same(table[name].to_numpy(), numbers(rows, i)), name
+    frame = pd.read_parquet(tmp_path / "grid.parquet")
+    expected = pd.read_csv(tmp_path / "grid.csv", keep_default_na=False)
+    assert frame["index"].dtype == expected["index"].dtype == np.int64
+    assert list(frame["error"]) == list(expected["error"].astype(str))
+
+
 def run(sulky_bin, *args):
     """Runs the command whatever its exit code."""
     return subprocess.run([sulky_bin, *map(str, args)], capture_output=True, text=True)

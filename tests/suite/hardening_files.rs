@@ -263,7 +263,7 @@ fn merge_checks_parquet_shards_row_by_row() {
     }
     std::fs::write(&p1, &good).unwrap();
     // The index column declared text (in the schema and its chunk's metadata alike; in the
-    // compact protocol, field 1 = 0x15 then zigzag(5) = 0x0A for DOUBLE, 0x0C for
+    // compact protocol, field 1 = 0x15 then zigzag(2) = 0x04 for INT64, 0x0C for
     // BYTE_ARRAY): the column kinds are a sweep's or the shard is refused.
     let replace = |bytes: &mut Vec<u8>, from: &[u8], to: &[u8]| {
         let at = bytes
@@ -275,12 +275,12 @@ fn merge_checks_parquet_shards_row_by_row() {
     let mut typed = good.clone();
     replace(
         &mut typed,
-        &[0x15, 0x0A, 0x25, 0x00, 0x18, 5, b'i'],
+        &[0x15, 0x04, 0x25, 0x00, 0x18, 5, b'i'],
         &[0x15, 0x0C],
     );
     replace(
         &mut typed,
-        &[0x26, 0x00, 0x1C, 0x15, 0x0A],
+        &[0x26, 0x00, 0x1C, 0x15, 0x04],
         &[0x26, 0x00, 0x1C, 0x15, 0x0C],
     );
     fails(&typed, "holds text where a sweep's shard has numbers");

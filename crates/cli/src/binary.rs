@@ -974,9 +974,14 @@ mod tests {
             let mut file = crate::output::Atomic::create(&path).unwrap();
             write_sweep(&mut file, format, &grid, &metrics, &results).unwrap();
             file.commit().unwrap();
-            let whole = Table::of_sweep(&grid, &metrics, &results)
-                .encode(format)
-                .unwrap();
+            let table = Table::of_sweep(&grid, &metrics, &results);
+            let whole = match format {
+                Binary::Parquet => {
+                    table.parquet_of_kinds(&crate::parquet::sweep_kinds(&table.names))
+                }
+                _ => table.encode(format),
+            }
+            .unwrap();
             assert!(std::fs::read(&path).unwrap() == whole, "{format:?}");
         }
         let _ = std::fs::remove_dir_all(&dir);

@@ -10,7 +10,7 @@ use sulky_study::{Grid, Range, Shard};
 use crate::Failure;
 use crate::args::{Format, MergeArgs};
 use crate::binary::{Table, Values};
-use crate::parquet::ParquetFile;
+use crate::parquet::{Kind, ParquetFile};
 use crate::sweep_cmd::{MANIFEST_FORMAT, MANIFEST_VERSION, fail, manifest_path};
 
 pub(crate) fn merge(args: &MergeArgs) -> Result<(), Failure> {
@@ -335,13 +335,17 @@ impl<'a> ShardReader<'a> {
                 .columns
                 .iter()
                 .enumerate()
-                .find(|(c, column)| column.text != (*c == last))
+                .find(|(c, column)| (column.kind == Kind::Text) != (*c == last))
             {
                 return Err(fail(format!(
                     "{}: the column `{}` holds {} where a sweep's shard has {}",
                     path.display(),
                     column.name,
-                    if column.text { "text" } else { "numbers" },
+                    if column.kind == Kind::Text {
+                        "text"
+                    } else {
+                        "numbers"
+                    },
                     if c == last {
                         "the text of its reasons"
                     } else {
