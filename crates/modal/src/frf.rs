@@ -19,7 +19,7 @@
 //! factor), so a chain of 100,000 beads costs memory and time in proportion to its length,
 //! not its square.
 
-use faer::c64;
+use faer::{Par, c64};
 use sulky_system::linalg::complex::{ComplexLu, column_major, dynamic_scale};
 
 use sulky_mech::Equations;
@@ -172,13 +172,16 @@ struct DenseDynamic {
 }
 
 /// K − ω²M + iωC in compressed columns over the union of the three patterns: M's, C's and
-/// K's values aligned with its entries, and the pattern's LU analysis, done once.
+/// K's values aligned with its entries, the pattern's LU analysis, done once, and the numeric
+/// factor and workspace that every frequency reuses, so that a frequency allocates nothing.
 struct SparseDynamic {
     m: Vec<f64>,
     c: Vec<f64>,
     k: Vec<f64>,
     z: faer::sparse::SparseColMat<usize, c64>,
-    symbolic: faer::sparse::linalg::solvers::SymbolicLu<usize>,
+    symbolic: faer::sparse::linalg::lu::SymbolicLu<usize>,
+    numeric: faer::sparse::linalg::lu::NumericLu<usize, c64>,
+    buffer: faer::dyn_stack::MemBuffer,
 }
 
 impl SparseDynamic {
@@ -226,21 +229,33 @@ impl SparseDynamic {
             let [kv, mv, cv] = entries[value.re as usize].2;
             (k[stored], m[stored], c[stored]) = (kv, mv, cv);
         }
-        let symbolic = faer::sparse::linalg::solvers::SymbolicLu::try_new(z.symbolic())
-            .map_err(|e| ModalError::TooLarge(format!("the sparse LU analysis failed: {e:?}")))?;
+        let symbolic =
+            faer::sparse::linalg::lu::factorize_symbolic_lu(z.symbolic(), Default::default())
+                .map_err(|e| {
+                    ModalError::TooLarge(format!("the sparse LU analysis failed: {e:?}"))
+                })?;
+        let need = faer::dyn_stack::StackReq::any_of(&[
+            symbolic.factorize_numeric_lu_scratch::<c64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<c64>(1, Par::Seq),
+        ]);
+        let buffer = faer::dyn_stack::MemBuffer::try_new(need).map_err(|_| {
+            ModalError::TooLarge("the sparse LU's workspace could not be allocated".into())
+        })?;
         Ok(SparseDynamic {
             m,
             c,
             k,
             z,
             symbolic,
+            numeric: faer::sparse::linalg::lu::NumericLu::new(),
+            buffer,
         })
     }
 
     /// Solves (K − ω²M + iωC)·x = rhs in place; false when the factorisation fails (a
     /// structurally or numerically singular matrix).
     fn solve(&mut self, omega: f64, rhs: &mut [c64]) -> bool {
-        use faer::prelude::Solve;
+        use faer::dyn_stack::MemStack;
         let w2 = omega * omega;
         for (z, ((k, m), c)) in self
             .z
@@ -250,17 +265,23 @@ impl SparseDynamic {
         {
             *z = c64::new(k - w2 * m, omega * c);
         }
-        let Ok(lu) = faer::sparse::linalg::solvers::Lu::try_new_with_symbolic(
-            self.symbolic.clone(),
+        let factored = self.symbolic.factorize_numeric_lu(
+            &mut self.numeric,
             self.z.as_ref(),
-        ) else {
+            Par::Seq,
+            MemStack::new(&mut self.buffer),
+            Default::default(),
+        );
+        let Ok(lu) = factored else {
             return false;
         };
-        let mut x = faer::Mat::<c64>::from_fn(rhs.len(), 1, |i, _| rhs[i]);
-        lu.solve_in_place(x.as_mut());
-        for (i, r) in rhs.iter_mut().enumerate() {
-            *r = x[(i, 0)];
-        }
+        let n = rhs.len();
+        lu.solve_in_place_with_conj(
+            faer::Conj::No,
+            faer::MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.buffer),
+        );
         true
     }
 }
