@@ -13,13 +13,18 @@
 //! cancellation (an undamped resonance hit exactly, or a rigid-body mode at 0 Hz) is an error
 //! naming the frequency, never a NaN.
 //!
-//! Above [`SPARSE_ABOVE`] coordinates the matrix is sparse instead ([`SparseDynamic`]): the
-//! union of M's, C's and K's patterns analysed once (faer's symbolic LU), then per frequency
-//! the values written in place and a numeric LU and a solve (which allocate the numeric
-//! factor), so a chain of 100,000 beads costs memory and time in proportion to its length,
-//! not its square.
+//! Above [`SPARSE_ABOVE`] coordinates the matrix is not stored densely, so a chain of 100,000
+//! beads costs memory and time in proportion to its length, not its square. Where the union of
+//! M's, C's and K's patterns lies within a band at most [`BAND_WIDEST`] wide (lower plus upper
+//! bandwidth; a chain's is 2), it is solved in band storage ([`BandDynamic`],
+//! [`sulky_system::linalg::band::ComplexBand`]): Gaussian elimination with partial pivoting, the
+//! dense path's pivot test with the band's width for n, tens of operations per coordinate.
+//! Otherwise it is sparse ([`SparseDynamic`]): the pattern analysed once (faer's symbolic LU),
+//! then per frequency the values written in place and a numeric LU and a solve in one reused
+//! factor and workspace. Either allocates nothing per frequency.
 
 use faer::{Par, c64};
+use sulky_system::linalg::band::ComplexBand;
 use sulky_system::linalg::complex::{ComplexLu, column_major, dynamic_scale};
 
 use sulky_mech::Equations;
@@ -157,8 +162,14 @@ pub struct Combination {
     pub direct: [f64; 3],
 }
 
-/// The most coordinates whose dynamic stiffness is solved densely; above, sparsely.
+/// The most coordinates whose dynamic stiffness is solved densely; above, in a band or sparsely.
 pub const SPARSE_ABOVE: usize = 500;
+
+/// The widest band (lower plus upper bandwidth) above [`SPARSE_ABOVE`] coordinates that is
+/// solved in band storage: its elimination costs up to p·(p + q) ≤ 64 complex multiply-adds a
+/// column, about what faer's sparse LU spends on a tridiagonal one; wider, the sparse LU, which
+/// follows the actual fill, is the better bet.
+pub const BAND_WIDEST: usize = 16;
 
 /// K − ω²M + iωC in dense storage, with its LU workspace.
 struct DenseDynamic {
@@ -184,34 +195,86 @@ struct SparseDynamic {
     buffer: faer::dyn_stack::MemBuffer,
 }
 
-impl SparseDynamic {
-    fn new(system: &System) -> Result<SparseDynamic, ModalError> {
-        use faer::sparse::{SparseColMat, Triplet};
-        let matrices = &system.matrices;
-        let n = system.len();
-        // Each row's entries of K, M, C merged by column: (row, column, [k, m, c]).
-        let mut entries: Vec<(usize, usize, [f64; 3])> = Vec::new();
-        let mut row: Vec<(usize, usize, f64)> = Vec::new();
-        for i in 0..n {
-            row.clear();
-            for (which, a) in [&matrices.k, &matrices.m, &matrices.c]
-                .into_iter()
-                .enumerate()
-            {
-                row.extend(a.rows[i].iter().map(|&(j, v)| (j, which, v)));
-            }
-            row.sort_unstable_by_key(|&(j, which, _)| (j, which));
-            for &(j, which, v) in &row {
-                match entries.last_mut() {
-                    Some((r, c, values)) if *r == i && *c == j => values[which] += v,
-                    _ => {
-                        let mut values = [0.0; 3];
-                        values[which] = v;
-                        entries.push((i, j, values));
-                    }
+/// An entry of K − ω²M + iωC's pattern: its row, column and (K, M, C) values.
+type Entry = (usize, usize, [f64; 3]);
+
+/// The union of K's, M's and C's patterns, row by row, each entry once with its three values.
+fn merged_entries(system: &System) -> Vec<Entry> {
+    let matrices = &system.matrices;
+    let mut entries: Vec<Entry> = Vec::new();
+    let mut row: Vec<(usize, usize, f64)> = Vec::new();
+    for i in 0..system.len() {
+        row.clear();
+        for (which, a) in [&matrices.k, &matrices.m, &matrices.c]
+            .into_iter()
+            .enumerate()
+        {
+            row.extend(a.rows[i].iter().map(|&(j, v)| (j, which, v)));
+        }
+        row.sort_unstable_by_key(|&(j, which, _)| (j, which));
+        for &(j, which, v) in &row {
+            match entries.last_mut() {
+                Some((r, c, values)) if *r == i && *c == j => values[which] += v,
+                _ => {
+                    let mut values = [0.0; 3];
+                    values[which] = v;
+                    entries.push((i, j, values));
                 }
             }
         }
+    }
+    entries
+}
+
+/// K − ω²M + iωC in band storage: M's, C's and K's values per entry of the pattern, where each
+/// is stored, and the band solver.
+struct BandDynamic {
+    m: Vec<f64>,
+    c: Vec<f64>,
+    k: Vec<f64>,
+    at: Vec<usize>,
+    band: ComplexBand,
+}
+
+impl BandDynamic {
+    /// The band solver for `entries` of an n×n matrix, where their bandwidths add up to at
+    /// most [`BAND_WIDEST`]; `None` otherwise.
+    fn new(n: usize, entries: &[Entry]) -> Option<BandDynamic> {
+        let lower = entries.iter().map(|&(i, j, _)| i.saturating_sub(j)).max()?;
+        let upper = entries.iter().map(|&(i, j, _)| j.saturating_sub(i)).max()?;
+        if lower + upper > BAND_WIDEST {
+            return None;
+        }
+        let band = ComplexBand::new(n, lower, upper);
+        let at = entries
+            .iter()
+            .map(|&(i, j, _)| band.index(i, j))
+            .collect::<Option<Vec<usize>>>()?;
+        let value = |w: usize| entries.iter().map(|e| e.2[w]).collect::<Vec<f64>>();
+        Some(BandDynamic {
+            k: value(0),
+            m: value(1),
+            c: value(2),
+            at,
+            band,
+        })
+    }
+
+    /// Solves (K − ω²M + iωC)·x = rhs in place, or names the column whose pivot vanished.
+    fn solve(&mut self, omega: f64, rhs: &mut [c64]) -> Result<(), usize> {
+        let w2 = omega * omega;
+        self.band.clear();
+        for (&at, ((k, m), c)) in self.at.iter().zip(self.k.iter().zip(&self.m).zip(&self.c)) {
+            self.band.set_at(at, c64::new(k - w2 * m, omega * c));
+        }
+        let scale = dynamic_scale(&self.m, &self.c, &self.k, omega);
+        self.band.factor_solve(rhs, scale).map_err(|e| e.column)
+    }
+}
+
+impl SparseDynamic {
+    fn new(n: usize, entries: &[Entry]) -> Result<SparseDynamic, ModalError> {
+        use faer::sparse::{SparseColMat, Triplet};
         // The pattern, with each entry's index as its value, gives where each entry is stored.
         let triplets: Vec<Triplet<usize, usize, c64>> = entries
             .iter()
@@ -286,9 +349,10 @@ impl SparseDynamic {
     }
 }
 
-/// The dynamic stiffness in the storage its size calls for.
+/// The dynamic stiffness in the storage its size and shape call for.
 enum Dynamic {
     Dense(Box<DenseDynamic>),
+    Band(Box<BandDynamic>),
     Sparse(Box<SparseDynamic>),
 }
 
@@ -357,7 +421,11 @@ impl FrfSolver {
         }
         let n = system.len();
         let dynamic = if n > SPARSE_ABOVE {
-            Dynamic::Sparse(Box::new(SparseDynamic::new(system)?))
+            let entries = merged_entries(system);
+            match BandDynamic::new(n, &entries) {
+                Some(band) => Dynamic::Band(Box::new(band)),
+                None => Dynamic::Sparse(Box::new(SparseDynamic::new(n, &entries)?)),
+            }
         } else {
             // M, C, K as dense real matrices and the dynamic stiffness as a complex one.
             let d = system.dense();
@@ -448,6 +516,11 @@ impl FrfSolver {
                 let scale = dynamic_scale(&d.m, &d.c, &d.k, omega);
                 if let Err(e) = d.lu.factor_solve(&mut d.z, &mut self.rhs, scale) {
                     return Err(self.singular(omega, e.column));
+                }
+            }
+            Dynamic::Band(b) => {
+                if let Err(column) = b.solve(omega, &mut self.rhs) {
+                    return Err(self.singular(omega, column));
                 }
             }
             Dynamic::Sparse(s) => {

@@ -86,7 +86,9 @@ mod words;
 pub use blame::{Diagnosis, Severity, diagnose};
 pub use error::{InputsError, ModalError};
 pub use faer::c64;
-pub use frf::{Combination, FrequencyResponse, FrfSolver, Grid, SPARSE_ABOVE, frequency_response};
+pub use frf::{
+    BAND_WIDEST, Combination, FrequencyResponse, FrfSolver, Grid, SPARSE_ABOVE, frequency_response,
+};
 pub use modes::{Analysis, Class, Eigenvalue, Method, Mode, Settings, Verdict, analyse};
 pub use report::Report;
 pub use sulky_mech::{Chosen, OperatingPoint};

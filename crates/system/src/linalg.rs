@@ -7,6 +7,7 @@
 //! [`Rect`] in [`crate::Lti`], [`crate::LinearRhs`] and the forcing fit). Dense M, C and K leave
 //! the crate as faer's `Mat<f64>` ([`crate::Mechanical::matrices`]), the workspace's dense type.
 
+pub mod band;
 pub mod complex;
 
 /// A dense square matrix, row-major.

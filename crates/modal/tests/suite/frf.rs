@@ -242,3 +242,80 @@ fn a_rigid_body_mode_at_0_hz_is_an_error_in_either_storage() {
         assert!(e.to_string().contains("rigid-body mode"), "N = {n}: {e}");
     }
 }
+
+/// A chain of 600 beads with springs to the next and the next but one bead (a band 2 wide on
+/// each side: the band solver), and the same closed by a spring from the first bead to the
+/// last (no band: the sparse LU). Each storage's response is the dense LU's of the same
+/// K − ω²M + iωC, and a frequency allocates nothing in either.
+#[test]
+fn the_band_and_sparse_storages_solve_as_a_dense_lu_does_and_allocate_nothing() {
+    use sulky_system::linalg::complex::{ComplexLu, dynamic_scale};
+    for closed in [false, true] {
+        let n = 600;
+        let ring = if closed {
+            "\n  - {type: spring, name: ring, between: [\"x[1]\", \"x[N]\"], stiffness: k}"
+        } else {
+            ""
+        };
+        let text = format!(
+            "sulky: 1\nname: braced-chain\nparameters:\n  N: {n}\n  m: 1 [kg]\n  k: 1000 [N/m]\n  c: 0.2 [N*s/m]\n\
+             coordinates:\n  x: {{count: N, unit: m}}\ninputs:\n  F: 0 [N]\ncomponents:\n\
+             \x20 - {{type: mass, name: bead, for: i in 1..N, coordinate: \"x[i]\", value: m}}\n\
+             \x20 - {{type: spring, name: link, for: i in 1..N-1, between: [\"x[i]\", \"x[i+1]\"], stiffness: k}}\n\
+             \x20 - {{type: spring, name: brace, for: i in 1..N-2, between: [\"x[i]\", \"x[i+2]\"], stiffness: k/3}}\n\
+             \x20 - {{type: damper, name: drag, for: i in 1..N, between: [\"x[i]\", 0], coefficient: c*i/N}}\n\
+             \x20 - {{type: spring, name: left, between: [0, \"x[1]\"], stiffness: k}}{ring}\n\
+             \x20 - {{type: force, name: push, at: \"x[1]\", value: F}}\n"
+        );
+        let model = sulky_model::load_str(&text, "braced-chain.yaml", &[]).unwrap();
+        let s = System::from_model(&model, &[]).unwrap();
+        assert!(s.len() > sulky_modal::SPARSE_ABOVE);
+        let (m, c, k) = (
+            s.matrices.m.dense(),
+            s.matrices.c.dense(),
+            s.matrices.k.dense(),
+        );
+        let (mc, cc, kc) = (
+            column_major(&m, n),
+            column_major(&c, n),
+            column_major(&k, n),
+        );
+        let mut lu = ComplexLu::new(n);
+        let mut solver = FrfSolver::new(&s, "F", "x[3]").unwrap();
+        for f in [0.05, 0.7, 3.3, 9.9] {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let mut a: Vec<c64> = (0..n * n)
+                .map(|p| c64::new(kc[p] - w * w * mc[p], w * cc[p]))
+                .collect();
+            let mut b = vec![c64::new(0.0, 0.0); n];
+            b[0] = c64::new(1.0, 0.0);
+            lu.factor_solve(&mut a, &mut b, dynamic_scale(&mc, &cc, &kc, w))
+                .unwrap();
+            let h = solver.response(w).unwrap();
+            assert!(
+                (h - b[2]).norm() <= 1e-10 * b[2].norm(),
+                "closed {closed}, {f} Hz: {h} against the dense {}",
+                b[2]
+            );
+        }
+        let mut sum = 0.0;
+        let info = allocation_counter::measure(|| {
+            for i in 0..20 {
+                sum += solver.response(0.5 + i as f64).unwrap().norm();
+            }
+        });
+        assert!(sum.is_finite());
+        assert_eq!(
+            info.count_total, 0,
+            "closed {closed}: allocations per frequency"
+        );
+    }
+}
+
+/// A dense matrix's entries column by column.
+fn column_major(a: &impl std::ops::Index<(usize, usize), Output = f64>, n: usize) -> Vec<f64> {
+    (0..n)
+        .flat_map(|j| (0..n).map(move |i| (i, j)))
+        .map(|(i, j)| a[(i, j)])
+        .collect()
+}
