@@ -6,10 +6,14 @@ Cases (the same as `crates/modal/examples/modal_timing.rs`, which this script bu
 * eigh: every undamped mode of a fixed-fixed chain of n masses (m = 1 kg, k = 1000 N/m):
   `scipy.linalg.eigh(K, M)` (LAPACK dsygvd, eigenvectors included) beside sulky's
   `undamped_modes` (Cholesky reduction and faer's symmetric eigensolver);
-* eig_state: the same chain with Rayleigh damping C = 0.5 M + 1e-4 K: `scipy.linalg.eig` of
-  the 2n x 2n state matrix [[0, I], [-M^-1 K, -M^-1 C]] (dgeev, right eigenvectors), timed
-  with the construction of the matrix, beside sulky's `analyse` (which also decides the
-  rank structure of K, C, M and classes every eigenvalue, so it does more);
+* eig_state: the same chain with Rayleigh damping C = 0.5 M + 1e-4 K and a dashpot of
+  5 N s/m from the first mass to the ground: `scipy.linalg.eig` of the 2n x 2n state matrix
+  [[0, I], [-M^-1 K, -M^-1 C]] (dgeev, right eigenvectors), timed with the construction of
+  the matrix, beside sulky's `analyse` (which also decides the rank structure of K, C, M and
+  classes every eigenvalue, so it does more);
+* classical: the chain with Rayleigh damping alone, the same `scipy.linalg.eig` of its state
+  matrix beside sulky's `analyse`, which finds the damping classical (the undamped modes
+  decouple C) and solves the n x n symmetric problem instead;
 * frf: the response of x2 to F1 of the eight-DOF thesis model (models/thesis/eight-dof.yaml,
   M, C, K written out by hand below) at 10,000 log-spaced frequencies from 0.1 to 100 Hz:
   NumPy solving one 8 x 8 complex system per frequency in a Python loop, and NumPy's batched
@@ -51,13 +55,24 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "target" / "release" / "examples" / "modal_timing"
 SULKY = ROOT / "target" / "release" / "sulky"
 CHAIN = ROOT / "models" / "examples" / "chain-10000.yaml"
-MASS, STIFFNESS, RAYLEIGH = 1.0, 1000.0, (0.5, 1e-4)
+MASS, STIFFNESS, RAYLEIGH, DASHPOT = 1.0, 1000.0, (0.5, 1e-4), 5.0
 
 
-def chain(n):
+def chain(n, dashpot=False):
+    """M, C, K of the fixed-fixed chain with Rayleigh damping, and with the dashpot from the
+    first mass to the ground when `dashpot` (crates/modal/benches/common/mod.rs)."""
     k = np.diag(np.full(n, 2.0 * STIFFNESS)) - STIFFNESS * (np.eye(n, k=1) + np.eye(n, k=-1))
     m = MASS * np.eye(n)
-    return m, RAYLEIGH[0] * m + RAYLEIGH[1] * k, k
+    c = RAYLEIGH[0] * m + RAYLEIGH[1] * k
+    if dashpot:
+        c[0, 0] += DASHPOT
+    return m, c, k
+
+
+def smallest_damping_ratio(lam):
+    """min of -Re(lambda)/|lambda| over the oscillating eigenvalues (Im > 0)."""
+    pairs = lam[lam.imag > 1e-12 * np.abs(lam)]
+    return float(np.min(-pairs.real / np.abs(pairs)))
 
 
 def eight_dof():
@@ -96,13 +111,16 @@ def python_side(sizes):
         t, (w, _) = best(repeat, lambda: scipy.linalg.eigh(k, m))
         rows[("eigh", n)] = (t, math.sqrt(w[0]))
 
-        def state():
-            minv = np.linalg.inv(m)
-            a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
-            return scipy.linalg.eig(a)
+        for case, dashpot in (("eig_state", True), ("classical", False)):
+            m, c, k = chain(n, dashpot)
 
-        t, (lam, _) = best(repeat, state)
-        rows[("eig_state", n)] = (t, len(lam))
+            def state():
+                minv = np.linalg.inv(m)
+                a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+                return scipy.linalg.eig(a)
+
+            t, (lam, _) = best(repeat, state)
+            rows[(case, n)] = (t, len(lam), smallest_damping_ratio(lam))
     m, c, k, b = eight_dof()
     points = 10_000
     omega = 2 * np.pi * 0.1 * (100.0 / 0.1) ** (np.arange(points) / (points - 1))
@@ -180,9 +198,15 @@ def main():
         if abs(a - b) > 1e-9 * b:
             print(f"MISMATCH eigh n={n}: sulky {a}, SciPy {b}")
             ok = False
-        if sulky[("eig_state", n)]["eigenvalues"] != py[("eig_state", n)][1]:
-            print(f"MISMATCH eig_state n={n}: eigenvalue counts differ")
-            ok = False
+        for case in ("eig_state", "classical"):
+            ours, theirs = sulky[(case, n)], py[(case, n)]
+            if ours["eigenvalues"] != theirs[1]:
+                print(f"MISMATCH {case} n={n}: eigenvalue counts differ")
+                ok = False
+            a, b = ours["smallest_damping_ratio"], theirs[2]
+            if abs(a - b) > 1e-9 * b:
+                print(f"MISMATCH {case} n={n}: smallest damping ratio sulky {a}, SciPy {b}")
+                ok = False
     for n, (_, omega) in command.items():
         if abs(omega - py[("eigh", n)][1]) > 1e-9 * omega:
             print(f"MISMATCH sulky modes n={n}: {omega}, SciPy {py[('eigh', n)][1]}")
@@ -204,7 +228,8 @@ def main():
 
     print()
     print(f"{'case':<24}{'n':>6}{'sulky [s]':>14}{'SciPy [s]':>14}{'SciPy/sulky':>14}")
-    for case, label in [("eigh", "eigh(K, M)"), ("eig_state", "eig(state matrix)")]:
+    for case, label in [("eigh", "eigh(K, M)"), ("eig_state", "eig(state matrix)"),
+                        ("classical", "classical vs eig(state)")]:
         for n in args.sizes:
             s, p = sulky[(case, n)]["seconds"], py[(case, n)][0]
             print(f"{label:<24}{n:>6}{s:>14.4g}{p:>14.4g}{p / s:>14.2f}")

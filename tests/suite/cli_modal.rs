@@ -555,3 +555,33 @@ fn frf_of_a_component_force_is_that_combination_of_the_coordinates() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("`body` is a mass"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_critically_damped_oscillator_has_two_real_eigenvalues_each_with_its_shape() {
+    // ζ = 1: λ = −ωₙ twice, ωₙ = √(k/m) = 50.7339 rad/s. The state matrix has a Jordan block
+    // there and its second eigenvector is useless (it once gave the shape x = 0); the
+    // classically damped path gives the double root and the shape of the mode to both.
+    let o = sulky(&[
+        "modes",
+        "models/examples/sdof.yaml",
+        "--set",
+        "zeta=1",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert!(
+        v["method"].as_str().unwrap().contains("classical damping"),
+        "{}",
+        v["method"]
+    );
+    let eigenvalues = v["eigenvalues"].as_array().unwrap();
+    assert_eq!(eigenvalues.len(), 2);
+    for e in eigenvalues {
+        let re = e["re"].as_f64().unwrap();
+        assert!((re + 50.733_853_436_482).abs() < 1e-9, "{e}");
+        assert_eq!(e["im"].as_f64(), Some(0.0));
+        assert_eq!(e["shape"]["x"]["re"].as_f64(), Some(1.0), "{e}");
+    }
+}

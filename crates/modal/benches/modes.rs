@@ -1,7 +1,8 @@
 //! Modal analysis cost against size: undamped modes of fixed–fixed chains (Cholesky reduction
-//! and the symmetric eigensolver), the damped analysis through the state matrix (rank
-//! structure, 2n × 2n eigenvalues and eigenvectors, classes), and a 10,000-frequency response
-//! of the eight-DOF thesis model.
+//! and the symmetric eigensolver), the damped analysis through the state matrix (a dashpot
+//! beside Rayleigh damping: rank structure, 2n × 2n eigenvalues and eigenvectors, classes),
+//! the classically damped one (Rayleigh damping alone: the undamped modes and φᵀCφ), and a
+//! 10,000-frequency response of the eight-DOF thesis model.
 //!
 //! ```sh
 //! cargo bench -p sulky-modal --bench modes     # about 1 min; results in target/criterion
@@ -15,10 +16,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use sulky_modal::{FrfSolver, Settings, analyse, undamped_modes};
+use sulky_modal::{FrfSolver, Method, Settings, analyse, undamped_modes};
 
 #[path = "common/mod.rs"]
 mod cases;
+use cases::Damping;
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("modes");
@@ -27,22 +29,28 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(2))
         .sample_size(10);
     for n in [100, 500] {
-        let system = cases::chain(n, false);
+        let system = cases::chain(n, Damping::None);
         assert_eq!(undamped_modes(&system).unwrap().len(), n);
         group.bench_with_input(BenchmarkId::new("undamped", n), &system, |b, s| {
             b.iter(|| undamped_modes(black_box(s)).unwrap())
         });
     }
-    for n in [100, 200] {
-        let system = cases::chain(n, true);
-        let settings = Settings::default();
-        assert_eq!(
-            analyse(&system, &settings).unwrap().eigenvalues.len(),
-            2 * n
-        );
-        group.bench_with_input(BenchmarkId::new("damped", n), &system, |b, s| {
-            b.iter(|| analyse(black_box(s), &settings).unwrap())
-        });
+    for (name, damping, method) in [
+        ("damped", Damping::Local, Method::StateMatrix),
+        ("classical", Damping::Rayleigh, Method::ClassicallyDamped),
+    ] {
+        for n in [100, 200] {
+            let system = cases::chain(n, damping);
+            let settings = Settings::default();
+            let analysis = analyse(&system, &settings).unwrap();
+            assert_eq!(
+                (analysis.eigenvalues.len(), analysis.method),
+                (2 * n, method)
+            );
+            group.bench_with_input(BenchmarkId::new(name, n), &system, |b, s| {
+                b.iter(|| analyse(black_box(s), &settings).unwrap())
+            });
+        }
     }
     group.finish();
 

@@ -3,8 +3,11 @@
 //!
 //! - `eigh`: every undamped mode of a fixed–fixed chain of n masses (`undamped_modes`:
 //!   Cholesky reduction and the symmetric eigensolver, eigenvectors included);
-//! - `eig_state`: the damped analysis of the same chain with Rayleigh damping (`analyse`: the
-//!   rank structure, eigenvalues and eigenvectors of the 2n × 2n state matrix, classes);
+//! - `eig_state`: the damped analysis of the same chain with Rayleigh damping and a dashpot
+//!   from the first mass to the ground (`analyse`: the rank structure, eigenvalues and
+//!   eigenvectors of the 2n × 2n state matrix, classes);
+//! - `classical`: the same with Rayleigh damping alone (`analyse`: the undamped modes, each
+//!   one's φᵀCφ and the check that C decouples them, classes);
 //! - `frf`: a 10,000-frequency response of the eight-DOF thesis model (`FrfSolver`);
 //! - `lanczos`: the lowest 10 undamped modes of the 10,000-mass fixed–fixed chain
 //!   (models/examples/chain-10000.yaml, loaded outside the timing; `lowest_undamped_modes`:
@@ -22,6 +25,7 @@ use sulky_modal::{FrfSolver, Settings, System, analyse, lowest_undamped_modes, u
 
 #[path = "../benches/common/mod.rs"]
 mod cases;
+use cases::Damping;
 
 fn best<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     let mut best = f64::INFINITY;
@@ -47,26 +51,32 @@ fn main() {
     };
     for &n in &sizes {
         let repeat = if n >= 1000 { 1 } else { 3 };
-        let system = cases::chain(n, false);
+        let system = cases::chain(n, Damping::None);
         let (t, modes) = best(repeat, || undamped_modes(&system).expect("undamped modes"));
         println!(
             "{{\"case\": \"eigh\", \"n\": {n}, \"seconds\": {t}, \"lowest_omega\": {}}}",
             modes.omega_squared[0].sqrt()
         );
-        let system = cases::chain(n, true);
-        let settings = Settings::default();
-        let (t, a) = best(repeat, || {
-            analyse(&system, &settings).expect("damped analysis")
-        });
-        let slowest = a
-            .modes
-            .iter()
-            .filter_map(|m| m.damping_ratio)
-            .fold(f64::INFINITY, f64::min);
-        println!(
-            "{{\"case\": \"eig_state\", \"n\": {n}, \"seconds\": {t}, \"eigenvalues\": {}, \"smallest_damping_ratio\": {slowest}}}",
-            a.eigenvalues.len()
-        );
+        for (case, damping) in [
+            ("eig_state", Damping::Local),
+            ("classical", Damping::Rayleigh),
+        ] {
+            let system = cases::chain(n, damping);
+            let settings = Settings::default();
+            let (t, a) = best(repeat, || {
+                analyse(&system, &settings).expect("damped analysis")
+            });
+            let slowest = a
+                .modes
+                .iter()
+                .filter_map(|m| m.damping_ratio)
+                .fold(f64::INFINITY, f64::min);
+            println!(
+                "{{\"case\": \"{case}\", \"n\": {n}, \"seconds\": {t}, \"method\": \"{:?}\", \"eigenvalues\": {}, \"smallest_damping_ratio\": {slowest}}}",
+                a.method,
+                a.eigenvalues.len()
+            );
+        }
     }
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),

@@ -31,24 +31,33 @@ pub(crate) struct Normalised {
     pub a2: Mat<f64>,
 }
 
+impl Scale {
+    /// The scale of M, C, K: ω₀ from the norms (√(‖K‖/‖M‖) when both are nonzero), and s
+    /// making the largest of ‖K‖/ω₀², ‖C‖/ω₀ and ‖M‖ equal to 1.
+    pub(crate) fn of(d: &Dense) -> Scale {
+        let (nk, nc, nm) = (d.k.norm_l2(), d.c.norm_l2(), d.m.norm_l2());
+        // Square roots and divisions one at a time: ‖K‖/‖M‖ and ω₀² overflow for masses near
+        // the bottom of the double range, where ω₀ itself does not.
+        let omega = if nk > 0.0 && nm > 0.0 {
+            nk.sqrt() / nm.sqrt()
+        } else if nc > 0.0 && nm > 0.0 {
+            nc / nm
+        } else if nk > 0.0 && nc > 0.0 {
+            nk / nc
+        } else {
+            1.0
+        };
+        let s = (nk / omega / omega)
+            .max(nc / omega)
+            .max(nm)
+            .max(f64::MIN_POSITIVE);
+        Scale { omega, s }
+    }
+}
+
 /// Normalises K, C, M.
 pub(crate) fn normalise(d: &Dense) -> Normalised {
-    let (nk, nc, nm) = (d.k.norm_l2(), d.c.norm_l2(), d.m.norm_l2());
-    // Square roots and divisions one at a time: ‖K‖/‖M‖ and ω₀² overflow for masses near the
-    // bottom of the double range, where ω₀ itself does not.
-    let omega = if nk > 0.0 && nm > 0.0 {
-        nk.sqrt() / nm.sqrt()
-    } else if nc > 0.0 && nm > 0.0 {
-        nc / nm
-    } else if nk > 0.0 && nc > 0.0 {
-        nk / nc
-    } else {
-        1.0
-    };
-    let s = (nk / omega / omega)
-        .max(nc / omega)
-        .max(nm)
-        .max(f64::MIN_POSITIVE);
+    let Scale { omega, s } = Scale::of(d);
     let scaled = |a: &Mat<f64>, f: &dyn Fn(f64) -> f64| {
         Mat::from_fn(a.nrows(), a.ncols(), |i, j| f(a[(i, j)]))
     };

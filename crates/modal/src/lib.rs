@@ -8,6 +8,8 @@
 //!
 //! - C = 0 with symmetric K and positive definite M: the symmetric generalised problem
 //!   Kφ = ω²Mφ by Cholesky reduction ([`undamped_modes`] gives the mass-normalised shapes);
+//! - classically damped models (the undamped modes decouple C, as Rayleigh damping does):
+//!   the same symmetric problem, and each mode's λ² + (φᵀCφ)λ + ω² = 0;
 //! - otherwise the 2n × 2n state matrix, or, when M is singular (massless coordinates), the
 //!   generalised pencil by QZ, where massless coordinates give infinite eigenvalues;
 //! - above a few thousand coordinates, the lowest modes by shift-invert Lanczos on faer's
@@ -71,6 +73,7 @@
 //! ```
 
 mod blame;
+mod classical;
 mod eigen;
 mod error;
 mod frf;

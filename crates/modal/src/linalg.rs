@@ -217,6 +217,29 @@ pub(crate) fn canonical(basis: MatRef<'_, f64>) -> Mat<f64> {
     out
 }
 
+/// Whether every eigenvalue of the symmetric `a` lies above `shift`, proved by the pivots of
+/// a − shift·I: in O(n) when `a` is tridiagonal (a chain's K, or a diagonal matrix), where the
+/// pivots of its LDLᵀ are all positive exactly when it is positive definite; by one dense
+/// Cholesky factorisation otherwise (a third of the eigenvalues' cost). False for a shift that
+/// is not a finite number.
+pub(crate) fn definite_above(a: &Mat<f64>, shift: f64) -> bool {
+    if !shift.is_finite() {
+        return false;
+    }
+    let n = a.nrows();
+    let tridiagonal = (0..n).all(|j| (0..n).all(|i| i.abs_diff(j) <= 1 || a[(i, j)] == 0.0));
+    if tridiagonal {
+        let mut pivot = 1.0;
+        return (0..n).all(|i| {
+            let off = if i > 0 { a[(i, i - 1)] } else { 0.0 };
+            pivot = a[(i, i)] - shift - if i > 0 { off * off / pivot } else { 0.0 };
+            pivot > 0.0
+        });
+    }
+    let shifted = Mat::from_fn(n, n, |i, j| a[(i, j)] - if i == j { shift } else { 0.0 });
+    shifted.llt(faer::Side::Lower).is_ok()
+}
+
 /// How many eigenvalues of the symmetric `a` are negative (below −10⁻⁹ of the largest in size)
 /// and the eigenvector of the most negative; `None` when none is. A zero or diagonal matrix
 /// (a model without dampers, lumped masses) is read off its diagonal, a positive definite
@@ -236,26 +259,11 @@ pub(crate) fn negative_eigenvalues(a: &Mat<f64>) -> Option<(usize, Vec<c64>)> {
             .collect();
         return Some((negative.len(), shape));
     }
-    // A tridiagonal matrix (a chain's K) is tested by the same factorisation in O(n): the
-    // pivots of a + ε·d·I, all positive exactly when it is positive definite.
+    // No eigenvalue below −ε·d (d the largest diagonal entry in size, at most the largest
+    // eigenvalue in size) means none below −ε·max|λ|: the usual case (a stiff model), proved
+    // by one factorisation.
     let d = (0..n).fold(0.0f64, |s, i| s.max(a[(i, i)].abs()));
-    let tridiagonal = (0..n).all(|j| (0..n).all(|i| i.abs_diff(j) <= 1 || a[(i, j)] == 0.0));
-    if tridiagonal && d > 0.0 {
-        let mut pivot = 1.0;
-        let definite = (0..n).all(|i| {
-            let off = if i > 0 { a[(i, i - 1)] } else { 0.0 };
-            pivot = a[(i, i)] + 1e-9 * d - if i > 0 { off * off / pivot } else { 0.0 };
-            pivot > 0.0
-        });
-        if definite {
-            return None;
-        }
-    }
-    // A Cholesky factorisation of a + ε·d·I (d the largest diagonal entry in size, at most
-    // the largest eigenvalue in size) proves that no eigenvalue lies below −ε·d, hence none
-    // below −ε·max|λ|: a third of the eigenvalues' cost, and the usual case (a stiff model).
-    let shifted = Mat::from_fn(n, n, |i, j| a[(i, j)] + if i == j { 1e-9 * d } else { 0.0 });
-    if d > 0.0 && shifted.llt(faer::Side::Lower).is_ok() {
+    if d > 0.0 && definite_above(a, -1e-9 * d) {
         return None;
     }
     let values = a.self_adjoint_eigenvalues(faer::Side::Lower).ok()?;

@@ -15,6 +15,7 @@
 use faer::{Mat, MatRef, c64};
 use std::borrow::Cow;
 
+use crate::classical::classical_analysis;
 use crate::eigen::{RawEigen, normalise, pencil_eigen, state_eigen, symmetric_eigen};
 use crate::error::ModalError;
 use crate::linalg::{asymmetry, canonical, null_split};
@@ -153,6 +154,9 @@ pub enum Method {
     /// C = 0, K symmetric, M symmetric positive definite: the symmetric generalised problem
     /// Kφ = ω²Mφ.
     Symmetric,
+    /// Classical damping: K, C, M symmetric, K and M positive definite, and the undamped modes
+    /// diagonalise C, so each mode's pair of eigenvalues solves λ² + (φᵀCφ)λ + ω² = 0.
+    ClassicallyDamped,
     /// The 2n × 2n state matrix (M invertible).
     StateMatrix,
     /// The generalised pencil by QZ (M singular).
@@ -166,6 +170,9 @@ impl Method {
     pub fn describe(self) -> &'static str {
         match self {
             Method::Symmetric => "symmetric generalised eigenproblem Kφ = ω²Mφ (C = 0)",
+            Method::ClassicallyDamped => {
+                "undamped modes Kφ = ω²Mφ, which diagonalise C too (classical damping)"
+            }
             Method::StateMatrix => "eigenvalues of the 2n × 2n state matrix",
             Method::Pencil => "generalised eigenvalues of the pencil (QZ), since M is singular",
             Method::Lanczos => "lowest modes by shift-invert Lanczos on a sparse factorisation",
@@ -271,11 +278,16 @@ pub(crate) fn analyse_given(
     let d = dense.map_or_else(|| Cow::Owned(system.dense()), Cow::Borrowed);
     let d = &*d;
     check_determined(system, d)?;
-    let symmetric = system.undamped()
-        && d.asymmetry(&d.k, 1e-12).is_none()
-        && d.asymmetry(&d.m, 1e-12).is_none();
-    if symmetric && let Some(found) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? {
-        return symmetric_analysis(system, d, settings, &found);
+    let symmetric = d.asymmetry(&d.k, 1e-12).is_none() && d.asymmetry(&d.m, 1e-12).is_none();
+    if symmetric && system.undamped() {
+        if let Some(found) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? {
+            return symmetric_analysis(system, d, settings, &found);
+        }
+    } else if symmetric
+        && d.asymmetry(&d.c, 1e-12).is_none()
+        && let Some(analysis) = classical_analysis(system, d, settings)?
+    {
+        return Ok(analysis);
     }
     general(system, d, settings)
 }
@@ -382,6 +394,53 @@ pub(crate) fn undamped_mode(w: f64, shape: Vec<c64>) -> Mode {
     }
 }
 
+/// Whether a computed eigenvalue μ (normalised) is complex: its imaginary part above 10⁻¹² of
+/// its size. Below that it is a real eigenvalue, rounding apart.
+pub(crate) fn complex_root(mu: c64) -> bool {
+    mu.im.abs() > 1e-12 * mu.norm().max(f64::MIN_POSITIVE)
+}
+
+/// The mode of a complex pair μ, μ̄ (normalised; λ = ω₀μ, with `omega` = ω₀), standing for
+/// `multiplicity` eigenvalues: stable, undamped or unstable by the sign of Re μ beyond
+/// `settings.real_tolerance`·|μ| + 10⁻¹².
+pub(crate) fn oscillating_mode(
+    mu: c64,
+    omega: f64,
+    settings: &Settings,
+    shape: Vec<c64>,
+    multiplicity: usize,
+) -> Mode {
+    let lambda = mu * omega;
+    let lambda = c64::new(lambda.re, lambda.im.abs());
+    let wn = lambda.norm();
+    let threshold = settings.real_tolerance * mu.norm() + 1e-12;
+    let class = if mu.re > threshold {
+        Class::Unstable
+    } else if mu.re < -threshold {
+        Class::Stable
+    } else {
+        Class::Undamped
+    };
+    let unstable = class == Class::Unstable;
+    Mode {
+        class,
+        eigenvalue: Some(lambda),
+        natural_frequency: Some(wn),
+        damping_ratio: Some(if class == Class::Undamped {
+            0.0
+        } else {
+            -lambda.re / wn
+        }),
+        growth_rate: unstable.then_some(lambda.re),
+        doubling_time: unstable.then(|| std::f64::consts::LN_2 / lambda.re),
+        shape,
+        multiplicity,
+        jordan: false,
+        forced_by: Vec::new(),
+        loaded: false,
+    }
+}
+
 /// The mode of a real eigenvalue λ ≠ 0.
 pub(crate) fn real_mode(lambda: f64, shape: Vec<c64>) -> Mode {
     let unstable = lambda > 0.0;
@@ -482,7 +541,12 @@ fn rigid_forcing(
     out
 }
 
-fn general(system: &System, d: &Dense, settings: &Settings) -> Result<Analysis, ModalError> {
+/// The damped analysis through the state matrix (M positive definite) or the pencil.
+pub(crate) fn general(
+    system: &System,
+    d: &Dense,
+    settings: &Settings,
+) -> Result<Analysis, ModalError> {
     let n = system.len();
     let nm = normalise(d);
     let tol = settings.rank_tolerance;
@@ -579,11 +643,8 @@ fn general(system: &System, d: &Dense, settings: &Settings) -> Result<Analysis, 
         }
         used[a] = true;
         let (ja, mu) = rest[a];
-        let lambda = mu * omega;
         let shape = normalised(column(&raw, ja));
-        let threshold = settings.real_tolerance * mu.norm() + 1e-12;
-        let complex = mu.im.abs() > 1e-12 * mu.norm().max(f64::MIN_POSITIVE);
-        if complex {
+        if complex_root(mu) {
             // Its partner: the unused eigenvalue closest to the conjugate.
             let target = mu.conj();
             let partner = (0..rest.len()).filter(|&b| !used[b]).min_by(|&x, &y| {
@@ -600,35 +661,9 @@ fn general(system: &System, d: &Dense, settings: &Settings) -> Result<Analysis, 
                     shape = normalised(column(&raw, rest[b].0));
                 }
             }
-            let lambda = c64::new(lambda.re, lambda.im.abs());
-            let wn = lambda.norm();
-            let class = if mu.re > threshold {
-                Class::Unstable
-            } else if mu.re < -threshold {
-                Class::Stable
-            } else {
-                Class::Undamped
-            };
-            let unstable = class == Class::Unstable;
-            modes.push(Mode {
-                class,
-                eigenvalue: Some(lambda),
-                natural_frequency: Some(wn),
-                damping_ratio: Some(if class == Class::Undamped {
-                    0.0
-                } else {
-                    -lambda.re / wn
-                }),
-                growth_rate: unstable.then_some(lambda.re),
-                doubling_time: unstable.then(|| std::f64::consts::LN_2 / lambda.re),
-                shape,
-                multiplicity,
-                jordan: false,
-                forced_by: Vec::new(),
-                loaded: false,
-            });
+            modes.push(oscillating_mode(mu, omega, settings, shape, multiplicity));
         } else {
-            modes.push(real_mode(lambda.re, shape));
+            modes.push(real_mode(mu.re * omega, shape));
         }
     }
     // Massless directions: one mode per direction of ker M; the infinite eigenvalues are

@@ -9,10 +9,23 @@ pub const MASS: f64 = 1.0;
 pub const STIFFNESS: f64 = 1000.0;
 /// Rayleigh damping C = A·M + B·K of the damped chains.
 pub const RAYLEIGH: (f64, f64) = (0.5, 1e-4);
+/// The dashpot from the first mass to the ground of [`Damping::Local`] (N·s/m).
+pub const DASHPOT: f64 = 5.0;
 
-/// A fixed–fixed chain of `n` equal masses and `n + 1` equal springs, undamped or with
-/// Rayleigh damping.
-pub fn chain(n: usize, damped: bool) -> System {
+/// How a chain is damped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Damping {
+    /// C = 0.
+    None,
+    /// C = A·M + B·K ([`RAYLEIGH`]): classical damping, the undamped modes decouple it.
+    Rayleigh,
+    /// Rayleigh damping and a dashpot of [`DASHPOT`] from the first mass to the ground: C
+    /// couples the modes, so the analysis needs the 2n × 2n state matrix.
+    Local,
+}
+
+/// A fixed–fixed chain of `n` equal masses and `n + 1` equal springs.
+pub fn chain(n: usize, damping: Damping) -> System {
     let names: Vec<String> = (1..=n).map(|i| format!("x[{i}]")).collect();
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
     let k: Vec<Vec<f64>> = (0..n)
@@ -36,11 +49,12 @@ pub fn chain(n: usize, damped: bool) -> System {
     let c: Vec<Vec<f64>> = (0..n)
         .map(|i| {
             (0..n)
-                .map(|j| {
-                    if damped {
-                        RAYLEIGH.0 * m[i][j] + RAYLEIGH.1 * k[i][j]
-                    } else {
-                        0.0
+                .map(|j| match damping {
+                    Damping::None => 0.0,
+                    Damping::Rayleigh => RAYLEIGH.0 * m[i][j] + RAYLEIGH.1 * k[i][j],
+                    Damping::Local => {
+                        let local = if i == 0 && j == 0 { DASHPOT } else { 0.0 };
+                        RAYLEIGH.0 * m[i][j] + RAYLEIGH.1 * k[i][j] + local
                     }
                 })
                 .collect()

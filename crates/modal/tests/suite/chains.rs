@@ -4,7 +4,9 @@
 use std::f64::consts::PI;
 
 use faer::Mat;
-use sulky_modal::{Class, Settings, System, analyse, lowest_undamped_modes, undamped_modes};
+use sulky_modal::{
+    Class, Method, Settings, System, analyse, lowest_undamped_modes, undamped_modes,
+};
 
 const K: f64 = 1000.0;
 const M: f64 = 2.5;
@@ -135,6 +137,7 @@ fn proportional_damping_gives_the_textbook_damping_ratios() {
     for n in [2, 10, 40] {
         let sys = chain(n, true, Some((a, b)));
         let analysis = analyse(&sys, &Settings::default()).unwrap();
+        assert_eq!(analysis.method, Method::ClassicallyDamped);
         assert_eq!(analysis.eigenvalues.len(), 2 * n);
         let mut oscillating: Vec<_> = analysis
             .modes
@@ -163,6 +166,68 @@ fn proportional_damping_gives_the_textbook_damping_ratios() {
             );
         }
     }
+}
+
+#[test]
+fn heavy_stiffness_proportional_damping_overdamps_the_upper_modes() {
+    // C = bK with ζ_j = bω_j/2: the modes above ω = 2/b have two real eigenvalues
+    // λ = −ω(ζ ± √(ζ² − 1)) each, the ones below oscillate.
+    let (n, b) = (400, 0.1);
+    let sys = chain(n, false, Some((0.0, b)));
+    let analysis = analyse(&sys, &Settings::default()).unwrap();
+    assert_eq!(analysis.method, Method::ClassicallyDamped);
+    let mut expected_real = Vec::new();
+    let mut expected_pairs = Vec::new();
+    for j in 1..=n {
+        let w = analytic(n, false, j);
+        let zeta = b * w / 2.0;
+        if zeta < 1.0 {
+            expected_pairs.push((w, zeta));
+        } else {
+            let root = (zeta * zeta - 1.0).sqrt();
+            expected_real.extend([-w * (zeta - root), -w * (zeta + root)]);
+        }
+    }
+    assert!(expected_pairs.len() > 5 && expected_real.len() > 10);
+    let pairs: Vec<(f64, f64)> = analysis
+        .modes
+        .iter()
+        .filter_map(|m| Some((m.natural_frequency?, m.damping_ratio?)))
+        .collect();
+    assert_eq!(pairs.len(), expected_pairs.len());
+    for ((w, z), (ew, ez)) in pairs.iter().zip(&expected_pairs) {
+        assert!((w - ew).abs() < 1e-10 * ew, "ω {w} against {ew}");
+        assert!((z - ez).abs() < 1e-10, "ζ {z} against {ez}");
+    }
+    let mut real: Vec<f64> = analysis
+        .modes
+        .iter()
+        .filter(|m| m.natural_frequency.is_none())
+        .map(|m| m.eigenvalue.unwrap().re)
+        .collect();
+    real.sort_by(f64::total_cmp);
+    expected_real.sort_by(f64::total_cmp);
+    assert_eq!(real.len(), expected_real.len());
+    for (x, e) in real.iter().zip(&expected_real) {
+        assert!((x - e).abs() < 1e-9 * e.abs(), "λ {x} against {e}");
+        assert!(*x < 0.0);
+    }
+}
+
+#[test]
+fn one_dashpot_beside_proportional_damping_takes_the_state_matrix() {
+    // The same chain with one more dashpot to ground at its first mass: C no longer
+    // commutes with M⁻¹K, so the shortcut must decline.
+    let n = 30;
+    let sys = chain(n, false, Some((0.8, 2e-4)));
+    let mut c = sys.matrices.c.dense();
+    c[(0, 0)] += 0.3;
+    let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
+    let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
+    let local = System::from_dense("chain", &names, m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+    let analysis = analyse(&local, &Settings::default()).unwrap();
+    assert_eq!(analysis.method, Method::StateMatrix);
+    assert_eq!(analysis.eigenvalues.len(), 2 * n);
 }
 
 #[test]
