@@ -28,7 +28,8 @@ use crate::eigen::{Scale, symmetric_eigen};
 use crate::error::ModalError;
 use crate::linalg::definite_above;
 use crate::modes::{
-    Analysis, Method, Settings, complex_root, finish, normalised, oscillating_mode, real_mode,
+    Analysis, Method, Mode, Settings, complex_root, finish, normalised_real, oscillating_mode,
+    real_mode,
 };
 use crate::system::{Dense, System};
 
@@ -55,34 +56,14 @@ pub(crate) fn classical_analysis(
     let Some(found) = symmetric_eigen(d.m.as_ref(), d.k.as_ref())? else {
         return Ok(None);
     };
-    let Some(gamma) = modal_damping(system, d, found.phi.as_ref()) else {
+    let Some(gamma) = decoupled_damping(system, Some(d), found.phi.as_ref()) else {
         return Ok(None);
     };
-    let n = system.len();
     let omega0 = found.omega0;
-    let mut modes = Vec::with_capacity(n);
+    let mut modes = Vec::with_capacity(system.len());
     for (j, &g) in gamma.iter().enumerate() {
-        let shape = normalised((0..n).map(|i| c64::new(found.phi[(i, j)], 0.0)).collect());
-        // ν² + gν + μ = 0 in units of ω₀ (ν = λ/ω₀, g = γ/ω₀, μ = ω²/ω₀² > 0).
-        let (mu, g) = (found.mu[j], g / omega0);
-        // Within rounding of critical damping the discriminant's sign is noise, and a root
-        // pair ±√(ε)·ω apart would be too: that is the double root −g/2.
-        let disc = g * g - 4.0 * mu;
-        let disc = if disc.abs() <= 16.0 * f64::EPSILON * (g * g + 4.0 * mu) {
-            0.0
-        } else {
-            disc
-        };
-        let pair = c64::new(-0.5 * g, 0.5 * (-disc).max(0.0).sqrt());
-        if disc < 0.0 && complex_root(pair) {
-            modes.push(oscillating_mode(pair, omega0, settings, shape, 2));
-        } else {
-            // Two real roots, the larger in size without cancellation, the other from the
-            // product μ (g ≠ 0 here: g² ≥ 4μ > 0).
-            let q = -0.5 * (g + disc.max(0.0).sqrt().copysign(g));
-            modes.push(real_mode(q * omega0, shape.clone()));
-            modes.push(real_mode(mu / q * omega0, shape));
-        }
+        let shape = normalised_real(found.phi.col(j));
+        push_decoupled(found.mu[j], g / omega0, omega0, settings, shape, &mut modes);
     }
     finish(
         system,
@@ -94,17 +75,60 @@ pub(crate) fn classical_analysis(
     .map(Some)
 }
 
-/// γ_j = φ_jᵀCφ_j for every mode, or `None` when some residual Cφ_j − γ_j Mφ_j exceeds
-/// [`COUPLING`]·‖C‖·‖φ_j‖ (C does not decouple the modes).
-fn modal_damping(system: &System, d: &Dense, phi: MatRef<'_, f64>) -> Option<Vec<f64>> {
-    let size = d.c.norm_l2();
-    let cp = product(&system.matrices.c, &d.c, phi);
-    let mp = product(&system.matrices.m, &d.m, phi);
+/// The modes of one decoupled coordinate a'' + γa' + ω²a = 0 with the shape `shape`, in units
+/// of ω₀ (`omega0`): ν² + gν + μ = 0 with ν = λ/ω₀, g = γ/ω₀ and μ = ω²/ω₀² (not zero). A
+/// complex pair is one mode; two real roots (overdamped, or μ < 0) are two.
+pub(crate) fn push_decoupled(
+    mu: f64,
+    g: f64,
+    omega0: f64,
+    settings: &Settings,
+    shape: Vec<c64>,
+    modes: &mut Vec<Mode>,
+) {
+    // Within rounding of critical damping the discriminant's sign is noise, and a root pair
+    // ±√(ε)·ω apart would be too: that is the double root −g/2.
+    let disc = g * g - 4.0 * mu;
+    let disc = if disc.abs() <= 16.0 * f64::EPSILON * (g * g + 4.0 * mu.abs()) {
+        0.0
+    } else {
+        disc
+    };
+    let pair = c64::new(-0.5 * g, 0.5 * (-disc).max(0.0).sqrt());
+    if disc < 0.0 && complex_root(pair) {
+        modes.push(oscillating_mode(pair, omega0, settings, shape, 2));
+    } else {
+        // Two real roots, the larger in size without cancellation, the other from the product
+        // μ (q ≠ 0: with g = 0 the roots are real only when μ < 0, and then d > 0).
+        let q = -0.5 * (g + disc.max(0.0).sqrt().copysign(g));
+        modes.push(real_mode(q * omega0, shape.clone()));
+        modes.push(real_mode(mu / q * omega0, shape));
+    }
+}
+
+/// γ_j = φ_jᵀCφ_j / φ_jᵀMφ_j for every column φ_j of `phi`, or `None` when some residual
+/// Cφ_j − γ_j Mφ_j exceeds [`COUPLING`]·‖C‖·‖φ_j‖ (C does not decouple that mode). The
+/// products come from the sparse rows, or from `dense` where that is cheaper.
+fn decoupled_damping(
+    system: &System,
+    dense: Option<&Dense>,
+    phi: MatRef<'_, f64>,
+) -> Option<Vec<f64>> {
+    let (c, m) = (&system.matrices.c, &system.matrices.m);
+    let size = c
+        .rows
+        .iter()
+        .flatten()
+        .map(|&(_, v)| v * v)
+        .sum::<f64>()
+        .sqrt();
+    let cp = product(c, dense.map(|d| &d.c), phi);
+    let mp = product(m, dense.map(|d| &d.m), phi);
     let n = phi.nrows();
     let mut gamma = Vec::with_capacity(phi.ncols());
     for j in 0..phi.ncols() {
         let (x, y, z) = (phi.col(j), cp.col(j), mp.col(j));
-        let g: f64 = (0..n).map(|i| x[i] * y[i]).sum();
+        let g = (0..n).map(|i| x[i] * y[i]).sum::<f64>() / (0..n).map(|i| x[i] * z[i]).sum::<f64>();
         let residual: f64 = (0..n).map(|i| (y[i] - g * z[i]).powi(2)).sum();
         let length: f64 = (0..n).map(|i| x[i] * x[i]).sum();
         // A NaN anywhere fails it too.
@@ -117,12 +141,87 @@ fn modal_damping(system: &System, d: &Dense, phi: MatRef<'_, f64>) -> Option<Vec
     Some(gamma)
 }
 
-/// A x, from the sparse rows when A has fewer than n²/8 entries (a chain's C and M: O(n) per
-/// column), by the dense product otherwise.
-fn product(rows: &NumericMatrix, dense: &Mat<f64>, x: MatRef<'_, f64>) -> Mat<f64> {
+/// Whether C M⁻¹ K = K M⁻¹ C, Caughey and O'Kelly's condition for classical damping, for a
+/// diagonal M: tested on two fixed pseudo-random vectors v by comparing C M⁻¹ K v with
+/// K M⁻¹ C v entry by entry, to a few rounding errors of the same products in absolute
+/// values. `None` when M is not diagonal with positive entries. This is how the sparse
+/// analysis decides, because the shapes it computes are accurate only to about 10⁻⁷ of their
+/// size in the highest mode, so a residual test on them cannot tell rounding from coupling.
+pub(crate) fn commutes(system: &System) -> Option<bool> {
+    let (m, c, k) = (&system.matrices.m, &system.matrices.c, &system.matrices.k);
+    let mut mass = Vec::with_capacity(m.n);
+    for (i, row) in m.rows.iter().enumerate() {
+        match row.as_slice() {
+            [(j, v)] if *j == i && *v > 0.0 => mass.push(*v),
+            _ => return None,
+        }
+    }
+    let longest = c
+        .rows
+        .iter()
+        .chain(&k.rows)
+        .map(Vec::len)
+        .max()
+        .unwrap_or(0);
+    let tolerance = 4.0 * (longest + 2) as f64 * f64::EPSILON;
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    for _ in 0..2 {
+        let v: Vec<f64> = (0..m.n)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            })
+            .collect();
+        let over_m =
+            |x: Vec<f64>| -> Vec<f64> { x.iter().zip(&mass).map(|(x, m)| x / m).collect() };
+        let a = apply(c, &over_m(apply(k, &v, false)), false);
+        let b = apply(k, &over_m(apply(c, &v, false)), false);
+        let a_size = apply(c, &over_m(apply(k, &v, true)), true);
+        let b_size = apply(k, &over_m(apply(c, &v, true)), true);
+        let agree = (0..m.n).all(|i| (a[i] - b[i]).abs() <= tolerance * (a_size[i] + b_size[i]));
+        if !agree {
+            return Some(false);
+        }
+    }
+    Some(true)
+}
+
+/// γ_j = φ_jᵀCφ_j / φ_jᵀMφ_j for every column of `phi` (of a classically damped model, where
+/// each φ_j is a damped mode too), from the sparse rows.
+pub(crate) fn modal_rates(system: &System, phi: MatRef<'_, f64>) -> Vec<f64> {
+    let cp = product(&system.matrices.c, None, phi);
+    let mp = product(&system.matrices.m, None, phi);
+    (0..phi.ncols())
+        .map(|j| {
+            let (x, y, z) = (phi.col(j), cp.col(j), mp.col(j));
+            let n = x.nrows();
+            (0..n).map(|i| x[i] * y[i]).sum::<f64>() / (0..n).map(|i| x[i] * z[i]).sum::<f64>()
+        })
+        .collect()
+}
+
+/// A x from the sparse rows, or |A| |x| when `sizes`.
+fn apply(a: &NumericMatrix, x: &[f64], sizes: bool) -> Vec<f64> {
+    a.rows
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&(j, v)| if sizes { (v * x[j]).abs() } else { v * x[j] })
+                .sum()
+        })
+        .collect()
+}
+
+/// A x, from the sparse rows unless A has more than n²/8 entries and its dense form is at hand
+/// (a chain's C and M take O(n) per column).
+fn product(rows: &NumericMatrix, dense: Option<&Mat<f64>>, x: MatRef<'_, f64>) -> Mat<f64> {
     let n = x.nrows();
     let entries: usize = rows.rows.iter().map(Vec::len).sum();
-    if entries.saturating_mul(8) > n.saturating_mul(n) {
+    if let Some(dense) = dense
+        && entries.saturating_mul(8) > n.saturating_mul(n)
+    {
         return dense * x;
     }
     let mut out = Mat::zeros(n, x.ncols());
@@ -225,8 +324,33 @@ mod tests {
         let x = definite(n, 9);
         let rows = &sys.matrices.k;
         assert!(rows.rows.iter().map(Vec::len).sum::<usize>() * 8 < n * n);
-        let (sparse, dense) = (product(rows, &k, x.as_ref()), &k * &x);
+        let (sparse, dense) = (product(rows, Some(&k), x.as_ref()), &k * &x);
         assert!((&sparse - &dense).norm_max() <= 1e-12 * dense.norm_max());
+    }
+
+    #[test]
+    fn the_commutation_test_tells_classical_damping_from_a_coupling_dashpot() {
+        let n = 9;
+        let m = Mat::from_fn(n, n, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 });
+        let k = definite(n, 11);
+        let minv_k = Mat::from_fn(n, n, |i, j| k[(i, j)] / m[(i, i)]);
+        let kmk = &k * &minv_k;
+        // Rayleigh and a three-term Caughey series commute; one dashpot more does not, even at
+        // 10⁻⁹ of C's size; a consistent (non-diagonal) M is not tested.
+        let rayleigh = Mat::from_fn(n, n, |i, j| 0.3 * m[(i, j)] + 0.01 * k[(i, j)]);
+        let caughey = Mat::from_fn(n, n, |i, j| {
+            let sym = 0.5 * (kmk[(i, j)] + kmk[(j, i)]);
+            0.3 * m[(i, j)] + 0.01 * k[(i, j)] + 1e-4 * sym
+        });
+        assert_eq!(commutes(&system(&m, &rayleigh, &k)), Some(true));
+        assert_eq!(commutes(&system(&m, &caughey, &k)), Some(true));
+        let mut local = rayleigh.clone();
+        local[(4, 4)] += 1e-9 * rayleigh.norm_l2();
+        assert_eq!(commutes(&system(&m, &local, &k)), Some(false));
+        let mut consistent = m.clone();
+        consistent[(0, 1)] = 0.1;
+        consistent[(1, 0)] = 0.1;
+        assert_eq!(commutes(&system(&consistent, &rayleigh, &k)), None);
     }
 
     #[test]

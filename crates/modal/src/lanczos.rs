@@ -23,9 +23,10 @@ use faer::prelude::*;
 use faer::sparse::{SparseColMat, Triplet};
 use sulky_mech::NumericMatrix;
 
+use crate::classical::{commutes, modal_rates, push_decoupled};
 use crate::error::ModalError;
 use crate::modes::{
-    Analysis, Method, Settings, finish, normalised, real_mode, rigid_mode, undamped_mode,
+    Analysis, Method, Settings, finish, normalised_real, real_mode, rigid_mode, undamped_mode,
 };
 use crate::system::System;
 use crate::undamped::UndampedModes;
@@ -305,27 +306,44 @@ pub(crate) fn sparse_analysis(
         .omega_squared
         .iter()
         .fold(0.0f64, |a, &w| a.max(w.abs()));
+    // A classically damped model's computed shapes are damped modes too (Cφ = γMφ each):
+    // their eigenvalues are then exact, from a'' + γa' + ω²a = 0.
+    let gamma = (!system.undamped() && commutes(system) == Some(true))
+        .then(|| modal_rates(system, found.shapes.as_ref()));
+    let omega0 = biggest.sqrt().max(f64::MIN_POSITIVE);
     let mut modes = Vec::new();
     for (j, &w2) in found.omega_squared.iter().enumerate() {
-        let shape = normalised(
-            (0..n)
-                .map(|i| c64::new(found.shapes[(i, j)], 0.0))
-                .collect(),
-        );
+        let shape = normalised_real(found.shapes.col(j));
+        let g = gamma.as_ref().map_or(0.0, |gamma| gamma[j]);
         // Zero to within the shift-invert solve's roundoff. The rank tolerance (1e-9 of the
         // scale) would call a slow but real oscillation rigid: a fixed 100,000-mass chain's
         // first mode has ω² at 5e-10 of ‖K‖/‖M‖, while a true rigid-body mode comes out near
         // ε·‖K‖/‖M‖.
         if w2.abs() <= SPARSE_ZERO * f64::EPSILON * found.scale {
+            // Undamped, it drifts (a Jordan block); damped, its zero is simple and the
+            // motion settles at the rate γ.
+            let damped = g.abs() > 1e-12 * omega0;
             let mut m = rigid_mode(
                 Mat::from_fn(n, 1, |i, _| shape[i].re).as_ref(),
                 0,
-                true,
+                !damped,
                 (Vec::new(), false),
-                2,
+                if damped { 1 } else { 2 },
             );
-            m.shape = shape;
+            m.shape = shape.clone();
             modes.push(m);
+            if damped {
+                modes.push(real_mode(-g, shape));
+            }
+        } else if gamma.is_some() {
+            push_decoupled(
+                w2 / biggest,
+                g / omega0,
+                omega0,
+                settings,
+                shape,
+                &mut modes,
+            );
         } else if w2 > 0.0 {
             let w = w2.sqrt();
             modes.push(undamped_mode(w, shape));
@@ -342,9 +360,14 @@ pub(crate) fn sparse_analysis(
         found.omega_squared.len()
     )];
     notes.extend(system.notes.iter().cloned());
-    if !system.undamped() {
+    if gamma.is_some() {
         notes.push(
-            "the model is damped, but the sparse analysis finds undamped modes (C is left out)"
+            "the damping is classical (C M⁻¹ K = K M⁻¹ C: the undamped modes decouple C), so these modes' damped eigenvalues are exact"
+                .into(),
+        );
+    } else if !system.undamped() {
+        notes.push(
+            "the model is damped, but the sparse analysis finds undamped modes (C is left out: it couples them, or M is not diagonal)"
                 .into(),
         );
     }

@@ -230,6 +230,106 @@ fn one_dashpot_beside_proportional_damping_takes_the_state_matrix() {
     assert_eq!(analysis.eigenvalues.len(), 2 * n);
 }
 
+/// The lowest `count` modes by Lanczos, however small the chain (the dense limit lowered).
+fn sparse(sys: &System, count: usize) -> sulky_modal::Analysis {
+    let settings = Settings {
+        dense_limit: 50,
+        count,
+        ..Settings::default()
+    };
+    let analysis = analyse(sys, &settings).unwrap();
+    assert_eq!(analysis.method, Method::Lanczos);
+    assert!(analysis.partial);
+    analysis
+}
+
+/// A free–free chain (no spring to the ground) of `n` masses M and links K, with C = aM + bK.
+fn free_chain(n: usize, a: f64, b: f64) -> System {
+    let names: Vec<String> = (1..=n).map(|i| format!("x[{i}]")).collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let k = Mat::from_fn(n, n, |i, j| {
+        let ends = usize::from(i > 0) + usize::from(i + 1 < n);
+        match i.abs_diff(j) {
+            0 => ends as f64 * K,
+            1 => -K,
+            _ => 0.0,
+        }
+    });
+    let m = Mat::from_fn(n, n, |i, j| if i == j { M } else { 0.0 });
+    let c = Mat::from_fn(n, n, |i, j| a * m[(i, j)] + b * k[(i, j)]);
+    System::from_dense("free", &refs, m.as_ref(), c.as_ref(), k.as_ref()).unwrap()
+}
+
+#[test]
+fn the_sparse_analysis_gives_a_classically_damped_chain_its_damped_modes() {
+    // C = aM + bK on a fixed–fixed chain of 200: ζ_j = a/(2ω_j) + bω_j/2 for the lowest 8,
+    // from the Lanczos shapes, each checked to be decoupled by C.
+    let (n, a, b) = (200, 0.02, 1e-3);
+    let analysis = sparse(&chain(n, false, Some((a, b))), 8);
+    assert!(
+        analysis
+            .notes
+            .iter()
+            .any(|t| t.contains("damping is classical")),
+        "{:?}",
+        analysis.notes
+    );
+    assert_eq!(analysis.modes.len(), 8);
+    for (j, m) in analysis.modes.iter().enumerate() {
+        let w = analytic(n, false, j + 1);
+        let zeta = a / (2.0 * w) + b * w / 2.0;
+        assert_eq!(m.class, Class::Stable);
+        let (got_w, got_z) = (m.natural_frequency.unwrap(), m.damping_ratio.unwrap());
+        assert!((got_w - w).abs() < 1e-9 * w, "mode {j}: ω {got_w} vs {w}");
+        assert!(
+            (got_z - zeta).abs() < 1e-9 * zeta,
+            "mode {j}: ζ {got_z} vs {zeta}"
+        );
+    }
+    // One dashpot more couples the modes: the sparse analysis then says it left C out.
+    let sys = chain(n, false, Some((a, b)));
+    let mut c = sys.matrices.c.dense();
+    c[(0, 0)] += 0.5;
+    let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
+    let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
+    let local = System::from_dense("chain", &names, m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+    let analysis = sparse(&local, 8);
+    assert!(analysis.notes.iter().any(|t| t.contains("C is left out")));
+    assert!(analysis.modes.iter().all(|m| m.class == Class::Undamped));
+}
+
+#[test]
+fn a_free_chain_s_rigid_mode_drifts_unless_c_grounds_it() {
+    // C = bK (dashpots beside the links only) leaves the rigid motion undamped: a Jordan
+    // block, as without C. C = aM + bK (a dashpot to the ground at every mass) damps it: a
+    // simple zero and a real eigenvalue −a, the motion settling.
+    let n = 120;
+    let drifting = sparse(&free_chain(n, 0.0, 1e-3), 4);
+    let rigid = &drifting.modes[0];
+    assert_eq!(rigid.class, Class::RigidBody);
+    assert!(rigid.jordan && rigid.multiplicity == 2);
+    let settling = sparse(&free_chain(n, 0.3, 1e-3), 4);
+    let rigid = &settling.modes[0];
+    assert_eq!(rigid.class, Class::RigidBody);
+    assert!(!rigid.jordan && rigid.multiplicity == 1);
+    let decay = settling
+        .modes
+        .iter()
+        .find(|m| m.natural_frequency.is_none() && m.class == Class::Stable)
+        .expect("the real eigenvalue −a");
+    let re = decay.eigenvalue.unwrap().re;
+    assert!((re + 0.3).abs() < 1e-9, "{re}");
+    // The oscillating modes of the free chain: ω_j = 2√(K/M)·sin(jπ/(2n)).
+    for m in settling
+        .modes
+        .iter()
+        .filter(|m| m.natural_frequency.is_some() && m.class != Class::RigidBody)
+    {
+        let w = m.natural_frequency.unwrap();
+        assert!(w > 0.0 && m.damping_ratio.unwrap() > 0.0);
+    }
+}
+
 #[test]
 fn the_10000_mass_chain_gives_its_lowest_modes_by_lanczos() {
     let path = concat!(
