@@ -216,7 +216,11 @@ fn apply(a: &NumericMatrix, x: &[f64], sizes: bool) -> Vec<f64> {
 
 /// A x, from the sparse rows unless A has more than n²/8 entries and its dense form is at hand
 /// (a chain's C and M take O(n) per column).
-fn product(rows: &NumericMatrix, dense: Option<&Mat<f64>>, x: MatRef<'_, f64>) -> Mat<f64> {
+pub(crate) fn product(
+    rows: &NumericMatrix,
+    dense: Option<&Mat<f64>>,
+    x: MatRef<'_, f64>,
+) -> Mat<f64> {
     let n = x.nrows();
     let entries: usize = rows.rows.iter().map(Vec::len).sum();
     if let Some(dense) = dense

@@ -23,10 +23,11 @@ use faer::prelude::*;
 use faer::sparse::{SparseColMat, Triplet};
 use sulky_mech::NumericMatrix;
 
-use crate::classical::{commutes, modal_rates, push_decoupled};
+use crate::classical::{commutes, modal_rates, product, push_decoupled};
 use crate::error::ModalError;
 use crate::modes::{
-    Analysis, Method, Settings, finish, normalised_real, real_mode, rigid_mode, undamped_mode,
+    Analysis, Method, Mode, Settings, finish, normalised, normalised_real, real_mode, rigid_mode,
+    undamped_mode,
 };
 use crate::system::System;
 use crate::undamped::UndampedModes;
@@ -295,7 +296,9 @@ pub(crate) fn lowest_modes(
 /// analysis (computed rigid-body modes come out at a few units).
 const SPARSE_ZERO: f64 = 1e3;
 
-/// Above the dense limit: the lowest undamped modes by shift-invert Lanczos.
+/// Above the dense limit: the lowest undamped modes by shift-invert Lanczos, and for a damped
+/// model their damped eigenvalues: exact when the damping is classical (each shape is a damped
+/// mode too), approximate from C projected onto the shapes otherwise.
 pub(crate) fn sparse_analysis(
     system: &System,
     settings: &Settings,
@@ -306,22 +309,71 @@ pub(crate) fn sparse_analysis(
         .omega_squared
         .iter()
         .fold(0.0f64, |a, &w| a.max(w.abs()));
-    // A classically damped model's computed shapes are damped modes too (Cφ = γMφ each):
-    // their eigenvalues are then exact, from a'' + γa' + ω²a = 0.
-    let gamma = (!system.undamped() && commutes(system) == Some(true))
-        .then(|| modal_rates(system, found.shapes.as_ref()));
+    // Zero to within the shift-invert solve's roundoff. The rank tolerance (1e-9 of the
+    // scale) would call a slow but real oscillation rigid: a fixed 100,000-mass chain's first
+    // mode has ω² at 5e-10 of ‖K‖/‖M‖, while a true rigid-body mode comes out near
+    // ε·‖K‖/‖M‖.
+    let rigid: Vec<bool> = found
+        .omega_squared
+        .iter()
+        .map(|w2| w2.abs() <= SPARSE_ZERO * f64::EPSILON * found.scale)
+        .collect();
+    let mut notes = vec![format!(
+        "{} coordinates is above the dense limit ({}): only the lowest {} modes of Kφ = ω²Mφ were computed",
+        n,
+        settings.dense_limit,
+        found.omega_squared.len()
+    )];
+    notes.extend(system.notes.iter().cloned());
+    let modes = if system.undamped() {
+        decoupled_modes(&found, &rigid, None, settings)
+    } else if commutes(system) == Some(true) {
+        // A classically damped model's computed shapes are damped modes too (Cφ = γMφ
+        // each): their eigenvalues are then exact, from a'' + γa' + ω²a = 0.
+        notes.push(
+            "the damping is classical (C M⁻¹ K = K M⁻¹ C: the undamped modes decouple C), so these modes' damped eigenvalues are exact"
+                .into(),
+        );
+        let gamma = modal_rates(system, found.shapes.as_ref());
+        decoupled_modes(&found, &rigid, Some(&gamma), settings)
+    } else {
+        notes.push(format!(
+            "C couples the modes (or M is not diagonal): their damped eigenvalues are those of C projected onto the {} computed shapes (ΦᵀCΦ), approximate, since C's coupling to the modes above them is left out",
+            found.len()
+        ));
+        projected_modes(system, &found, &rigid, settings, &mut notes)?
+    };
+    let mut a = finish(
+        system,
+        modes,
+        Method::Lanczos,
+        biggest.sqrt().max(f64::MIN_POSITIVE),
+        notes,
+    )?;
+    a.partial = true;
+    Ok(a)
+}
+
+/// The modes of the computed shapes when nothing couples them: undamped (`gamma` `None`), or
+/// each with its own damping rate γ_j. A rigid-body shape drifts (a Jordan block) unless C
+/// grounds it (γ ≠ 0: a simple zero, and the motion settling at the rate γ).
+fn decoupled_modes(
+    found: &UndampedModes,
+    rigid: &[bool],
+    gamma: Option<&[f64]>,
+    settings: &Settings,
+) -> Vec<Mode> {
+    let n = found.shapes.nrows();
+    let biggest = found
+        .omega_squared
+        .iter()
+        .fold(0.0f64, |a, &w| a.max(w.abs()));
     let omega0 = biggest.sqrt().max(f64::MIN_POSITIVE);
     let mut modes = Vec::new();
     for (j, &w2) in found.omega_squared.iter().enumerate() {
         let shape = normalised_real(found.shapes.col(j));
-        let g = gamma.as_ref().map_or(0.0, |gamma| gamma[j]);
-        // Zero to within the shift-invert solve's roundoff. The rank tolerance (1e-9 of the
-        // scale) would call a slow but real oscillation rigid: a fixed 100,000-mass chain's
-        // first mode has ω² at 5e-10 of ‖K‖/‖M‖, while a true rigid-body mode comes out near
-        // ε·‖K‖/‖M‖.
-        if w2.abs() <= SPARSE_ZERO * f64::EPSILON * found.scale {
-            // Undamped, it drifts (a Jordan block); damped, its zero is simple and the
-            // motion settles at the rate γ.
+        let g = gamma.map_or(0.0, |gamma| gamma[j]);
+        if rigid[j] {
             let damped = g.abs() > 1e-12 * omega0;
             let mut m = rigid_mode(
                 Mat::from_fn(n, 1, |i, _| shape[i].re).as_ref(),
@@ -345,39 +397,64 @@ pub(crate) fn sparse_analysis(
                 &mut modes,
             );
         } else if w2 > 0.0 {
-            let w = w2.sqrt();
-            modes.push(undamped_mode(w, shape));
+            modes.push(undamped_mode(w2.sqrt(), shape));
         } else {
             let s = (-w2).sqrt();
             modes.push(real_mode(s, shape.clone()));
             modes.push(real_mode(-s, shape));
         }
     }
-    let mut notes = vec![format!(
-        "{} coordinates is above the dense limit ({}): only the lowest {} modes of Kφ = ω²Mφ were computed",
-        n,
-        settings.dense_limit,
-        found.omega_squared.len()
-    )];
-    notes.extend(system.notes.iter().cloned());
-    if gamma.is_some() {
-        notes.push(
-            "the damping is classical (C M⁻¹ K = K M⁻¹ C: the undamped modes decouple C), so these modes' damped eigenvalues are exact"
-                .into(),
-        );
-    } else if !system.undamped() {
-        notes.push(
-            "the model is damped, but the sparse analysis finds undamped modes (C is left out: it couples them, or M is not diagonal)"
-                .into(),
-        );
-    }
-    let mut a = finish(
-        system,
-        modes,
-        Method::Lanczos,
-        biggest.sqrt().max(f64::MIN_POSITIVE),
-        notes,
+    modes
+}
+
+/// The damped modes when C couples the computed shapes Φ, approximately: the k × k system
+/// ΦᵀMΦ = I, ΦᵀCΦ, ΦᵀKΦ = Ω² (a rigid-body shape's ω² taken as exactly 0) by the dense
+/// analysis, which also decides from ranks which rigid-body modes C grounds, and each of its
+/// shapes q mapped back to the coordinates as Φq. Its notes are added to `notes`.
+fn projected_modes(
+    system: &System,
+    found: &UndampedModes,
+    rigid: &[bool],
+    settings: &Settings,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Mode>, ModalError> {
+    let (n, k) = (found.shapes.nrows(), found.len());
+    let phi = found.shapes.as_ref();
+    let cp = product(&system.matrices.c, None, phi);
+    let projected = phi.transpose() * &cp;
+    let c = Mat::from_fn(k, k, |i, j| 0.5 * (projected[(i, j)] + projected[(j, i)]));
+    let stiffness = Mat::from_fn(k, k, |i, j| {
+        if i == j && !rigid[i] {
+            found.omega_squared[i]
+        } else {
+            0.0
+        }
+    });
+    let names: Vec<String> = (1..=k).map(|j| format!("shape {j}")).collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let identity = Mat::<f64>::identity(k, k);
+    let reduced = System::from_dense(
+        &system.name,
+        &refs,
+        identity.as_ref(),
+        c.as_ref(),
+        stiffness.as_ref(),
     )?;
-    a.partial = true;
-    Ok(a)
+    let dense = Settings {
+        dense_limit: usize::MAX,
+        ..settings.clone()
+    };
+    let analysis = crate::modes::analyse(&reduced, &dense)?;
+    notes.extend(analysis.notes);
+    Ok(analysis
+        .modes
+        .into_iter()
+        .map(|mut m| {
+            let x: Vec<c64> = (0..n)
+                .map(|i| (0..k).map(|j| m.shape[j] * phi[(i, j)]).sum())
+                .collect();
+            m.shape = normalised(x);
+            m
+        })
+        .collect())
 }

@@ -286,16 +286,53 @@ fn the_sparse_analysis_gives_a_classically_damped_chain_its_damped_modes() {
             "mode {j}: ζ {got_z} vs {zeta}"
         );
     }
-    // One dashpot more couples the modes: the sparse analysis then says it left C out.
+}
+
+#[test]
+fn the_sparse_analysis_projects_a_coupling_c_onto_its_shapes() {
+    // One dashpot at the first of 200 masses beside light Rayleigh damping couples the modes.
+    // The lowest 8 from C projected onto the lowest 16 shapes, against the dense state
+    // matrix: the coupling left out (to the modes above) moves them at second order.
+    let (n, a, b) = (200, 0.02, 1e-3);
     let sys = chain(n, false, Some((a, b)));
     let mut c = sys.matrices.c.dense();
     c[(0, 0)] += 0.5;
     let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
     let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
     let local = System::from_dense("chain", &names, m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
-    let analysis = sparse(&local, 8);
-    assert!(analysis.notes.iter().any(|t| t.contains("C is left out")));
-    assert!(analysis.modes.iter().all(|m| m.class == Class::Undamped));
+    let projected = sparse(&local, 16);
+    assert!(
+        projected
+            .notes
+            .iter()
+            .any(|t| t.contains("C couples the modes")),
+        "{:?}",
+        projected.notes
+    );
+    let exact = analyse(&local, &Settings::default()).unwrap();
+    assert_eq!(exact.method, Method::StateMatrix);
+    for (p, e) in projected.modes.iter().zip(&exact.modes).take(8) {
+        assert_eq!(p.class, Class::Stable);
+        let (lp, le) = (p.eigenvalue.unwrap(), e.eigenvalue.unwrap());
+        // 1e-10 to 7e-9 here, the highest of the 8 the furthest off.
+        assert!((lp - le).norm() < 1e-7 * le.norm(), "{lp} against {le}");
+        assert!(
+            (lp.re - le.re).abs() < 1e-7 * le.re.abs(),
+            "{lp} against {le}"
+        );
+        let overlap: f64 = p
+            .shape
+            .iter()
+            .zip(&e.shape)
+            .map(|(x, y)| (x * y.conj()).re)
+            .sum();
+        let size = |v: &[sulky_modal::c64]| v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
+        assert!(overlap.abs() > (1.0 - 1e-6) * size(&p.shape) * size(&e.shape));
+    }
+    assert_eq!(
+        projected.verdict(),
+        sulky_modal::Verdict::AsymptoticallyStable
+    );
 }
 
 #[test]
@@ -319,6 +356,34 @@ fn a_free_chain_s_rigid_mode_drifts_unless_c_grounds_it() {
         .expect("the real eigenvalue −a");
     let re = decay.eigenvalue.unwrap().re;
     assert!((re + 0.3).abs() < 1e-9, "{re}");
+    // A dashpot to the ground at one end only, beside C = bK: not classical. The projection
+    // grounds the rigid motion too (a simple zero, by the ranks of the projected system), as
+    // the dense analysis of the same chain does.
+    let sys = free_chain(n, 0.0, 1e-3);
+    let mut c = sys.matrices.c.dense();
+    c[(0, 0)] += 0.2;
+    let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
+    let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
+    let grounded = System::from_dense("free", &names, m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+    let projected = sparse(&grounded, 12);
+    let exact = analyse(&grounded, &Settings::default()).unwrap();
+    for a in [&projected, &exact] {
+        let rigid = &a.modes[0];
+        assert_eq!(rigid.class, Class::RigidBody);
+        assert!(!rigid.jordan && rigid.multiplicity == 1, "{:?}", a.method);
+    }
+    let slowest = |a: &sulky_modal::Analysis| {
+        a.modes
+            .iter()
+            .filter(|m| m.natural_frequency.is_none() && m.class == Class::Stable)
+            .map(|m| m.eigenvalue.unwrap().re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let (p, e) = (slowest(&projected), slowest(&exact));
+    assert!(
+        (p - e).abs() < 1e-6 * e.abs(),
+        "the settling rate {p} against {e}"
+    );
     // The oscillating modes of the free chain: ω_j = 2√(K/M)·sin(jπ/(2n)).
     for m in settling
         .modes
