@@ -368,6 +368,34 @@ mod tests {
     }
 
     #[test]
+    fn an_ill_conditioned_chain_with_rayleigh_damping_matches_the_state_matrix() {
+        // Masses over 4 decades and springs over 4 along a chain of 40: ω spans five decades,
+        // and the shortcut must agree with the state matrix (to its accuracy on such a spread,
+        // 1e-9 of the largest eigenvalue). Over 8 and 8 decades K's smallest eigenvalue falls
+        // within twice the state matrix path's rank threshold, and the shortcut declines.
+        let n = 40;
+        for decades in [4.0, 8.0] {
+            let mass = |i: usize| 10f64.powf(-decades * ((i * 17) % n) as f64 / n as f64);
+            let spring =
+                |i: usize| 10f64.powf(decades * ((i * 23) % (n + 1)) as f64 / (n + 1) as f64);
+            let m = Mat::from_fn(n, n, |i, j| if i == j { mass(i) } else { 0.0 });
+            let k = Mat::from_fn(n, n, |i, j| match i.abs_diff(j) {
+                0 => spring(i) + spring(i + 1),
+                1 => -spring(i.max(j)),
+                _ => 0.0,
+            });
+            let c = Mat::from_fn(n, n, |i, j| 0.1 * m[(i, j)] + 1e-4 * k[(i, j)]);
+            let sys = system(&m, &c, &k);
+            if decades < 5.0 {
+                agrees_with_the_state_matrix(&sys, 1e-9);
+            } else {
+                let shortcut = classical_analysis(&sys, &sys.dense(), &Settings::default());
+                assert!(shortcut.unwrap().is_none());
+            }
+        }
+    }
+
+    #[test]
     fn a_caughey_series_with_overdamped_modes_matches_the_state_matrix() {
         // C = a₀M + a₁K + a₂KM⁻¹K is classical too; its a₂ overdamps the upper modes
         // (two real eigenvalues each) while the lower ones oscillate.
