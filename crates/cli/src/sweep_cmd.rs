@@ -1,6 +1,7 @@
 //! `sulky sweep`: parameter sweeps, sharded across machines if need be (`merge_cmd.rs` joins
 //! the shards).
 
+use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -106,6 +107,12 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let default_t_end = if time_domain { None } else { Some(1.0) };
     let settings = crate::simulate_cmd::settings(&model, &args.solver, default_t_end)?;
     let mut eqs = derive(&model).map_err(|d| Failure::error(model.source.render(&d)))?;
+    // The dimensions of the plotted metric's quantities (`force(tyre)`), for its colour bar:
+    // read now, while the equations are free to lend.
+    let quantity_dims = match (&args.plot, metrics.first()) {
+        (Some(_), Some(metric)) => quantity_dims(&model, &mut eqs, metric),
+        _ => HashMap::new(),
+    };
     let mut evaluator = Evaluator::new(
         &model,
         &mut eqs,
@@ -250,7 +257,8 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         }
     }
     if let Some(plot) = &args.plot {
-        heat_map(plot, &model, &grid, &metrics[0], &results)?;
+        let quantity = |t: &str| quantity_dims.get(t).copied();
+        heat_map(plot, &model, &grid, &metrics[0], &quantity, &results)?;
         files.push(plot.display().to_string());
     }
     write_s += finishing.elapsed().as_secs_f64();
@@ -642,8 +650,15 @@ pub(crate) const MANIFEST_VERSION: u64 = 2;
 /// The dimension of a metric where the model's units tell it: of the coordinate an
 /// amplitude is taken of, of the expression a peak or rms reduces, 1/s for
 /// `max_re_eigenvalue`, none for `min_damping_ratio`, combined as the metric's expression
-/// combines them. `None` under `units: none` or where it cannot be worked out.
-pub(crate) fn metric_dim(model: &sulky_model::Model, metric: &Metric) -> Option<sulky_units::Dim> {
+/// combines them. An expression's dimension is the one `quantity` gives it where it gives one
+/// (the equations know `force(NAME)`, `energy(NAME)`, `kinetic` and `potential`, which the
+/// model's names alone would take for pure numbers), else the one its names give. `None` under
+/// `units: none` or where it cannot be worked out.
+pub(crate) fn metric_dim(
+    model: &sulky_model::Model,
+    metric: &Metric,
+    quantity: &dyn Fn(&str) -> Option<sulky_units::Dim>,
+) -> Option<sulky_units::Dim> {
     use sulky_study::metric::Part;
     use sulky_units::{Dim, dimension_of};
     if model.units != sulky_model::UnitSystem::Si {
@@ -666,8 +681,10 @@ pub(crate) fn metric_dim(model: &sulky_model::Model, metric: &Metric) -> Option<
             .or_else(|| model.inputs.iter().find(|i| i.name == name).map(|i| i.dim))
     };
     let of_text = |text: &str| {
-        let ast = sulky_expr::parse(text).ok()?;
-        dimension_of(&ast, &symbols).ok()
+        quantity(text).or_else(|| {
+            let ast = sulky_expr::parse(text).ok()?;
+            dimension_of(&ast, &symbols).ok()
+        })
     };
     let parts: Vec<Option<Dim>> = metric
         .parts
@@ -688,6 +705,21 @@ pub(crate) fn metric_dim(model: &sulky_model::Model, metric: &Metric) -> Option<
     dimension_of(&metric.expr, &placeholders).ok()
 }
 
+/// The dimension of each expression `metric` reduces, as a `--column` reads it (so
+/// `force(NAME)` and the energies are known), where it has one.
+fn quantity_dims(
+    model: &sulky_model::Model,
+    eqs: &mut sulky_mech::Equations,
+    metric: &Metric,
+) -> HashMap<String, sulky_units::Dim> {
+    metric
+        .parts
+        .iter()
+        .filter_map(|p| p.text())
+        .filter_map(|t| Some((t.to_string(), eqs.quantity(model, t).ok()?.dim?)))
+        .collect()
+}
+
 /// `name [unit]`, or the name alone where there is no unit.
 fn labelled(name: &str, unit: &str) -> String {
     if unit.is_empty() {
@@ -704,6 +736,7 @@ pub(crate) fn heat_map_labels(
     model: &sulky_model::Model,
     names: &[String],
     metric: &Metric,
+    quantity: &dyn Fn(&str) -> Option<sulky_units::Dim>,
     rectangular: bool,
 ) -> (String, String, String) {
     let unit = |name: &str| {
@@ -717,7 +750,7 @@ pub(crate) fn heat_map_labels(
     } else {
         format!("{} fraction (of its range at each {})", names[1], names[0])
     };
-    let z_unit = metric_dim(model, metric)
+    let z_unit = metric_dim(model, metric, quantity)
         .map_or(String::new(), |d| crate::simulate_cmd::unit_text(model, d));
     (x, y, labelled(&metric.text, &z_unit))
 }
@@ -727,6 +760,7 @@ fn heat_map(
     model: &sulky_model::Model,
     grid: &Grid,
     metric: &Metric,
+    quantity: &dyn Fn(&str) -> Option<sulky_units::Dim>,
     results: &Results,
 ) -> Result<(), Failure> {
     if grid.names.len() != 2 {
@@ -757,7 +791,8 @@ fn heat_map(
         ));
     }
     let rectangular = inner.iter().all(|v| v == &inner[0]);
-    let (x_label, y_label, z_label) = heat_map_labels(model, &grid.names, metric, rectangular);
+    let (x_label, y_label, z_label) =
+        heat_map_labels(model, &grid.names, metric, quantity, rectangular);
     let y: Vec<f64> = if rectangular {
         inner[0].clone()
     } else {
@@ -801,7 +836,7 @@ mod tests {
 
     fn unit(model: &sulky_model::Model, metric: &str) -> Option<String> {
         let m = Metric::parse(metric).unwrap();
-        metric_dim(model, &m).map(|d| crate::simulate_cmd::unit_text(model, d))
+        metric_dim(model, &m, &|_| None).map(|d| crate::simulate_cmd::unit_text(model, d))
     }
 
     #[test]
@@ -827,7 +862,7 @@ mod tests {
         let names = ["k".to_string(), "c".to_string()];
         let metric = Metric::parse("amplitude(theta)").unwrap();
         assert_eq!(
-            heat_map_labels(&si, &names, &metric, true),
+            heat_map_labels(&si, &names, &metric, &|_| None, true),
             (
                 "k [N/m]".to_string(),
                 "c [N*s/m]".to_string(),
@@ -835,9 +870,32 @@ mod tests {
             )
         );
         let none = model("thesis/disk-newton.yaml");
-        let (x, y, z) = heat_map_labels(&none, &names, &metric, false);
+        let (x, y, z) = heat_map_labels(&none, &names, &metric, &|_| None, false);
         assert_eq!(x, "k");
         assert_eq!(y, "c fraction (of its range at each k)");
         assert_eq!(z, "amplitude(theta)");
+    }
+
+    #[test]
+    fn a_force_or_energy_metric_s_colour_bar_has_its_unit() {
+        // `force(NAME)` and `kinetic` are not names of the model: their dimensions come from
+        // the equations, as for `--column`.
+        let car = model("examples/quarter-car.yaml");
+        let mut eqs = derive(&car).unwrap();
+        let names = ["ks".to_string(), "cs".to_string()];
+        for (text, unit) in [
+            ("peak(abs(force(suspension)))", "N"),
+            ("rms(force(shock))/ms", "m/s^2"),
+            ("peak(kinetic)", "N*m"),
+        ] {
+            let metric = Metric::parse(text).unwrap();
+            let dims = quantity_dims(&car, &mut eqs, &metric);
+            let known = |t: &str| dims.get(t).copied();
+            let (_, _, bar) = heat_map_labels(&car, &names, &metric, &known, true);
+            assert_eq!(bar, format!("{text} [{unit}]"));
+            // Without them it had none.
+            let (_, _, bare) = heat_map_labels(&car, &names, &metric, &|_| None, true);
+            assert_eq!(bare, text);
+        }
     }
 }

@@ -25,6 +25,14 @@ pub enum Part {
 }
 
 impl Part {
+    /// The coordinate or expression it reduces; `None` for the eigenvalue metrics.
+    pub fn text(&self) -> Option<&str> {
+        match self {
+            Part::Amplitude(t) | Part::Peak(t) | Part::Rms(t) | Part::WeightedRms(t, _) => Some(t),
+            Part::MaxReEigenvalue | Part::MinDampingRatio => None,
+        }
+    }
+
     /// Whether it needs a time simulation.
     pub fn is_time_domain(&self) -> bool {
         matches!(self, Part::Peak(_) | Part::Rms(_) | Part::WeightedRms(..))
