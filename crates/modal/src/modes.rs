@@ -18,7 +18,7 @@ use std::borrow::Cow;
 use crate::classical::classical_analysis;
 use crate::eigen::{RawEigen, normalise, pencil_eigen, state_eigen, symmetric_eigen};
 use crate::error::ModalError;
-use crate::linalg::{asymmetry, canonical, null_split};
+use crate::linalg::{asymmetry, canonical, definite_above, null_split};
 use crate::structure::{ZeroStructure, zero_structure};
 use crate::system::{Dense, System};
 
@@ -550,7 +550,14 @@ pub(crate) fn general(
     let n = system.len();
     let nm = normalise(d);
     let tol = settings.rank_tolerance;
-    let zero = zero_structure(nm.a0.as_ref(), nm.a1.as_ref(), nm.a2.as_ref(), tol)?;
+    // A K̂ whose eigenvalues all exceed twice the rank threshold has no zero eigenvalue to
+    // count: proved by one factorisation (O(n) for a chain), where counting them needs K̂'s
+    // symmetric eigendecomposition or SVD.
+    let zero = if asymmetry(nm.a0.as_ref(), 0.0).is_none() && definite_above(&nm.a0, 2.0 * tol) {
+        ZeroStructure::none(n)
+    } else {
+        zero_structure(nm.a0.as_ref(), nm.a1.as_ref(), nm.a2.as_ref(), tol)?
+    };
     // A symmetric positive definite M (the common case) has no massless direction: no need to
     // split it.
     let definite = asymmetry(nm.a2.as_ref(), 0.0).is_none()
