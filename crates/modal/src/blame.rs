@@ -690,7 +690,7 @@ fn structure(system: &System, d: &Dense, scale: Option<&[f64]>) -> Vec<Diagnosis
         let Some((count, shape)) = negative_eigenvalues(&sym) else {
             continue;
         };
-        let shape = crate::modes::normalised(shape);
+        let shape = crate::shape::normalised(shape);
         let (severity, meaning) = match label {
             "K" => (
                 Severity::Warning,

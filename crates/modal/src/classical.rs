@@ -28,9 +28,9 @@ use crate::eigen::{Scale, symmetric_eigen};
 use crate::error::ModalError;
 use crate::linalg::definite_above;
 use crate::modes::{
-    Analysis, Method, Mode, Settings, complex_root, finish, normalised_real, oscillating_mode,
-    real_mode,
+    Analysis, Method, Mode, Settings, complex_root, finish, oscillating_mode, real_mode,
 };
+use crate::shape::normalised_real;
 use crate::system::{Dense, System};
 
 /// The largest residual ‖Cφ_j − γ_j Mφ_j‖ allowed, relative to ‖C‖·‖φ_j‖ (Frobenius and

@@ -26,9 +26,9 @@ use sulky_mech::NumericMatrix;
 use crate::classical::{commutes, modal_rates, product, push_decoupled};
 use crate::error::ModalError;
 use crate::modes::{
-    Analysis, Method, Mode, Settings, finish, normalised, normalised_real, real_mode, rigid_mode,
-    undamped_mode,
+    Analysis, Method, Mode, Settings, finish, real_mode, rigid_mode, undamped_mode,
 };
+use crate::shape::{normalised, normalised_real};
 use crate::system::System;
 use crate::undamped::UndampedModes;
 

@@ -81,6 +81,7 @@ mod lanczos;
 mod linalg;
 mod modes;
 mod report;
+mod shape;
 mod structure;
 mod system;
 mod undamped;

@@ -220,14 +220,19 @@ fn one_dashpot_beside_proportional_damping_takes_the_state_matrix() {
     // commutes with M⁻¹K, so the shortcut must decline.
     let n = 30;
     let sys = chain(n, false, Some((0.8, 2e-4)));
-    let mut c = sys.matrices.c.dense();
-    c[(0, 0)] += 0.3;
-    let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
-    let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
-    let local = System::from_dense("chain", &names, m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+    let local = with_dashpot(&sys, 0.3);
     let analysis = analyse(&local, &Settings::default()).unwrap();
     assert_eq!(analysis.method, Method::StateMatrix);
     assert_eq!(analysis.eigenvalues.len(), 2 * n);
+}
+
+/// `sys` with a dashpot of `c` from its first coordinate to the ground.
+fn with_dashpot(sys: &System, c: f64) -> System {
+    let mut damping = sys.matrices.c.dense();
+    damping[(0, 0)] += c;
+    let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
+    let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
+    System::from_dense(&sys.name, &names, m.as_ref(), damping.as_ref(), k.as_ref()).unwrap()
 }
 
 /// The lowest `count` modes by Lanczos, however small the chain (the dense limit lowered).
@@ -295,11 +300,7 @@ fn the_sparse_analysis_projects_a_coupling_c_onto_its_shapes() {
     // matrix: the coupling left out (to the modes above) moves them at second order.
     let (n, a, b) = (200, 0.02, 1e-3);
     let sys = chain(n, false, Some((a, b)));
-    let mut c = sys.matrices.c.dense();
-    c[(0, 0)] += 0.5;
-    let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
-    let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
-    let local = System::from_dense("chain", &names, m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+    let local = with_dashpot(&sys, 0.5);
     let projected = sparse(&local, 16);
     assert!(
         projected
@@ -360,11 +361,7 @@ fn a_free_chain_s_rigid_mode_drifts_unless_c_grounds_it() {
     // grounds the rigid motion too (a simple zero, by the ranks of the projected system), as
     // the dense analysis of the same chain does.
     let sys = free_chain(n, 0.0, 1e-3);
-    let mut c = sys.matrices.c.dense();
-    c[(0, 0)] += 0.2;
-    let names: Vec<&str> = sys.coordinates.iter().map(String::as_str).collect();
-    let (m, k) = (sys.matrices.m.dense(), sys.matrices.k.dense());
-    let grounded = System::from_dense("free", &names, m.as_ref(), c.as_ref(), k.as_ref()).unwrap();
+    let grounded = with_dashpot(&sys, 0.2);
     let projected = sparse(&grounded, 12);
     let exact = analyse(&grounded, &Settings::default()).unwrap();
     for a in [&projected, &exact] {
