@@ -98,6 +98,7 @@ mod run_cmd;
 mod signal_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
+mod sweep_plot;
 
 /// Exit code: a runtime or model error.
 pub const EXIT_ERROR: u8 = 1;
