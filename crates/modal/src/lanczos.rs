@@ -326,7 +326,7 @@ pub(crate) fn sparse_analysis(
     )];
     notes.extend(system.notes.iter().cloned());
     let modes = if system.undamped() {
-        decoupled_modes(&found, &rigid, None, settings)
+        decoupled_modes(&found, &rigid, None, biggest, settings)
     } else if commutes(system) == Some(true) {
         // A classically damped model's computed shapes are damped modes too (Cφ = γMφ
         // each): their eigenvalues are then exact, from a'' + γa' + ω²a = 0.
@@ -335,7 +335,7 @@ pub(crate) fn sparse_analysis(
                 .into(),
         );
         let gamma = modal_rates(system, found.shapes.as_ref());
-        decoupled_modes(&found, &rigid, Some(&gamma), settings)
+        decoupled_modes(&found, &rigid, Some(&gamma), biggest, settings)
     } else {
         notes.push(format!(
             "C couples the modes (or M is not diagonal): their damped eigenvalues are those of C projected onto the {} computed shapes (ΦᵀCΦ), approximate, since C's coupling to the modes above them is left out",
@@ -357,17 +357,15 @@ pub(crate) fn sparse_analysis(
 /// The modes of the computed shapes when nothing couples them: undamped (`gamma` `None`), or
 /// each with its own damping rate γ_j. A rigid-body shape drifts (a Jordan block) unless C
 /// grounds it (γ ≠ 0: a simple zero, and the motion settling at the rate γ).
+/// `biggest` is the largest |ω²| among them, whose root is the reference frequency.
 fn decoupled_modes(
     found: &UndampedModes,
     rigid: &[bool],
     gamma: Option<&[f64]>,
+    biggest: f64,
     settings: &Settings,
 ) -> Vec<Mode> {
     let n = found.shapes.nrows();
-    let biggest = found
-        .omega_squared
-        .iter()
-        .fold(0.0f64, |a, &w| a.max(w.abs()));
     let omega0 = biggest.sqrt().max(f64::MIN_POSITIVE);
     let mut modes = Vec::new();
     for (j, &w2) in found.omega_squared.iter().enumerate() {

@@ -235,6 +235,15 @@ fn with_dashpot(sys: &System, c: f64) -> System {
     System::from_dense(&sys.name, &names, m.as_ref(), damping.as_ref(), k.as_ref()).unwrap()
 }
 
+/// That one of the analysis's notes says `text`.
+fn assert_note(analysis: &sulky_modal::Analysis, text: &str) {
+    assert!(
+        analysis.notes.iter().any(|t| t.contains(text)),
+        "no note says {text:?}: {:?}",
+        analysis.notes
+    );
+}
+
 /// The lowest `count` modes by Lanczos, however small the chain (the dense limit lowered).
 fn sparse(sys: &System, count: usize) -> sulky_modal::Analysis {
     let settings = Settings {
@@ -271,14 +280,7 @@ fn the_sparse_analysis_gives_a_classically_damped_chain_its_damped_modes() {
     // from the Lanczos shapes, each checked to be decoupled by C.
     let (n, a, b) = (200, 0.02, 1e-3);
     let analysis = sparse(&chain(n, false, Some((a, b))), 8);
-    assert!(
-        analysis
-            .notes
-            .iter()
-            .any(|t| t.contains("damping is classical")),
-        "{:?}",
-        analysis.notes
-    );
+    assert_note(&analysis, "damping is classical");
     assert_eq!(analysis.modes.len(), 8);
     for (j, m) in analysis.modes.iter().enumerate() {
         let w = analytic(n, false, j + 1);
@@ -302,14 +304,7 @@ fn the_sparse_analysis_projects_a_coupling_c_onto_its_shapes() {
     let sys = chain(n, false, Some((a, b)));
     let local = with_dashpot(&sys, 0.5);
     let projected = sparse(&local, 16);
-    assert!(
-        projected
-            .notes
-            .iter()
-            .any(|t| t.contains("C couples the modes")),
-        "{:?}",
-        projected.notes
-    );
+    assert_note(&projected, "C couples the modes");
     let exact = analyse(&local, &Settings::default()).unwrap();
     assert_eq!(exact.method, Method::StateMatrix);
     for (p, e) in projected.modes.iter().zip(&exact.modes).take(8) {
